@@ -35,6 +35,7 @@ class GLContext:
             raise GLError("a GL context already exists in this process; use GLContext.shared()")
         backend = backend or os.environ.get("FXTEX_GL_BACKEND") or None
         self.ctx, self.backend, self._loader = _create(backend)
+        self.mgl = moderngl  # the module, for its constants (NEAREST, TRIANGLES, ...) in the stages
         self._programs: dict[str, moderngl.Program | moderngl.ComputeShader] = {}
         _live = self
         log.info("OpenGL: %s (%s, %s)", self.renderer, self.version, self.backend)

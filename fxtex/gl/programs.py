@@ -1,7 +1,8 @@
 """Loads GLSL programs by name from ``shaders/``.
 
 One program per file. A file holds all its stages, each guarded by ``#ifdef VERTEX_SHADER``,
-``FRAGMENT_SHADER``, ``GEOMETRY_SHADER`` or ``COMPUTE_SHADER``; the loader compiles each stage the
+``TESS_CONTROL_SHADER``, ``TESS_EVALUATION_SHADER``,
+``GEOMETRY_SHADER``, ``FRAGMENT_SHADER`` or ``COMPUTE_SHADER``; the loader compiles each stage the
 file mentions with that macro defined. ``#include "include/x.glsl"`` pastes a shared file (once)."""
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from pathlib import Path
 from ..errors import GLError
 
 GLSL_VERSION = "#version 430 core"
-_STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER", "GEOMETRY_SHADER", "COMPUTE_SHADER")
+_STAGES = ("VERTEX_SHADER", "TESS_CONTROL_SHADER", "TESS_EVALUATION_SHADER", "GEOMETRY_SHADER", "FRAGMENT_SHADER", "COMPUTE_SHADER")
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 
 
@@ -47,7 +48,7 @@ def build_program(ctx, name: str, defines: dict | None = None):
     """Compile ``shaders/<name>.glsl`` into a moderngl Program or ComputeShader."""
     body = shader_source(name)
     head = GLSL_VERSION + "\n" + "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
-    stages = {s: head + f"#define {s}\n#line 1\n" + body for s in _STAGES if s in body}
+    stages = {s: head + f"#define {s}\n#line 1\n" + body for s in _STAGES if re.search(rf"#\s*ifdef\s+{s}\b", body)}
     try:
         if "COMPUTE_SHADER" in stages:
             return ctx.compute_shader(stages["COMPUTE_SHADER"])
@@ -56,6 +57,8 @@ def build_program(ctx, name: str, defines: dict | None = None):
             vertex_shader=stages.get("VERTEX_SHADER"),
             fragment_shader=stages.get("FRAGMENT_SHADER"),
             geometry_shader=stages.get("GEOMETRY_SHADER"),
+            tess_control_shader=stages.get("TESS_CONTROL_SHADER"),
+            tess_evaluation_shader=stages.get("TESS_EVALUATION_SHADER"),
             varyings=varyings or (),
         )
     except Exception as exc:  # moderngl raises its own Error with the compiler log

@@ -1,0 +1,142 @@
+"""Depth + facade-ID pass: the z-buffer that replaces the paper's vector occlusion test (2.4).
+
+All building triangles are rendered from a photo's camera (lens distortion per vertex, edges
+tessellated on the GPU until a chord deviates < ``EDGE_TOLERANCE_PX`` from the curved image of the
+edge) into two targets of the photo's size: the facade id + 1 (0 = nothing) and the distance from
+the perspective centre in metres. Array row r is image row r (pixel centre v = r + 0.5)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .camera import Camera
+from .facades import Facade
+from .gl.context import GLContext
+from .gl.uniforms import camera_uniforms, set_uniforms
+from .scene import Building
+
+#: Target deviation of a tessellated edge's chord from the true curved image, pixels. A chord of
+#: sagitta s split in n leaves about s / n^2; the test measures the bound actually reached.
+EDGE_TOLERANCE_PX = 0.1
+#: Far limit of the depth buffer, metres from the perspective centre (24-bit depth: ~1 mm steps).
+DEPTH_RANGE_M = 20000.0
+#: The radial polynomial is held constant beyond this multiple of the frame corner's radius (or
+#: 0.9 of the fold-back radius, if nearer): far-off-frame vertices then cannot fold back into view.
+R_CLAMP_CORNER_FACTOR = 1.5
+
+
+@dataclass(frozen=True)
+class FacadeMesh:
+    """The scene's facade triangles as a triangle soup for the GPU.
+
+    positions : (3 k, 3) float32, metres relative to the local origin.
+    facade_ids : (3 k,) uint32 facade id of each vertex."""
+
+    positions: np.ndarray
+    facade_ids: np.ndarray
+
+
+def facade_mesh(buildings: list[Building], facades: list[Facade], origin: np.ndarray) -> FacadeMesh:
+    """Triangle soup of every facade; ``origin`` (3,) float64 is subtracted in float64 first."""
+    pos, ids = [], []
+    for fa in facades:
+        b = buildings[fa.building]
+        tri = b.vertices[b.faces[fa.triangles]]  # (k, 3, 3) float64 world
+        pos.append((tri.reshape(-1, 3) - origin).astype(np.float32))
+        ids.append(np.full(tri.shape[0] * 3, fa.id, np.uint32))
+    if not pos:
+        return FacadeMesh(np.zeros((0, 3), np.float32), np.zeros(0, np.uint32))
+    return FacadeMesh(np.concatenate(pos), np.concatenate(ids))
+
+
+def raster_r2_clamp(camera: Camera) -> float:
+    """Squared normalised radius up to which the rasterizer uses the full distortion model."""
+    cal = camera.calibration
+    r_corner = np.hypot(0.5 * cal.width + abs(cal.cx), 0.5 * cal.height + abs(cal.cy)) / cal.f
+    # the distorted corner radius; the factor leaves room for barrel distortion's larger undistorted radius
+    r2 = (R_CLAMP_CORNER_FACTOR * r_corner) ** 2
+    return float(min(r2, 0.9 * cal.foldback_r2))
+
+
+class DepthIdRenderer:
+    """Owns the GPU copy of the facade mesh and the photo-sized targets; ``release()`` frees them.
+
+    Targets are reallocated only when the photo size changes, so a run over one sensor's photos
+    reuses them."""
+
+    def __init__(self, gl: GLContext, mesh: FacadeMesh):
+        self.gl = gl
+        ctx = gl.ctx
+        self.program = gl.program("depth_id")
+        self.n_vertices = len(mesh.positions)
+        self._vbo_pos = ctx.buffer(np.ascontiguousarray(mesh.positions).tobytes() or b"\0" * 12)
+        self._vbo_id = ctx.buffer(np.ascontiguousarray(mesh.facade_ids).tobytes() or b"\0" * 4)
+        self.vao = ctx.vertex_array(self.program, [(self._vbo_pos, "3f", "in_position"), (self._vbo_id, "u", "in_facade")])
+        self.size: tuple[int, int] | None = None
+        self.id_texture = self.distance_texture = self.depth = self.fbo = None
+
+    def _targets(self, size: tuple[int, int]) -> None:
+        if self.size == size:
+            return
+        self._release_targets()
+        ctx = self.gl.ctx
+        self.id_texture = ctx.texture(size, 1, dtype="u4")
+        self.distance_texture = ctx.texture(size, 1, dtype="f4")
+        for t in (self.id_texture, self.distance_texture):
+            t.filter = (self.gl.mgl.NEAREST, self.gl.mgl.NEAREST)
+        self.depth = ctx.depth_renderbuffer(size)
+        self.fbo = ctx.framebuffer([self.id_texture, self.distance_texture], self.depth)
+        self._zeros = bytes(4 * size[0] * size[1])
+        self.size = size
+
+    def render(self, camera: Camera, origin: np.ndarray) -> None:
+        """Render every facade from ``camera`` into ``id_texture`` / ``distance_texture`` (kept on the GPU)."""
+        cal = camera.calibration
+        self._targets((cal.width, cal.height))
+        ctx = self.gl.ctx
+        mgl = self.gl.mgl
+        set_uniforms(self.program, camera_uniforms(camera, origin))
+        set_uniforms(self.program, {
+            "cam_r2_clamp": raster_r2_clamp(camera),
+            "depth_range_m": DEPTH_RANGE_M,
+            "edge_tolerance_px": EDGE_TOLERANCE_PX,
+        })
+        self.fbo.use()
+        self.fbo.viewport = (0, 0, cal.width, cal.height)
+        self.fbo.clear(depth=1.0)
+        # glClear on an integer target is undefined in GL: zero the id target explicitly
+        self.id_texture.write(self._zeros)
+        ctx.enable(mgl.DEPTH_TEST)
+        ctx.disable(mgl.CULL_FACE)
+        try:
+            if self.n_vertices:
+                ctx.patch_vertices = 3
+                self.vao.render(mgl.PATCHES, vertices=self.n_vertices)
+        finally:
+            ctx.disable(mgl.DEPTH_TEST)
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """(ids (h, w) uint32 facade id + 1, distance (h, w) float32 metres; 0 where nothing)."""
+        w, h = self.size
+        ids = np.frombuffer(self.id_texture.read(), np.uint32).reshape(h, w)
+        dist = np.frombuffer(self.distance_texture.read(), np.float32).reshape(h, w)
+        return ids.copy(), dist.copy()
+
+    def _release_targets(self) -> None:
+        for obj in (self.fbo, self.depth, self.id_texture, self.distance_texture):
+            if obj is not None:
+                obj.release()
+        self.fbo = self.depth = self.id_texture = self.distance_texture = None
+        self.size = None
+
+    def release(self) -> None:
+        self._release_targets()
+        for obj in (self.vao, self._vbo_pos, self._vbo_id):
+            obj.release()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.release()

@@ -1,0 +1,168 @@
+"""Texture-space resampling: every texel of every facade a photo sees, sampled from that photo.
+
+One fragment per texel of each chart on an atlas page: texel centre -> world point -> distorted
+pixel through the shared GLSL camera -> photo colour, with mipmaps and 16x anisotropic filtering
+driven by the texel's footprint in the photo (so neither minification nor magnification aliases).
+Per texel the pass also decides usability: inside the frame, incidence < max_incidence_deg, and
+not occluded according to the depth + facade-ID buffer of the same photo."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .atlas import AtlasLayout
+from .camera import Camera
+from .facades import Facade
+from .gl.context import GLContext
+from .gl.uniforms import camera_uniforms, set_uniforms
+from .render import DepthIdRenderer
+
+#: alpha codes of the resample target (alpha 255 = usable)
+STATUS_USABLE = 255
+STATUS_OCCLUDED = 1
+STATUS_OUTSIDE = 2
+STATUS_GRAZING = 3
+STATUS_NONE = 0  # not drawn (outside every chart, or facade not visible in this photo)
+
+#: Visibility bias: constant metres + this many pixel footprints times tan(incidence).
+DEPTH_BIAS_M = 0.05
+DEPTH_BIAS_PX = 1.5
+ANISOTROPY = 16.0
+
+
+@dataclass(frozen=True)
+class ChartQuads:
+    """Vertex data of every facade chart: 4 corners each (top-left, top-right, bottom-right, bottom-left).
+
+    page_xy : (n, 4, 2) float32 texel coordinates on the chart's page; world : (n, 4, 3) float32
+    local metres; normal : (n, 3) float32; page : (n,) int64."""
+
+    page_xy: np.ndarray
+    world: np.ndarray
+    normal: np.ndarray
+    page: np.ndarray
+
+
+def chart_quads(facades: list[Facade], layout: AtlasLayout, origin: np.ndarray) -> ChartQuads:
+    n = len(facades)
+    page_xy = np.zeros((n, 4, 2), np.float32)
+    world = np.zeros((n, 4, 3), np.float32)
+    normal = np.zeros((n, 3), np.float32)
+    for fa in facades:
+        w, h = fa.size
+        x0, y0 = float(layout.x[fa.id]), float(layout.y[fa.id])
+        page_xy[fa.id] = [(x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h)]
+        ts = fa.texel_size
+        corners = [(0, h), (w, h), (w, 0), (0, 0)]  # (u, v) texels: row 0 (top) is v = h
+        pts = np.array([fa.origin + cu * ts * fa.u_axis + cv * ts * fa.v_axis for cu, cv in corners])
+        world[fa.id] = (pts - origin).astype(np.float32)
+        normal[fa.id] = fa.normal
+    return ChartQuads(page_xy, world, normal, layout.page.copy())
+
+
+class Resampler:
+    """Owns the chart vertex buffer, the page target and the photo texture; ``release()`` frees them."""
+
+    def __init__(self, gl: GLContext, facades: list[Facade], layout: AtlasLayout, origin: np.ndarray):
+        self.gl = gl
+        self.layout = layout
+        self.program = gl.program("resample")
+        q = chart_quads(facades, layout, origin)
+        n = len(facades)
+        self._page = q.page
+        verts = np.zeros((n, 4), dtype=[("p", "f4", 2), ("w", "f4", 3), ("n", "f4", 3), ("id", "u4")])
+        verts["p"], verts["w"] = q.page_xy, q.world
+        verts["n"] = q.normal[:, None, :]
+        verts["id"] = np.arange(n, dtype=np.uint32)[:, None]
+        ctx = gl.ctx
+        self._vbo = ctx.buffer(verts.tobytes() or bytes(36))
+        self._ibo = None
+        self._vao = None
+        self._fbo = self._target = None
+        self._target_size = None
+        self._photo = None
+        self._photo_size = None
+
+    def _bind_target(self, size):
+        if self._target_size != size:
+            for obj in (self._fbo, self._target):
+                if obj is not None:
+                    obj.release()
+            self._target = self.gl.ctx.texture(size, 4, dtype="f1")
+            self._fbo = self.gl.ctx.framebuffer([self._target])
+            self._target_size = size
+        self._fbo.use()
+        self._fbo.viewport = (0, 0, *size)
+        self._fbo.clear(0.0, 0.0, 0.0, 0.0)
+
+    def upload_photo(self, image: np.ndarray) -> None:
+        """image : (h, w, 3) uint8 RGB, row 0 at the top; mipmapped, anisotropic."""
+        h, w = image.shape[:2]
+        mgl = self.gl.mgl
+        if self._photo_size != (w, h):
+            if self._photo is not None:
+                self._photo.release()
+            self._photo = self.gl.ctx.texture((w, h), 3, dtype="f1")
+            self._photo_size = (w, h)
+        self._photo.write(np.ascontiguousarray(image[..., :3]).tobytes())
+        self._photo.build_mipmaps()
+        self._photo.filter = (mgl.LINEAR_MIPMAP_LINEAR, mgl.LINEAR)
+        self._photo.anisotropy = ANISOTROPY
+        self._photo.repeat_x = self._photo.repeat_y = False
+
+    def resample(self, camera: Camera, origin: np.ndarray, depth: DepthIdRenderer, facade_ids: np.ndarray,
+                 max_incidence_deg: float) -> dict[int, np.ndarray]:
+        """Resample the listed facades from the uploaded photo.
+
+        Returns {facade id: (height, width, 4) uint8 texture}, row 0 at the top of the facade;
+        alpha is STATUS_* per texel. ``depth`` must hold this camera's depth + ID buffers."""
+        facade_ids = np.asarray(facade_ids, np.int64)
+        out: dict[int, np.ndarray] = {}
+        if facade_ids.size == 0:
+            return out
+        ctx = self.gl.ctx
+        prog = self.program
+        set_uniforms(prog, camera_uniforms(camera, origin))
+        set_uniforms(prog, {"max_incidence_deg": float(max_incidence_deg), "depth_bias_m": DEPTH_BIAS_M,
+                            "depth_bias_px": DEPTH_BIAS_PX, "photo": 0, "id_buffer": 1, "distance_buffer": 2})
+        self._photo.use(0)
+        depth.id_texture.use(1)
+        depth.distance_texture.use(2)
+        ctx.disable(self.gl.mgl.DEPTH_TEST)
+        for page in np.unique(self._page[facade_ids]):
+            ids = facade_ids[self._page[facade_ids] == page]
+            quad = np.array([0, 1, 2, 0, 2, 3], np.uint32)
+            index = (ids[:, None].astype(np.uint32) * 4 + quad[None, :]).ravel()
+            ibo = ctx.buffer(index.tobytes())
+            vao = ctx.vertex_array(prog, [(self._vbo, "2f 3f 3f u", "in_page", "in_world", "in_normal", "in_facade")], ibo)
+            try:
+                size = self.layout.page_sizes[page]
+                set_uniforms(prog, {"page_size": (float(size[0]), float(size[1]))})
+                self._bind_target(size)
+                vao.render(self.gl.mgl.TRIANGLES)
+                # read back only the rows that hold these charts
+                lay = self.layout
+                y0 = int(lay.y[ids].min())
+                y1 = int((lay.y[ids] + lay.h[ids]).max())
+                data = self._fbo.read(viewport=(0, y0, size[0], y1 - y0), components=4)
+                band = np.frombuffer(data, np.uint8).reshape(y1 - y0, size[0], 4)
+                for i in ids:
+                    ys, xs = int(lay.y[i]) - y0, int(lay.x[i])
+                    out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
+            finally:
+                vao.release()
+                ibo.release()
+        return out
+
+    def release(self) -> None:
+        for obj in (self._fbo, self._target, self._photo, self._vbo):
+            if obj is not None:
+                obj.release()
+        self._fbo = self._target = self._photo = self._vbo = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.release()
