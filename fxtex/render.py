@@ -24,6 +24,9 @@ DEPTH_RANGE_M = 20000.0
 #: The radial polynomial is held constant beyond this multiple of the frame corner's radius (or
 #: 0.9 of the fold-back radius, if nearer): far-off-frame vertices then cannot fold back into view.
 R_CLAMP_CORNER_FACTOR = 1.5
+#: Triangles are split in world space (once per scene) until no edge is longer than this, so that
+#: the GPU's per-edge tessellation limit (64 pieces) is never the binding constraint.
+MAX_WORLD_EDGE_M = 16.0
 
 
 @dataclass(frozen=True)
@@ -42,12 +45,26 @@ def facade_mesh(buildings: list[Building], facades: list[Facade], origin: np.nda
     pos, ids = [], []
     for fa in facades:
         b = buildings[fa.building]
-        tri = b.vertices[b.faces[fa.triangles]]  # (k, 3, 3) float64 world
-        pos.append((tri.reshape(-1, 3) - origin).astype(np.float32))
+        tri = split_long_edges(b.vertices[b.faces[fa.triangles]] - origin, MAX_WORLD_EDGE_M)
+        pos.append(tri.reshape(-1, 3).astype(np.float32))
         ids.append(np.full(tri.shape[0] * 3, fa.id, np.uint32))
     if not pos:
         return FacadeMesh(np.zeros((0, 3), np.float32), np.zeros(0, np.uint32))
     return FacadeMesh(np.concatenate(pos), np.concatenate(ids))
+
+
+def split_long_edges(tri: np.ndarray, max_edge: float) -> np.ndarray:
+    """(k, 3, 3) float64 triangles -> triangles with every edge <= max_edge (midpoint 4-splits)."""
+    done = []
+    while len(tri):
+        edge = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
+        long = edge > max_edge
+        done.append(tri[~long])
+        t = tri[long]
+        a, b, c = t[:, 0], t[:, 1], t[:, 2]
+        ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+        tri = np.concatenate([np.stack(x, axis=1) for x in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+    return np.concatenate(done) if done else tri
 
 
 def raster_r2_clamp(camera: Camera) -> float:
@@ -124,6 +141,7 @@ class DepthIdRenderer:
         return ids.copy(), dist.copy()
 
     def _release_targets(self) -> None:
+        self.gl.home()
         for obj in (self.fbo, self.depth, self.id_texture, self.distance_texture):
             if obj is not None:
                 obj.release()

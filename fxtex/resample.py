@@ -86,6 +86,7 @@ class Resampler:
 
     def _bind_target(self, size):
         if self._target_size != size:
+            self.gl.home()
             for obj in (self._fbo, self._target):
                 if obj is not None:
                     obj.release()
@@ -156,6 +157,7 @@ class Resampler:
         return out
 
     def release(self) -> None:
+        self.gl.home()
         for obj in (self._fbo, self._target, self._photo, self._vbo):
             if obj is not None:
                 obj.release()

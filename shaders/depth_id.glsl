@@ -9,6 +9,8 @@
 uniform float cam_r2_clamp;     // beyond this squared radius the radial factor is held constant (monotone, off-frame)
 uniform float depth_range_m;    // gl_FragDepth = distance / depth_range_m
 uniform float edge_tolerance_px;
+const float MAX_TESS_LEVEL = 64.0;  // GL guarantees at least 64
+const float MAX_PIECE_PX = 48.0;    // longest tessellated piece of an edge on the image, pixels
 const float NEAR_M = 0.1;       // near clipping distance along the optical axis, metres
 
 // Projection used for rasterizing, as clip coordinates with w = Z_cv (perspective-correct
@@ -55,11 +57,18 @@ out vec3 tc_position[];
 flat out uint tc_facade[];
 
 float edge_level(vec3 a, vec3 b) {
-    if (camera_to_cv(a).z <= 0.0 || camera_to_cv(b).z <= 0.0) return 16.0;  // crosses the camera plane
-    vec2 pa = raster_px(a), pb = raster_px(b), pm = raster_px(0.5 * (a + b));
-    float dev = length(pm - 0.5 * (pa + pb));
-    // a chord's sagitta shrinks with the square of its length: n segments leave dev / n^2
-    return clamp(ceil(sqrt(dev / edge_tolerance_px)), 1.0, 64.0);
+    if (camera_to_cv(a).z <= 0.0 || camera_to_cv(b).z <= 0.0) return MAX_TESS_LEVEL;  // crosses the camera plane
+    vec2 pa = raster_px(a), pb = raster_px(b);
+    // The sagitta (chord-to-curve distance) of a piece shrinks with the square of its length:
+    // n pieces leave about dev / n^2. Curvature varies along long edges, so dev is the worst of
+    // three samples, and pieces are also kept below MAX_PIECE_PX on the image.
+    float dev = 0.0;
+    for (int i = 1; i < 4; ++i) {
+        float t = float(i) / 4.0;
+        dev = max(dev, length(raster_px(mix(a, b, t)) - mix(pa, pb, t)));
+    }
+    float n = max(sqrt(dev / edge_tolerance_px), length(pb - pa) / MAX_PIECE_PX);
+    return clamp(ceil(n), 1.0, MAX_TESS_LEVEL);
 }
 
 void main() {

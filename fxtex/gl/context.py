@@ -37,6 +37,11 @@ class GLContext:
         self.ctx, self.backend, self._loader = _create(backend)
         self.mgl = moderngl  # the module, for its constants (NEAREST, TRIANGLES, ...) in the stages
         self._programs: dict[str, moderngl.Program | moderngl.ComputeShader] = {}
+        # Standalone EGL has no default framebuffer, and moderngl rebinds the last-used one when it
+        # creates a framebuffer: releasing a bound fbo would then poison the next creation. Stages
+        # call home() before releasing their framebuffers.
+        self._home = self.ctx.simple_framebuffer((1, 1))
+        self._home.use()
         _live = self
         log.info("OpenGL: %s (%s, %s)", self.renderer, self.version, self.backend)
 
@@ -63,6 +68,10 @@ class GLContext:
             self._programs[key] = build_program(self.ctx, name, defines)
         return self._programs[key]
 
+    def home(self) -> None:
+        """Bind the context's own 1x1 framebuffer (call before releasing a bound framebuffer)."""
+        self._home.use()
+
     def check(self, where: str = "") -> None:
         """Raise GLError if the context has a pending GL error."""
         err = self.ctx.error
@@ -76,6 +85,7 @@ class GLContext:
         for prog in self._programs.values():
             prog.release()
         self._programs.clear()
+        self._home.release()
         self.ctx.release()
         self.ctx = None
         if self._loader is not None:

@@ -3,7 +3,8 @@
 One program per file. A file holds all its stages, each guarded by ``#ifdef VERTEX_SHADER``,
 ``TESS_CONTROL_SHADER``, ``TESS_EVALUATION_SHADER``,
 ``GEOMETRY_SHADER``, ``FRAGMENT_SHADER`` or ``COMPUTE_SHADER``; the loader compiles each stage the
-file mentions with that macro defined. ``#include "include/x.glsl"`` pastes a shared file (once)."""
+file mentions with that macro defined. ``#include "include/x.glsl"`` pastes a shared file (once); a line ``// stages: A B`` overrides
+which stages are compiled (e.g. a measuring variant without a fragment stage)."""
 from __future__ import annotations
 
 import re
@@ -48,18 +49,18 @@ def build_program(ctx, name: str, defines: dict | None = None):
     """Compile ``shaders/<name>.glsl`` into a moderngl Program or ComputeShader."""
     body = shader_source(name)
     head = GLSL_VERSION + "\n" + "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
-    stages = {s: head + f"#define {s}\n#line 1\n" + body for s in _STAGES if re.search(rf"#\s*ifdef\s+{s}\b", body)}
+    listed = re.search(r"^//\s*stages:(.*)$", body, re.M)  # a file may name its stages explicitly
+    wanted = listed.group(1).split() if listed else [s for s in _STAGES if re.search(rf"#\s*ifdef\s+{s}\b", body)]
+    stages = {s: head + f"#define {s}\n#line 1\n" + body for s in wanted}
     try:
         if "COMPUTE_SHADER" in stages:
             return ctx.compute_shader(stages["COMPUTE_SHADER"])
-        varyings = re.findall(r"//\s*varying:\s*(\w+)", body)  # transform-feedback outputs
         return ctx.program(
             vertex_shader=stages.get("VERTEX_SHADER"),
             fragment_shader=stages.get("FRAGMENT_SHADER"),
             geometry_shader=stages.get("GEOMETRY_SHADER"),
             tess_control_shader=stages.get("TESS_CONTROL_SHADER"),
             tess_evaluation_shader=stages.get("TESS_EVALUATION_SHADER"),
-            varyings=varyings or (),
         )
     except Exception as exc:  # moderngl raises its own Error with the compiler log
         raise GLError(f"shader {name}.glsl does not build: {exc}") from None
