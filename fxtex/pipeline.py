@@ -1,0 +1,213 @@
+"""``bake()``: the whole method, one line and one timer per stage, in the paper's order.
+
+    facades      planar facades, outward normals, texture frames            (facades.py)
+    layout       charts packed on atlas pages                               (atlas.py)
+    per photo:   visibility + imaging geometry (paper 2.2, 2.3)             (visibility.py)
+                 depth + facade-ID z-buffer (replaces the vector test 2.4)  (render.py)
+                 texture-space resampling with occlusion marking            (resample.py)
+    mosaic       master photo per facade, filled from the others (2.5)      (mosaic.py)
+    atlas        pages with dilated gutters                                 (atlas.py)
+    export       OBJ/MTL, GLB, PNG pages, report.json                       (export.py)
+"""
+from __future__ import annotations
+
+import logging
+import time
+from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .atlas import AtlasLayout, pack_charts
+from .camera import ground_sampling_distance, incidence_angle
+from .errors import SceneError
+from .facades import Facade, extract_facades
+from .gl.context import GLContext
+from .mosaic import FacadeSample, FacadeTexture, mosaic_facade
+from .render import DepthIdRenderer, facade_mesh
+from .resample import STATUS_USABLE, Resampler
+from .scene import Scene
+from .settings import BakeSettings
+from .visibility import facade_corners, visible_facades
+
+log = logging.getLogger(__name__)
+
+#: progress(stage, done, total, detail) — called by bake() as it goes
+Progress = Callable[[str, int, int, str], None]
+
+
+@dataclass
+class PhotoReport:
+    id: str
+    facades_served: int = 0
+    facades_visible: int = 0
+    seconds: float = 0.0
+
+
+@dataclass
+class BakeResult:
+    """What bake() made, as plain arrays.
+
+    facades : the scene's facades (all of them; ``textures`` holds the baked subset).
+    textures : {facade id: FacadeTexture} (rgba (h, w, 4) uint8, source photo per texel, mask).
+    samples : {facade id: [FacadeSample]} every photo's resampled texture, when keep_samples.
+    layout : the atlas layout of the baked facades (chart i = facade ``atlas_facades[i]``)."""
+
+    scene: Scene
+    settings: BakeSettings
+    facades: list[Facade]
+    textures: dict[int, FacadeTexture]
+    layout: AtlasLayout
+    atlas_facades: list[int]
+    photos: list[PhotoReport]
+    timings: dict[str, float] = field(default_factory=dict)
+    samples: dict[int, list[FacadeSample]] | None = None
+
+
+class _Timer:
+    def __init__(self):
+        self.seconds: dict[str, float] = {}
+
+    @contextmanager
+    def stage(self, name: str):
+        t = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - t
+
+
+def texel_mask(facade: Facade, building_vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(h, w) bool: texels whose centre lies inside one of the facade's triangles."""
+    w, h = facade.size
+    mask = np.zeros((h, w), bool)
+    tri = facade.world_to_texel(building_vertices[faces[facade.triangles]].reshape(-1, 3)).reshape(-1, 3, 2)
+    for t in tri:  # per triangle (a handful per facade), vectorised over its bounding box
+        c0, r0 = np.floor(t.min(axis=0)).astype(int)
+        c1, r1 = np.ceil(t.max(axis=0)).astype(int)
+        c0, r0, c1, r1 = max(c0, 0), max(r0, 0), min(c1, w), min(r1, h)
+        if c1 <= c0 or r1 <= r0:
+            continue
+        cc, rr = np.meshgrid(np.arange(c0, c1) + 0.5, np.arange(r0, r1) + 0.5)
+        d = []
+        for i in range(3):
+            a, b = t[i], t[(i + 1) % 3]
+            d.append((b[0] - a[0]) * (rr - a[1]) - (b[1] - a[1]) * (cc - a[0]))
+        eps = 1e-9
+        inside = ((d[0] >= -eps) & (d[1] >= -eps) & (d[2] >= -eps)) | ((d[0] <= eps) & (d[1] <= eps) & (d[2] <= eps))
+        mask[r0:r1, c0:c1] |= inside
+    return mask
+
+
+def _select(items: Sequence, wanted: Sequence | None, key, what: str) -> list:
+    if wanted is None:
+        return list(items)
+    index = {key(x): x for x in items}
+    missing = [w for w in wanted if w not in index]
+    if missing:
+        raise SceneError(f"unknown {what}: {', '.join(map(str, missing[:5]))}")
+    return [index[w] for w in wanted]
+
+
+def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequence[int] | None = None,
+         photo_ids: Sequence[str] | None = None, out: str | Path | None = None, overwrite: bool = False,
+         write_facade_pngs: bool = False, keep_samples: bool = False, progress: Progress | None = None,
+         gl: GLContext | None = None) -> BakeResult:
+    """Bake facade textures of ``scene`` from its photos.
+
+    settings : overrides scene.settings. facade_ids / photo_ids : bake only these (facade ids as in
+    ``extract_facades``; photo ids as PhotoIDs). out : when given, write the output folder there
+    (atomically; refused if it exists unless overwrite). Returns the textures as numpy arrays."""
+    settings = settings or scene.settings
+    progress = progress or (lambda *a: None)
+    timer = _Timer()
+    t_all = time.perf_counter()
+
+    with timer.stage("facades"):
+        all_facades = extract_facades(scene.buildings, settings.texel_size)
+        targets = [f for f in _select(all_facades, facade_ids, lambda f: f.id, "facade id") if f.kind != "floor" or facade_ids]
+        # local, dense numbering for the GPU passes: chart i = targets[i]
+        local = [replace(f, id=i) for i, f in enumerate(targets)]
+        photos = _select(scene.photos, photo_ids, lambda p: p.id, "photo")
+        photo_index = {p.id: i for i, p in enumerate(scene.photos)}
+    with timer.stage("layout"):
+        layout = pack_charts(np.array([f.size for f in local]).reshape(-1, 2))
+        from .facades import orient_faces
+        oriented = [orient_faces(b) for b in scene.buildings]
+        masks = [texel_mask(f, scene.buildings[f.building].vertices, oriented[f.building]) for f in local]
+        corners = np.stack([facade_corners(f) for f in local]) if local else np.zeros((0, 5, 3))
+        centres = [f.texel_centres(scene.origin).reshape(-1, 3) for f in local]
+
+    samples: dict[int, list[FacadeSample]] = {f.id: [] for f in local}
+    reports: list[PhotoReport] = []
+    gl = gl or GLContext.shared()
+    renderer = resampler = None
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-decode")
+    try:
+        with timer.stage("gl setup"):
+            renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, local, scene.origin))
+            resampler = Resampler(gl, local, layout, scene.origin)
+        # decode one photo ahead while the GPU works on the current one
+        pending = pool.submit(photos[0].load) if photos else None
+        for k, photo in enumerate(photos):
+            t_photo = time.perf_counter()
+            rep = PhotoReport(photo.id)
+            with timer.stage("decode (waiting)"):
+                image = pending.result()
+            pending = pool.submit(photos[k + 1].load) if k + 1 < len(photos) else None
+            cam = photo.camera
+            with timer.stage("visibility"):
+                vis = visible_facades(local, scene.buildings, cam, corners)
+            rep.facades_visible = int(len(vis))
+            if len(vis):
+                with timer.stage("depth + id"):
+                    renderer.render(cam, scene.origin)
+                with timer.stage("resample"):
+                    resampler.upload_photo(image)
+                    tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
+                with timer.stage("imaging geometry"):
+                    for fid, rgba in tex.items():
+                        s = _sample(photo_index[photo.id], rgba, masks[fid],
+                                    centres[fid], local[fid], cam, scene.origin)
+                        if s is not None:
+                            samples[fid].append(s)
+                            rep.facades_served += 1
+            rep.seconds = time.perf_counter() - t_photo
+            reports.append(rep)
+            progress("photos", k + 1, len(photos), photo.id)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        for obj in (renderer, resampler):
+            if obj is not None:
+                obj.release()
+
+    with timer.stage("mosaic"):
+        textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
+    timer.seconds["total"] = time.perf_counter() - t_all
+    result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
+                        [f.id for f in targets], reports, timer.seconds,
+                        {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None)
+    if out is not None:
+        from .export import write_output
+
+        with timer.stage("export"):
+            write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
+        timer.seconds["total"] = time.perf_counter() - t_all
+    return result
+
+
+def _sample(photo_index: int, rgba: np.ndarray, mask: np.ndarray, centres_local: np.ndarray, facade: Facade,
+            camera, origin: np.ndarray) -> FacadeSample | None:
+    """Statistics of one photo's texture of one facade; None when it supplies no polygon texel."""
+    usable = (rgba[..., 3] == STATUS_USABLE) & mask
+    n_mask = int(mask.sum())
+    n = int(usable.sum())
+    if n == 0 or n_mask == 0:
+        return None
+    pts = centres_local[usable.ravel()] + origin
+    inc = incidence_angle(pts, facade.normal, camera.exterior.position)
+    gsd = ground_sampling_distance(pts, camera, normals=facade.normal)
+    return FacadeSample(photo_index, rgba, n / n_mask, float(inc.mean()), float(np.nanmean(gsd)))
