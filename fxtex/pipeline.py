@@ -23,7 +23,7 @@ import numpy as np
 
 from .atlas import AtlasLayout, pack_charts
 from .camera import ground_sampling_distance, incidence_angle
-from .errors import SceneError
+from .errors import OutputError, SceneError
 from .facades import Facade, extract_facades
 from .gl.context import GLContext
 from .mosaic import FacadeSample, FacadeTexture, mosaic_facade
@@ -123,6 +123,9 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     (atomically; refused if it exists unless overwrite). Returns the textures as numpy arrays."""
     settings = settings or scene.settings
     progress = progress or (lambda *a: None)
+    if out is not None and Path(out).exists() and not overwrite:
+        # refuse before hours of work, not after
+        raise OutputError(f"{out}: exists; pass overwrite=True (--overwrite) to replace it")
     timer = _Timer()
     t_all = time.perf_counter()
 
@@ -211,3 +214,10 @@ def _sample(photo_index: int, rgba: np.ndarray, mask: np.ndarray, centres_local:
     inc = incidence_angle(pts, facade.normal, camera.exterior.position)
     gsd = ground_sampling_distance(pts, camera, normals=facade.normal)
     return FacadeSample(photo_index, rgba, n / n_mask, float(inc.mean()), float(np.nanmean(gsd)))
+
+
+def register_cli(sub) -> None:
+    """Adds ``fxtex bake`` (see cli_bake.py)."""
+    from . import cli_bake
+
+    cli_bake.register(sub)
