@@ -1,0 +1,248 @@
+"""Agisoft Metashape camera calibration XML (spec: shared/conventions.md §3).
+
+Reads one sensor's interior orientation into a :class:`fxtex.camera.Calibration`:
+
+- the current ``<calibration>`` file (Tools > Camera Calibration > Save): ``projection``, ``width``,
+  ``height``, ``f``, ``cx``, ``cy``, ``b1``, ``b2``, ``k1..k4``, ``p1..p4``. Terms that were not fitted are
+  left out by Metashape and default to 0; element order is not relied on.
+- a cameras.xml (Export Cameras > Agisoft XML): the ``<sensor><calibration type="frame" class=...>``
+  block, ``class="adjusted"`` preferred over ``"initial"``, width/height from ``<resolution>``.
+- the old PhotoScan (<= 1.2) file, ``<fx>`` without ``<f>``: refused unless ``allow_old_format=True``,
+  then converted (f = fy, b1 = fx - fy, b2 = skew, cx/cy absolute -> offsets from the centre,
+  p1/p2 swapped from the Lens/OpenCV order to Metashape's).
+
+Units: f, cx, cy, b1, b2 in pixels (cx, cy offsets from the image centre); k*, p* dimensionless.
+Every error is a SceneError ``"<file>:<line>: <what>"``.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import xml.parsers.expat
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..camera import Calibration
+from ..errors import SceneError
+
+log = logging.getLogger(__name__)
+
+#: Distortion / affinity terms of the frame model that default to 0 when absent.
+OPTIONAL_TERMS = ("cx", "cy", "b1", "b2", "k1", "k2", "k3", "k4", "p1", "p2", "p3", "p4")
+#: Elements Metashape writes that carry nothing for the projection model.
+IGNORED_ELEMENTS = {"date", "resolution", "projection"}
+#: The only camera model fxtex implements; Metashape's others need different projection formulas.
+SUPPORTED_PROJECTION = "frame"
+OLD_FORMAT_TERMS = ("fx", "fy", "cx", "cy", "skew", "k1", "k2", "k3", "k4", "p1", "p2")
+
+
+@dataclass
+class _Node:
+    """One XML element with the line it starts on (xml.etree keeps no line numbers)."""
+
+    tag: str
+    attrib: dict[str, str]
+    line: int
+    text: str = ""
+    children: list["_Node"] = field(default_factory=list)
+
+    def find_all(self, tag: str) -> list["_Node"]:
+        return [c for c in self.children if c.tag == tag]
+
+
+def _parse_xml(path: Path) -> _Node:
+    """Parse ``path`` with expat into _Node's; SceneError with the parser's line on bad XML."""
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read calibration: {exc.strerror or exc}") from None
+    parser = xml.parsers.expat.ParserCreate()
+    stack: list[_Node] = []
+    root: list[_Node] = []
+
+    def start(tag, attrib):
+        node = _Node(tag, dict(attrib), parser.CurrentLineNumber)
+        if stack:
+            stack[-1].children.append(node)
+        else:
+            root.append(node)
+        stack.append(node)
+
+    def end(tag):
+        stack.pop()
+
+    def text(chars):
+        if stack:
+            stack[-1].text += chars
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    parser.CharacterDataHandler = text
+    try:
+        parser.Parse(data, True)
+    except xml.parsers.expat.ExpatError as exc:
+        raise SceneError(f"{path}:{exc.lineno}: not well-formed XML: "
+                         f"{xml.parsers.expat.ErrorString(exc.code)} (column {exc.offset + 1})") from None
+    if not root:
+        raise SceneError(f"{path}:1: empty XML document")
+    return root[0]
+
+
+def _number(path: Path, node: _Node, name: str, integer: bool = False) -> float | int:
+    """Finite number from an element's text (or ``int`` for width/height)."""
+    raw = node.text.strip()
+    try:
+        value = float(raw)
+    except ValueError:
+        raise SceneError(f"{path}:{node.line}: <{name}> is not a number: {raw!r}") from None
+    if not math.isfinite(value):
+        raise SceneError(f"{path}:{node.line}: <{name}> must be finite, got {raw!r}")
+    if integer:
+        if value != int(value) or value <= 0:
+            raise SceneError(f"{path}:{node.line}: <{name}> must be a positive whole number of pixels, got {raw!r}")
+        return int(value)
+    return value
+
+
+def _attr_int(path: Path, node: _Node, attr: str) -> int:
+    raw = node.attrib.get(attr)
+    if raw is None:
+        raise SceneError(f"{path}:{node.line}: <{node.tag}> has no {attr}= attribute")
+    try:
+        value = int(raw.strip())
+    except ValueError:
+        raise SceneError(f"{path}:{node.line}: <{node.tag} {attr}=> is not a whole number: {raw!r}") from None
+    if value <= 0:
+        raise SceneError(f"{path}:{node.line}: <{node.tag} {attr}=> must be positive, got {value}")
+    return value
+
+
+def _check_projection(path: Path, name: str | None, line: int) -> None:
+    if name is None:
+        return
+    name = name.strip()
+    if name != SUPPORTED_PROJECTION:
+        hint = (" (fisheye and spherical cameras use different projection models, which fxtex does not implement)"
+                if name in ("fisheye", "spherical", "equirectangular", "cylindrical", "rpc") else "")
+        raise SceneError(f"{path}:{line}: unsupported camera projection {name!r}; only 'frame' is supported{hint}")
+
+
+def _terms(path: Path, calib: _Node) -> dict[str, _Node]:
+    """Child elements by tag; a repeated term is an error (which one would Metashape mean?)."""
+    terms: dict[str, _Node] = {}
+    for child in calib.children:
+        if child.tag in terms and child.tag not in ("resolution",):
+            raise SceneError(f"{path}:{child.line}: <{child.tag}> given twice (first on line {terms[child.tag].line})")
+        terms.setdefault(child.tag, child)
+    return terms
+
+
+def _size(path: Path, calib: _Node, terms: dict[str, _Node], fallback: _Node | None) -> tuple[int, int]:
+    """(width, height) in pixels from <width>/<height>, else <resolution width= height=> of the block
+    or of its enclosing <sensor>."""
+    if "width" in terms or "height" in terms:
+        for name in ("width", "height"):
+            if name not in terms:
+                raise SceneError(f"{path}:{calib.line}: <{calib.tag}> has no <{name}>")
+        return _number(path, terms["width"], "width", True), _number(path, terms["height"], "height", True)
+    for holder in (calib, fallback):
+        if holder is None:
+            continue
+        res = holder.find_all("resolution")
+        if res:
+            return _attr_int(path, res[0], "width"), _attr_int(path, res[0], "height")
+    raise SceneError(f"{path}:{calib.line}: <{calib.tag}> has no <width>/<height> (or <resolution>)")
+
+
+def _calibration_from_block(path: Path, calib: _Node, *, allow_old_format: bool,
+                            sensor: _Node | None = None) -> Calibration:
+    terms = _terms(path, calib)
+    if "projection" in terms:
+        _check_projection(path, terms["projection"].text, terms["projection"].line)
+    width, height = _size(path, calib, terms, sensor)
+
+    if "f" not in terms and "fx" in terms:
+        return _old_format(path, calib, terms, width, height, allow_old_format)
+    if "f" not in terms:
+        raise SceneError(f"{path}:{calib.line}: <{calib.tag}> has no <f> (focal length in pixels)")
+
+    values = {name: _number(path, terms[name], name) for name in OPTIONAL_TERMS if name in terms}
+    f = _number(path, terms["f"], "f")
+    if f <= 0:
+        raise SceneError(f"{path}:{terms['f'].line}: <f> must be > 0 pixels, got {f!r}")
+    if f + values.get("b1", 0.0) <= 0:
+        raise SceneError(f"{path}:{terms['b1'].line}: f + b1 must be > 0 pixels, got {f + values['b1']!r}")
+    unknown = sorted(set(terms) - set(OPTIONAL_TERMS) - IGNORED_ELEMENTS - {"f", "width", "height"})
+    if unknown:
+        log.debug("%s: ignoring calibration elements %s", path, ", ".join(unknown))
+    return Calibration(width=width, height=height, f=f, **values)
+
+
+def _old_format(path: Path, calib: _Node, terms: dict[str, _Node], width: int, height: int,
+                allow: bool) -> Calibration:
+    """PhotoScan <= 1.2: fx, fy, absolute cx, cy, skew, p1/p2 in Lens/OpenCV order (conventions.md §3)."""
+    if not allow:
+        raise SceneError(
+            f"{path}:{terms['fx'].line}: old PhotoScan calibration format (<fx>/<fy>, absolute <cx>/<cy>); "
+            "its pixel origin is not confirmed, so it is refused: re-save the calibration from Metashape "
+            "(Tools > Camera Calibration > Save), or allow the old format explicitly")
+    if "fy" not in terms:
+        raise SceneError(f"{path}:{calib.line}: old-format calibration has <fx> but no <fy>")
+    v = {name: _number(path, terms[name], name) for name in OLD_FORMAT_TERMS if name in terms}
+    if v["fy"] <= 0 or v["fx"] <= 0:
+        raise SceneError(f"{path}:{terms['fx'].line}: <fx>, <fy> must be > 0 pixels, got {v['fx']!r}, {v['fy']!r}")
+    log.info("%s: converting an old PhotoScan calibration (fx/fy/skew, absolute cx/cy)", path)
+    return Calibration(
+        width=width, height=height, f=v["fy"], b1=v["fx"] - v["fy"], b2=v.get("skew", 0.0),
+        cx=v.get("cx", 0.5 * width) - 0.5 * width, cy=v.get("cy", 0.5 * height) - 0.5 * height,
+        k1=v.get("k1", 0.0), k2=v.get("k2", 0.0), k3=v.get("k3", 0.0), k4=v.get("k4", 0.0),
+        p1=v.get("p2", 0.0), p2=v.get("p1", 0.0))
+
+
+def _from_cameras_xml(path: Path, root: _Node, *, allow_old_format: bool, sensor: str | None) -> Calibration:
+    """The <sensor> calibration of a Metashape cameras.xml (<document><chunk><sensors><sensor>)."""
+    sensors: list[_Node] = []
+
+    def walk(node: _Node) -> None:
+        for child in node.children:
+            if child.tag == "sensor":
+                sensors.append(child)
+            else:
+                walk(child)
+
+    walk(root)
+    if not sensors:
+        raise SceneError(f"{path}:{root.line}: <{root.tag}> is neither a <calibration> file nor a cameras.xml with <sensor>s")
+    if sensor is not None:
+        chosen = [s for s in sensors if sensor in (s.attrib.get("id"), s.attrib.get("label"))]
+        if not chosen:
+            names = ", ".join(repr(s.attrib.get("label", s.attrib.get("id", "?"))) for s in sensors)
+            raise SceneError(f"{path}:{root.line}: no sensor with id or label {sensor!r} (sensors: {names})")
+        sensors = chosen[:1]
+    if len(sensors) > 1:
+        names = ", ".join(f"{s.attrib.get('label', '?')!r} (id {s.attrib.get('id', '?')}, line {s.line})" for s in sensors)
+        raise SceneError(f"{path}:{sensors[1].line}: the file holds {len(sensors)} sensors ({names}); choose one by id or label")
+    node = sensors[0]
+    blocks = node.find_all("calibration")
+    if not blocks:
+        raise SceneError(f"{path}:{node.line}: <sensor> {node.attrib.get('label', '')!r} has no <calibration> (not calibrated?)")
+    by_class = {b.attrib.get("class", ""): b for b in blocks}
+    block = by_class.get("adjusted") or by_class.get("initial") or blocks[0]
+    _check_projection(path, block.attrib.get("type", node.attrib.get("type")), block.line)
+    return _calibration_from_block(path, block, allow_old_format=allow_old_format, sensor=node)
+
+
+def read_calibration(path: str | Path, *, allow_old_format: bool = False, sensor: str | None = None) -> Calibration:
+    """Read a Metashape calibration XML (or a cameras.xml's sensor calibration).
+
+    path : a ``<calibration>`` file, or a cameras.xml whose ``<sensor>`` holds ``<calibration>``.
+    allow_old_format : accept and convert the PhotoScan <= 1.2 ``<fx>/<fy>/<skew>`` file.
+    sensor : for a cameras.xml with several sensors, the sensor's ``id`` or ``label``.
+    Returns the frame-model Calibration (pixels; cx, cy offsets from the image centre).
+    Raises SceneError ``"<file>:<line>: ..."`` on unreadable or invalid input."""
+    path = Path(path)
+    root = _parse_xml(path)
+    if root.tag == "calibration":
+        _check_projection(path, root.attrib.get("type"), root.line)
+        return _calibration_from_block(path, root, allow_old_format=allow_old_format)
+    return _from_cameras_xml(path, root, allow_old_format=allow_old_format, sensor=sensor)

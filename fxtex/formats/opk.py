@@ -1,0 +1,198 @@
+"""Metashape / Pix4D "Omega Phi Kappa" camera export (spec: shared/conventions.md §1, pitfalls P11, P12).
+
+One line per camera: ``PhotoID X Y Z Omega Phi Kappa [r11 r12 r13 r21 r22 r23 r31 r32 r33]``.
+Fields are split on TAB; only a line without any TAB is split on whitespace (a label may contain
+spaces). ``#`` lines and blank lines are skipped, and so is a Pix4D column-name line
+(``imageName X Y Z Omega Phi Kappa``).
+
+- X, Y, Z: perspective centre C, projected metres (E, N, H). A geographic export (lon/lat degrees) is refused.
+- Omega, Phi, Kappa: degrees; M = (Rx(omega) Ry(phi) Rz(kappa))^T.
+- r11..r33: M row-major, world -> camera(PATB) (``X_patb = M (X_world - C)``); when present it must
+  be orthonormal and agree with the angles to ``MATRIX_ANGLE_TOLERANCE``.
+
+Every error is a SceneError ``"<file>:<line>: <what>"``.
+"""
+from __future__ import annotations
+
+import logging
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..camera import ExteriorOrientation
+from ..errors import SceneError
+
+log = logging.getLogger(__name__)
+
+#: max |M_file - M(angles)| allowed between r11..r33 and the angles (conventions.md §1).
+MATRIX_ANGLE_TOLERANCE = 1e-6
+#: max |M M^T - I| for r11..r33 to count as a rotation (the export prints ~16 decimals).
+ORTHONORMAL_TOLERANCE = 1e-6
+#: |X| <= 180 and |Y| <= 90 for every camera: the export is in lon/lat degrees (pitfall P11).
+GEOGRAPHIC_LIMITS_DEG = (180.0, 90.0)
+
+FIELDS_ANGLES = ("PhotoID", "X", "Y", "Z", "Omega", "Phi", "Kappa")
+FIELDS_FULL = FIELDS_ANGLES + ("r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33")
+_PIX4D_HEADER = re.compile(r"^\s*image\s*name\s+x\s+y\s+z\s+omega\s+phi\s+kappa\b", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class OPKRecord:
+    """One camera line.
+
+    photo_id : the PhotoID (camera label) as written.
+    position : (3,) float64, projected metres (E, N, H): the perspective centre C.
+    rotation : (3, 3) float64, M = world -> camera(PATB); the file's r11..r33 when present, else
+        built from the angles.
+    omega, phi, kappa : degrees, as written.
+    line : 1-based line number in the file."""
+
+    photo_id: str
+    position: np.ndarray
+    rotation: np.ndarray
+    omega: float
+    phi: float
+    kappa: float
+    line: int
+
+    @property
+    def exterior(self) -> ExteriorOrientation:
+        return ExteriorOrientation(self.position, self.rotation)
+
+
+def _read_text(path: Path) -> str:
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read orientation file: {exc.strerror or exc}") from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise SceneError(f"{path}:{line}: not UTF-8 text (byte {data[exc.start]:#04x}); re-export as UTF-8") from None
+
+
+def _split(line: str) -> list[str]:
+    if "\t" in line:
+        return [f.strip() for f in line.split("\t")]
+    return line.split()
+
+
+def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPKRecord]:
+    """Read an Omega-Phi-Kappa export.
+
+    path : the text file.
+    warnings : if given, plausibility warnings (an optical axis that does not point down, P12)
+        are appended to it as ``"<file>:<line>: ..."`` strings; they are logged either way.
+    Returns the records in file order. Raises SceneError ``"<file>:<line>: ..."`` on a malformed
+    line, a non-finite value, r11..r33 that is not a rotation or contradicts the angles, a
+    duplicate PhotoID, no cameras at all, or a geographic (lon/lat) export."""
+    path = Path(path)
+    text = _read_text(path)
+    ids: list[str] = []
+    lines: list[int] = []
+    numbers: list[list[float]] = []
+    has_matrix: list[bool] = []
+    first_line: dict[str, int] = {}
+    seen_data = False
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        stripped = raw.strip()
+        if not stripped or stripped.startswith("#"):
+            continue
+        if not seen_data and _PIX4D_HEADER.match(stripped):
+            continue
+        seen_data = True
+        fields = _split(raw.rstrip("\r\n").rstrip())
+        if len(fields) not in (len(FIELDS_ANGLES), len(FIELDS_FULL)):
+            raise SceneError(f"{path}:{lineno}: expected {len(FIELDS_ANGLES)} fields (PhotoID X Y Z Omega Phi Kappa) "
+                             f"or {len(FIELDS_FULL)} (with r11..r33), got {len(fields)}")
+        photo_id = fields[0]
+        if not photo_id:
+            raise SceneError(f"{path}:{lineno}: empty PhotoID")
+        if photo_id in first_line:
+            raise SceneError(f"{path}:{lineno}: duplicate PhotoID {photo_id!r} (first on line {first_line[photo_id]})")
+        first_line[photo_id] = lineno
+        try:
+            values = list(map(float, fields[1:]))
+        except ValueError:
+            for name, raw_value in zip(FIELDS_FULL[1:], fields[1:]):
+                try:
+                    float(raw_value)
+                except ValueError:
+                    raise SceneError(f"{path}:{lineno}: {name} is not a number: {raw_value!r}") from None
+            raise
+        has_matrix.append(len(values) == 15)
+        values.extend([np.nan] * (15 - len(values)))
+        ids.append(photo_id)
+        lines.append(lineno)
+        numbers.append(values)
+    if not ids:
+        raise SceneError(f"{path}: no camera lines (expected PhotoID X Y Z Omega Phi Kappa [r11..r33] per line)")
+
+    table = np.asarray(numbers, dtype=np.float64)            # (n, 15); NaN pads angle-only lines
+    with_matrix = np.asarray(has_matrix)
+    finite = np.isfinite(table) | ~with_matrix[:, None] & (np.arange(15) >= 6)
+    if not finite.all():
+        i = int(np.argmin(finite.all(axis=1)))
+        bad = [FIELDS_FULL[1 + j] for j in np.flatnonzero(~finite[i])]
+        raise SceneError(f"{path}:{lines[i]}: photo {ids[i]!r}: non-finite value in {', '.join(bad)}")
+    positions = table[:, 0:3]
+    angles = table[:, 3:6]
+    from_angles = _rotations_from_opk(angles)                 # (n, 3, 3)
+    file_m = table[:, 6:15].reshape(-1, 3, 3)
+    rotations = np.where(with_matrix[:, None, None], file_m, from_angles)
+
+    if with_matrix.any():
+        eye_err = np.abs(np.einsum("nij,nkj->nik", file_m, file_m) - np.eye(3)).max(axis=(1, 2))
+        not_rot = with_matrix & ((eye_err > ORTHONORMAL_TOLERANCE) | (np.linalg.det(file_m) < 0))
+        if not_rot.any():
+            i = int(np.argmax(not_rot))
+            raise SceneError(f"{path}:{lines[i]}: photo {ids[i]!r}: r11..r33 is not a rotation "
+                             f"(max |M M^T - I| = {eye_err[i]:.3g}, det = {np.linalg.det(file_m[i]):.6f})")
+        delta = np.abs(file_m - from_angles).max(axis=(1, 2))
+        off = with_matrix & (delta > MATRIX_ANGLE_TOLERANCE)
+        if off.any():
+            i = int(np.argmax(off))
+            o, p, k = angles[i]
+            raise SceneError(
+                f"{path}:{lines[i]}: photo {ids[i]!r}: r11..r33 contradicts the angles "
+                f"(max |dM| = {delta[i]:.3g} > {MATRIX_ANGLE_TOLERANCE:g}): file M = {_fmt(file_m[i])}, "
+                f"M from omega/phi/kappa = ({o:g}, {p:g}, {k:g}) deg = {_fmt(from_angles[i])}")
+
+    lon_lim, lat_lim = GEOGRAPHIC_LIMITS_DEG
+    if np.all(np.abs(positions[:, 0]) <= lon_lim) and np.all(np.abs(positions[:, 1]) <= lat_lim):
+        raise SceneError(f"{path}:{lines[0]}: X, Y look like longitude/latitude degrees "
+                         f"({positions[0, 0]:g}, {positions[0, 1]:g}): geographic (lon/lat) exports are not "
+                         "supported; export the cameras in a projected CRS (e.g. UTM, metres)")
+
+    axis_z = -rotations[:, 2, 2]  # optical axis in world = -M[2, :]; its z component
+    for i in np.flatnonzero(axis_z >= 0.0):
+        msg = (f"{path}:{lines[i]}: photo {ids[i]!r}: optical axis points up or level (z = {axis_z[i]:+.3f}); "
+               "an aerial photo looks down: check the camera-axes setting of the export (conventions.md P12)")
+        if warnings is None:
+            log.warning(msg)
+        else:
+            log.info(msg)
+            warnings.append(msg)
+
+    return [OPKRecord(ids[i], positions[i].copy(), rotations[i].copy(), float(angles[i, 0]), float(angles[i, 1]),
+                      float(angles[i, 2]), lines[i]) for i in range(len(ids))]
+
+
+def _rotations_from_opk(angles_deg: np.ndarray) -> np.ndarray:
+    """(n, 3) degrees (omega, phi, kappa) -> (n, 3, 3) M = (Rx Ry Rz)^T: the batched twin of
+    camera.rotation_from_opk (tests keep the two equal to 1e-15)."""
+    o, p, k = np.radians(angles_deg).T
+    co, so, cp, sp, ck, sk = np.cos(o), np.sin(o), np.cos(p), np.sin(p), np.cos(k), np.sin(k)
+    n = len(o)
+    z, one = np.zeros(n), np.ones(n)
+    rx = np.stack([one, z, z, z, co, -so, z, so, co], axis=1).reshape(n, 3, 3)
+    ry = np.stack([cp, z, sp, z, one, z, -sp, z, cp], axis=1).reshape(n, 3, 3)
+    rz = np.stack([ck, -sk, z, sk, ck, z, z, z, one], axis=1).reshape(n, 3, 3)
+    return np.swapaxes(rx @ ry @ rz, 1, 2)
+
+
+def _fmt(m: np.ndarray) -> str:
+    return "[" + "; ".join(" ".join(f"{v:.10f}" for v in row) for row in m) + "]"
