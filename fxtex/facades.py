@@ -1,9 +1,50 @@
-"""Planar facades: building meshes split into planar polygons, outward normals, texture frames."""
+"""Planar facades: building meshes split into planar polygons, outward normals, texture frames.
+
+Stages, per building (``extract_facades``):
+1. ``orient_faces``: consistent winding by a BFS over edge-adjacent triangles, then each
+   edge-connected patch is turned outward by its signed volume relative to the reference point
+   ``p = (centre x, centre y, min z)`` of its vertex-connected component (an open floor lies in
+   p's plane and contributes nothing, so floorless LOD2 models orient right too).
+2. ``planar_regions``: region growing over edge-adjacent triangles, seeds in triangle order.
+3. ``Facade`` per region: area-weighted plane, kind, texture frame and size.
+
+Topology helpers (``weld_vertices``, ``vertex_components``, ``triangle_vector_areas``) are also
+used by ``formats/mesh.py``. Vertices are "welded" by exact coordinate equality for adjacency only:
+buildings keep their vertex arrays as read.
+
+Geometry is computed in building-local float64 coordinates (world minus the building's minimum
+corner) so large projected coordinates (E ~ 5e5, N ~ 4e6) lose no precision; results are world.
+"""
 from __future__ import annotations
 
+import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
+
+from .errors import SceneError
+from .scene import Building
+
+#: A triangle (or input polygon) with less area than this is degenerate (square metres).
+DEGENERATE_AREA_M2 = 1e-8
+#: Region growing: a triangle joins a plane if its normal is within this angle of the seed's (degrees)...
+PLANE_ANGLE_TOLERANCE_DEG = 1.0
+#: ... and each of its vertices is within this distance of the seed triangle's plane (metres).
+PLANE_DISTANCE_TOLERANCE_M = 0.02
+#: A facade whose normal is within this angle of horizontal is a wall (degrees).
+WALL_MAX_TILT_DEG = 15.0
+#: |n_z| above this: the facade is (near-)horizontal and its u axis is east (unitless).
+HORIZONTAL_NORMAL_MIN_Z = 0.999
+#: A patch whose |signed volume| is below this fraction of (area x component diagonal) is treated
+#: as flat (no volume to decide by); it is then turned away from its component's centre (unitless).
+FLAT_PATCH_VOLUME_FRACTION = 1e-9
+#: extent / texel_size within this of an integer counts as that integer: float noise must not add
+#: a whole texel column (texels).
+TEXEL_COUNT_SLACK = 1e-6
+
+_EAST = np.array([1.0, 0.0, 0.0])
+_UP = np.array([0.0, 0.0, 1.0])
 
 
 @dataclass(frozen=True)
@@ -34,3 +75,415 @@ class Facade:
     size: tuple[int, int]
     texel_size: float
     area: float
+
+    @property
+    def width(self) -> int:
+        return self.size[0]
+
+    @property
+    def height(self) -> int:
+        return self.size[1]
+
+    def texel_centres(self, relative_to: np.ndarray | None = None) -> np.ndarray:
+        """Centres of all texels: (height, width, 3) float64, world metres (E, N, H).
+
+        Entry [row, col] is ``origin + (col + 0.5) ts u + (height - row - 0.5) ts v`` (row 0 at
+        the top). With ``relative_to`` ((3,) float64 world metres, e.g. the scene's local origin)
+        the result is ``centre - relative_to``, subtracted before the sum so it stays exact."""
+        w, h = self.size
+        ts = self.texel_size
+        base = self.origin if relative_to is None else self.origin - np.asarray(relative_to, np.float64)
+        cols = (np.arange(w, dtype=np.float64) + 0.5) * ts           # (w,) metres along u
+        ups = (h - np.arange(h, dtype=np.float64) - 0.5) * ts         # (h,) metres along v
+        return (base[None, None, :] + cols[None, :, None] * self.u_axis[None, None, :]
+                + ups[:, None, None] * self.v_axis[None, None, :])
+
+    def world_to_texel(self, points: np.ndarray) -> np.ndarray:
+        """Continuous texel coordinates of world points.
+
+        points : (n, 3) float64 world metres (projected onto the facade plane along the normal).
+        Returns (n, 2) float64 (col, row): texel (row, col) spans [col, col+1) x [row, row+1) and
+        its centre is at (col + 0.5, row + 0.5); row grows downward (image convention)."""
+        d = np.asarray(points, dtype=np.float64).reshape(-1, 3) - self.origin
+        col = (d @ self.u_axis) / self.texel_size
+        row = self.size[1] - (d @ self.v_axis) / self.texel_size
+        return np.stack([col, row], axis=1)
+
+    def polygon_outline(self, building: Building, faces: np.ndarray | None = None) -> list[np.ndarray]:
+        """Boundary loops of the facade's polygon, each (k, 3) float64 world metres.
+
+        Loops run counter-clockwise seen from outside (along the normal) for outer boundaries and
+        clockwise for holes; the loop with the largest area comes first. ``faces`` ((m, 3) int64)
+        are the building's outward faces from ``orient_faces`` (computed when omitted)."""
+        if faces is None:
+            faces = orient_faces(building)
+        weld = weld_vertices(building.vertices)
+        tri = faces[self.triangles]
+        a = np.concatenate([tri[:, 0], tri[:, 1], tri[:, 2]])
+        b = np.concatenate([tri[:, 1], tri[:, 2], tri[:, 0]])
+        wa, wb = weld[a], weld[b]
+        n = max(int(weld.max()) + 1, 1)
+        fwd = wa * n + wb
+        rev = wb * n + wa
+        boundary = ~np.isin(fwd, rev)                 # directed edge without its twin: boundary
+        nxt: dict[int, list[int]] = {}
+        for s, t in zip(a[boundary].tolist(), b[boundary].tolist()):
+            nxt.setdefault(int(weld[s]), []).append(t)
+        loops = []
+        while nxt:
+            start = min(nxt)
+            loop = [start]
+            cur = start
+            while True:
+                outs = nxt.get(cur)
+                if not outs:
+                    break
+                t = outs.pop(0)
+                if not outs:
+                    del nxt[cur]
+                cur = int(weld[t])
+                if cur == start:
+                    break
+                loop.append(cur)
+            loops.append(building.vertices[np.array(loop)])
+        loops.sort(key=lambda p: -abs(_loop_area(p, self.normal)))
+        return loops
+
+
+def _loop_area(points: np.ndarray, normal: np.ndarray) -> float:
+    p = points - points[0]
+    return float(0.5 * _cross(p, np.roll(p, -1, axis=0)).sum(axis=0) @ normal)
+
+
+# --------------------------------------------------------------------------- topology helpers
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product over the last axis (..., 3) float64: np.cross without its per-call overhead."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def weld_vertices(vertices: np.ndarray) -> np.ndarray:
+    """Vertex ids where vertices with bit-identical coordinates share one id.
+
+    vertices : (n, 3) float64. Returns (n,) int64: the index of the first vertex with the same
+    coordinates (so ids are stable and a mesh without duplicates maps to arange(n))."""
+    v = np.ascontiguousarray(vertices, dtype=np.float64)
+    if len(v) == 0:
+        return np.zeros(0, np.int64)
+    v = v + 0.0                                          # -0.0 -> 0.0 so both weld
+    keys = v.view(np.dtype((np.void, 24))).ravel()
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first.astype(np.int64)[inverse.ravel()]
+
+
+def vertex_components(faces: np.ndarray, n_vertices: int, weld: np.ndarray | None = None) -> np.ndarray:
+    """Connected components of faces that share vertices (union-find, vectorised).
+
+    faces : (m, 3) int64 vertex indices. weld : optional (n_vertices,) int64 ids from
+    ``weld_vertices`` (vertices at the same coordinates then connect). Returns (m,) int64
+    component label per face, numbered 0, 1, ... in the order of each component's first face."""
+    faces = np.asarray(faces, dtype=np.int64)
+    if len(faces) == 0:
+        return np.zeros(0, np.int64)
+    f = faces if weld is None else weld[faces]
+    parent = np.arange(n_vertices, dtype=np.int64)
+    a = np.concatenate([f[:, 0], f[:, 0]])
+    b = np.concatenate([f[:, 1], f[:, 2]])
+    while True:
+        ra, rb = parent[a], parent[b]
+        diff = ra != rb
+        if not diff.any():
+            break
+        lo = np.minimum(ra[diff], rb[diff])
+        hi = np.maximum(ra[diff], rb[diff])
+        np.minimum.at(parent, hi, lo)                  # hook roots onto smaller roots
+        while True:                                    # pointer jumping to the roots
+            pp = parent[parent]
+            if np.array_equal(pp, parent):
+                break
+            parent = pp
+    root = parent[f[:, 0]]
+    _, first, inverse = np.unique(root, return_index=True, return_inverse=True)
+    rank = np.empty(len(first), np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+    return rank[inverse.ravel()]
+
+
+def triangle_vector_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Half cross products ``(b - a) x (c - a) / 2``: (m, 3) float64, square metres, along the
+    right-hand normal of each face (vertices (n, 3) float64, faces (m, 3) int64)."""
+    a = vertices[faces[:, 0]]
+    return 0.5 * _cross(vertices[faces[:, 1]] - a, vertices[faces[:, 2]] - a)
+
+
+def check_degenerate(vertices: np.ndarray, faces: np.ndarray, where: str,
+                     face_lines: np.ndarray | None = None) -> None:
+    """Raise SceneError for the first triangle with area < DEGENERATE_AREA_M2 (or out-of-range
+    index). ``where`` names the file/building; the message adds the face index and, where
+    ``face_lines`` knows it, the input line."""
+    faces = np.asarray(faces)
+    if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
+        i = int(np.flatnonzero((faces < 0).any(1) | (faces >= len(vertices)).any(1))[0])
+        raise SceneError(f"{where}: face {i}: vertex index out of range (0..{len(vertices) - 1})")
+    if len(faces) == 0:
+        return
+    local = vertices - vertices.min(axis=0)
+    area = np.linalg.norm(triangle_vector_areas(local, faces), axis=1)
+    bad = np.flatnonzero(~(area >= DEGENERATE_AREA_M2))
+    if len(bad):
+        i = int(bad[0])
+        line = int(face_lines[i]) if face_lines is not None and face_lines[i] > 0 else 0
+        loc = f"{where}: face {i}" + (f" (line {line})" if line else "")
+        raise SceneError(f"{loc}: degenerate (zero-area) face (area {area[i]:.3g} m²)")
+
+
+def _canonical(faces: np.ndarray) -> np.ndarray:
+    """Rotate each triangle so its smallest vertex index comes first (orientation kept): makes
+    the computed cross products bit-identical whatever the input's starting corner."""
+    r = np.argmin(faces, axis=1)
+    cols = (r[:, None] + np.arange(3)[None, :]) % 3
+    return np.take_along_axis(faces, cols, axis=1)
+
+
+def _edge_pairs(wfaces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Triangle pairs sharing an (undirected, welded) edge.
+
+    Returns (t1, t2, same_direction, manifold): pairs with t1 < t2, whether both traverse the edge
+    the same way (inconsistent winding), and whether the edge has exactly these two triangles."""
+    m = len(wfaces)
+    s = np.concatenate([wfaces[:, 0], wfaces[:, 1], wfaces[:, 2]])
+    t = np.concatenate([wfaces[:, 1], wfaces[:, 2], wfaces[:, 0]])
+    tri = np.tile(np.arange(m, dtype=np.int64), 3)
+    lo, hi = np.minimum(s, t), np.maximum(s, t)
+    n = int(max(s.max(), t.max())) + 1 if m else 1
+    key = lo * n + hi
+    order = np.lexsort((tri, key))
+    key, tri, fwd = key[order], tri[order], (s == lo)[order]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    counts = np.diff(np.r_[starts, len(key)])
+    # exactly two triangles on the edge: the common, manifold case (vectorised)
+    two = starts[counts == 2]
+    t1, t2 = tri[two], tri[two + 1]
+    same = fwd[two] == fwd[two + 1]
+    manifold = np.ones(len(two), bool)
+    extra = [], [], []
+    for st, c in zip(starts[counts > 2].tolist(), counts[counts > 2].tolist()):
+        for i in range(st, st + c):
+            for j in range(i + 1, st + c):
+                extra[0].append(tri[i]); extra[1].append(tri[j]); extra[2].append(fwd[i] == fwd[j])
+    if extra[0]:
+        t1 = np.r_[t1, extra[0]]; t2 = np.r_[t2, extra[1]]
+        same = np.r_[same, np.array(extra[2], bool)]
+        manifold = np.r_[manifold, np.zeros(len(extra[0]), bool)]
+    keep = t1 != t2
+    return t1[keep], t2[keep], same[keep], manifold[keep]
+
+
+def _csr(m: int, t1: np.ndarray, t2: np.ndarray, data: np.ndarray) -> tuple[list, list, list]:
+    """Symmetric adjacency lists (Python lists, for the per-triangle BFS)."""
+    src = np.r_[t1, t2]
+    dst = np.r_[t2, t1]
+    dat = np.r_[data, data]
+    order = np.lexsort((dst, src))
+    src, dst, dat = src[order], dst[order], dat[order]
+    ptr = np.searchsorted(src, np.arange(m + 1)).tolist()
+    return ptr, dst.tolist(), dat.tolist()
+
+
+# --------------------------------------------------------------------------- orientation
+
+def orient_faces(building: Building) -> np.ndarray:
+    """The building's faces with consistent, outward winding: (m, 3) int64 vertex indices.
+
+    Each row is the input triangle, possibly reversed, rotated so its smallest vertex index comes
+    first. The result is the same whatever the input winding (see the module docstring)."""
+    return _orient(building)[0]
+
+
+def _orient(building: Building) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """(oriented faces, local vertices (n, 3) float64, (t1, t2) edge-adjacent triangle pairs)."""
+    vertices = np.asarray(building.vertices, dtype=np.float64)
+    faces = np.asarray(building.faces, dtype=np.int64)
+    m = len(faces)
+    check_degenerate(vertices, faces, building.source or building.name, building.face_lines)
+    local = vertices - vertices.min(axis=0)
+    weld = weld_vertices(vertices)
+    t1, t2, same, manifold = _edge_pairs(weld[faces])
+
+    # (a) consistent winding: BFS over manifold edges, triangles in index order as seeds
+    ptr, nbr, flag = _csr(m, t1[manifold], t2[manifold], same[manifold].astype(np.int8))
+    flip = np.full(m, -1, np.int8)
+    patch = np.full(m, -1, np.int64)
+    n_patches = 0
+    for seed in range(m):
+        if flip[seed] >= 0:
+            continue
+        flip[seed] = 0
+        patch[seed] = n_patches
+        queue = deque([seed])
+        while queue:
+            t = queue.popleft()
+            ft = flip[t]
+            for k in range(ptr[t], ptr[t + 1]):
+                u = nbr[k]
+                if flip[u] < 0:
+                    flip[u] = ft ^ flag[k]
+                    patch[u] = n_patches
+                    queue.append(u)
+        n_patches += 1
+    oriented = faces.copy()
+    f = flip.astype(bool)
+    oriented[f, 1], oriented[f, 2] = faces[f, 2], faces[f, 1]
+    oriented = _canonical(oriented)
+
+    # (b) outward: signed volume of each patch relative to its vertex component's reference point
+    comp = vertex_components(faces, len(vertices), weld)
+    n_comp = int(comp.max()) + 1
+    lo = np.full((n_comp, 3), np.inf)
+    hi = np.full((n_comp, 3), -np.inf)
+    for k in range(3):
+        np.minimum.at(lo, comp, local[faces[:, k]])
+        np.maximum.at(hi, comp, local[faces[:, k]])
+    centre = 0.5 * (lo + hi)
+    ref = np.column_stack([centre[:, 0], centre[:, 1], lo[:, 2]])[comp]   # (m, 3) per face
+    a, b, c = (local[oriented[:, k]] for k in range(3))
+    vol6 = np.einsum("ij,ij->i", a - ref, _cross(b - ref, c - ref))
+    vec = triangle_vector_areas(local, oriented)
+    area = np.linalg.norm(vec, axis=1)
+    patch_vol = np.bincount(patch, vol6 / 6.0, n_patches)
+    patch_area = np.bincount(patch, area, n_patches)
+    diag = np.linalg.norm(hi - lo, axis=1)[comp]
+    patch_diag = np.zeros(n_patches)
+    np.maximum.at(patch_diag, patch, diag)
+    # flat patches (no volume to judge by): turn away from the component's bbox centre
+    away = np.einsum("ij,ij->i", vec, (a + b + c) / 3.0 - centre[comp])
+    patch_away = np.bincount(patch, away, n_patches)
+    flat = np.abs(patch_vol) <= FLAT_PATCH_VOLUME_FRACTION * patch_area * patch_diag
+    inward = np.where(flat, patch_away < 0, patch_vol < 0)
+    g = inward[patch]
+    oriented[g, 1], oriented[g, 2] = oriented[g, 2].copy(), oriented[g, 1].copy()
+    oriented = _canonical(oriented)
+    return oriented, local, (t1, t2)
+
+
+# --------------------------------------------------------------------------- planar regions
+
+def planar_regions(local: np.ndarray, faces: np.ndarray, t1: np.ndarray, t2: np.ndarray) -> np.ndarray:
+    """Region growing of planar facades over edge-adjacent triangles.
+
+    local : (n, 3) float64 metres, faces : (m, 3) int64 outward triangles, (t1, t2) : pairs of
+    triangles sharing an edge. A triangle joins the region of a seed (the lowest-index unassigned
+    triangle) if its normal is within PLANE_ANGLE_TOLERANCE_DEG of the seed's and all its vertices
+    are within PLANE_DISTANCE_TOLERANCE_M of the seed's plane. Returns (m,) int64 region label,
+    numbered in the order of each region's smallest triangle index."""
+    m = len(faces)
+    vec = triangle_vector_areas(local, faces)
+    normal = vec / np.linalg.norm(vec, axis=1)[:, None]
+    centroid = local[faces].mean(axis=1)
+    ptr, nbr, _ = _csr(m, t1, t2, np.zeros(len(t1), np.int8))
+    cos_tol = math.cos(math.radians(PLANE_ANGLE_TOLERANCE_DEG))
+    # per-triangle tests against a seed, vectorised over each triangle's neighbours
+    label = np.full(m, -1, np.int64)
+    n_regions = 0
+    for seed in range(m):
+        if label[seed] >= 0:
+            continue
+        ns = normal[seed]
+        d0 = float(centroid[seed] @ ns)
+        label[seed] = n_regions
+        queue = deque([seed])
+        while queue:
+            t = queue.popleft()
+            cand = [u for u in nbr[ptr[t]:ptr[t + 1]] if label[u] < 0]
+            if not cand:
+                continue
+            cand = np.array(cand)
+            ok = normal[cand] @ ns > cos_tol
+            dist = np.abs(local[faces[cand]] @ ns - d0).max(axis=1)
+            ok &= dist < PLANE_DISTANCE_TOLERANCE_M
+            for u in cand[ok].tolist():
+                if label[u] < 0:
+                    label[u] = n_regions
+                    queue.append(u)
+        n_regions += 1
+    return label
+
+
+def texture_frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(u, v) unit axes of a facade with outward unit ``normal`` ((3,) float64), u x v = normal.
+
+    u = normalize(z x n), horizontal; for (near-)horizontal facades (|n_z| > HORIZONTAL_NORMAL_MIN_Z)
+    u = east projected into the plane. v = n x u (up the facade; north on a flat roof)."""
+    u, v = texture_frames(np.asarray(normal, dtype=np.float64)[None, :])
+    return u[0], v[0]
+
+
+def texture_frames(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``texture_frame`` for (k, 3) float64 unit normals: (u, v), each (k, 3) float64."""
+    n = np.asarray(normals, dtype=np.float64)
+    flat = np.abs(n[:, 2]) > HORIZONTAL_NORMAL_MIN_Z
+    u = np.column_stack([-n[:, 1], n[:, 0], np.zeros(len(n))])           # z x n
+    u[flat] = _EAST - n[flat, 0:1] * n[flat]                              # east, in the plane
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    v = _cross(n, u)
+    return u, v / np.linalg.norm(v, axis=1)[:, None]
+
+
+def facade_kind(normal: np.ndarray) -> str:
+    """"wall" if the unit normal is within WALL_MAX_TILT_DEG of horizontal, else "roof" (up) or "floor"."""
+    nz = float(normal[2])
+    if abs(nz) < math.sin(math.radians(WALL_MAX_TILT_DEG)):
+        return "wall"
+    return "roof" if nz > 0 else "floor"
+
+
+def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade]:
+    """Planar facades of all buildings, with outward normals and texture frames.
+
+    buildings : as read (any winding). texel_size : metres per texel (> 0).
+    Returns facades with ids 0..N-1: buildings in order, then each building's facades ordered by
+    their smallest triangle index. Raises SceneError for a degenerate triangle."""
+    ts = float(texel_size)
+    if not (math.isfinite(ts) and ts > 0):
+        raise ValueError(f"texel_size must be a positive number of metres, got {texel_size!r}")
+    out: list[Facade] = []
+    for bi, building in enumerate(buildings):
+        if len(building.faces) == 0:
+            continue
+        faces, local, (t1, t2) = _orient(building)
+        ref = np.asarray(building.vertices, np.float64).min(axis=0)
+        label = planar_regions(local, faces, t1, t2)
+        k = int(label.max()) + 1
+        vec = triangle_vector_areas(local, faces)
+        area = np.linalg.norm(vec, axis=1)
+        centroid = local[faces].mean(axis=1)
+        # per region, vectorised: area-weighted plane, frame, extent over the region's corners
+        nsum = np.column_stack([np.bincount(label, vec[:, i], k) for i in range(3)])
+        normal = nsum / np.linalg.norm(nsum, axis=1)[:, None]
+        a = np.bincount(label, area, k)
+        c = np.column_stack([np.bincount(label, area * centroid[:, i], k) for i in range(3)]) / a[:, None]
+        u, v = texture_frames(normal)
+        corner_region = np.repeat(label, 3)
+        d = local[faces.ravel()] - c[corner_region]
+        du = np.einsum("ij,ij->i", d, u[corner_region])
+        dv = np.einsum("ij,ij->i", d, v[corner_region])
+        lo_u, hi_u = np.full(k, np.inf), np.full(k, -np.inf)
+        lo_v, hi_v = np.full(k, np.inf), np.full(k, -np.inf)
+        np.minimum.at(lo_u, corner_region, du)
+        np.maximum.at(hi_u, corner_region, du)
+        np.minimum.at(lo_v, corner_region, dv)
+        np.maximum.at(hi_v, corner_region, dv)
+        width = np.maximum(1, np.ceil((hi_u - lo_u) / ts - TEXEL_COUNT_SLACK)).astype(int)
+        height = np.maximum(1, np.ceil((hi_v - lo_v) / ts - TEXEL_COUNT_SLACK)).astype(int)
+        origin = ref + (c + lo_u[:, None] * u + lo_v[:, None] * v)
+        order = np.argsort(label, kind="stable")
+        bounds = np.searchsorted(label[order], np.arange(k + 1))
+        for r in range(k):
+            out.append(Facade(id=len(out), building=bi, kind=facade_kind(normal[r]),
+                              triangles=order[bounds[r]:bounds[r + 1]].astype(np.int64),
+                              normal=normal[r].copy(), origin=origin[r], u_axis=u[r].copy(),
+                              v_axis=v[r].copy(), size=(int(width[r]), int(height[r])),
+                              texel_size=ts, area=float(a[r])))
+    return out

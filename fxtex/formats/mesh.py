@@ -1,0 +1,345 @@
+"""Building meshes: OBJ through our own reader, PLY/GLB/glTF through trimesh.
+
+``read_buildings(path)`` returns one ``Building`` per OBJ ``o`` statement (per ``g`` statement
+where the file has no ``o``; a repeated name starts another building), per scene geometry instance (GLB/glTF), or per connected component of faces sharing
+vertices (an OBJ without o/g, a single PLY mesh). Each building holds only the vertices it uses,
+reindexed in input order, with coordinates copied bit-exactly as float64.
+
+OBJ specifics: ``v x y z [w | r g b]``, ``f`` with ``i``, ``i/t``, ``i/t/n``, ``i//n`` and negative
+(relative) indices; vt, vn, vp, mtllib, usemtl, s, l, comments and other statements are ignored.
+Polygons are triangulated as a fan when strictly convex, else by ear clipping in their plane (a
+fan of a concave roof outline would fold over itself); zero-area triangles from collinear
+polygon corners are dropped. ``Building.face_lines`` keeps the 1-based line of each triangle's
+polygon. Every error is a SceneError "path:line: message".
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SceneError
+from ..facades import DEGENERATE_AREA_M2, check_degenerate, vertex_components, weld_vertices
+from ..scene import Building
+
+OBJ_SUFFIXES = {".obj"}
+TRIMESH_SUFFIXES = {".ply", ".glb", ".gltf"}
+#: A polygon corner is strictly convex if its turn exceeds this fraction of |e1| |e2| (unitless).
+CONVEX_CORNER_FRACTION = 1e-9
+
+
+def read_buildings(path: Path) -> list[Building]:
+    """Read building models from an OBJ, PLY, GLB or glTF file.
+
+    Returns buildings in file order; vertices (n, 3) float64 world metres (E, N, H) as written,
+    faces (m, 3) int64 triangles (winding as in the file; ``facades.orient_faces`` makes it
+    outward). Raises SceneError naming the file (and line for OBJ) for anything unreadable."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in OBJ_SUFFIXES | TRIMESH_SUFFIXES:
+        raise SceneError(f"{path}: unknown building mesh format {path.suffix!r} "
+                         f"(expected .obj, .ply, .glb or .gltf)")
+    if not path.is_file():
+        raise SceneError(f"{path}: building mesh file not found")
+    if suffix in OBJ_SUFFIXES:
+        return _read_obj(path)
+    return _read_trimesh(path)
+
+
+# --------------------------------------------------------------------------- OBJ
+
+def _read_obj(path: Path) -> list[Building]:
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read: {e.strerror or e}") from e
+
+    # One pass collects tokens as strings; numbers are converted in bulk afterwards (3x faster).
+    # Anything the bulk conversion rejects is located by _strict_scan, which names the line.
+    coords: list[str] = []        # x y z of every vertex, flat
+    fidx: list[str] = []          # raw OBJ vertex indices, all polygons concatenated
+    fcount: list[int] = []        # corners per polygon
+    fline: list[int] = []         # 1-based line per polygon
+    fnv: list[int] = []           # vertices defined before the polygon (for relative indices)
+    fo: list[int] = []            # current 'o' statement per polygon (-1 before any)
+    fg: list[int] = []            # current 'g' statement per polygon
+    o_starts: list[tuple[int, str]] = []   # (line, name) of each 'o' statement
+    g_starts: list[tuple[int, str]] = []
+    cur_o = cur_g = -1
+    nv = 0
+    lineno = 0
+    for lineno, line in enumerate(text.splitlines(), 1):
+        if "#" in line:
+            line = line.split("#", 1)[0]
+        parts = line.split()
+        if not parts:
+            continue
+        key = parts[0]
+        if key == "v":
+            if len(parts) < 4:
+                raise SceneError(f"{path}:{lineno}: malformed vertex {line.strip()!r} (expected 'v x y z')")
+            coords += parts[1:4]
+            nv += 1
+        elif key == "f":
+            n = len(parts) - 1
+            if n < 3:
+                raise SceneError(f"{path}:{lineno}: face with {n} vertices (need at least 3)")
+            if "/" in line:
+                fidx += [t.split("/", 1)[0] for t in parts[1:]]
+            else:
+                fidx += parts[1:]
+            fcount.append(n)
+            fline.append(lineno)
+            fnv.append(nv)
+            fo.append(cur_o)
+            fg.append(cur_g)
+        elif key == "o" or key == "g":
+            name = " ".join(parts[1:]) or f"{path.stem}_{lineno}"
+            if key == "o":
+                cur_o = len(o_starts)
+                o_starts.append((lineno, name))
+            else:
+                cur_g = len(g_starts)
+                g_starts.append((lineno, name))
+        # everything else (vt, vn, vp, mtllib, usemtl, s, l, ...) carries no geometry we use
+
+    try:
+        V = np.fromiter(map(float, coords), dtype=np.float64, count=len(coords)).reshape(-1, 3)
+        raw = np.fromiter(map(int, fidx), dtype=np.int64, count=len(fidx))
+    except ValueError:
+        _strict_scan(path, text)
+        raise
+    # float()/int() also take "1_000", "nan" and "inf": not numbers in an OBJ
+    if not np.isfinite(V).all() or "_" in "".join(coords) or "_" in "".join(fidx):
+        _strict_scan(path, text)
+    if not fcount:
+        raise SceneError(f"{path}:{lineno}: no faces in file")
+
+    counts = np.array(fcount, dtype=np.int64)
+    lines = np.array(fline, dtype=np.int64)
+    start = np.r_[0, np.cumsum(counts)[:-1]]
+    poly_of = np.repeat(np.arange(len(counts)), counts)
+    nvp = np.array(fnv, dtype=np.int64)[poly_of]
+    idx = np.where(raw < 0, raw + nvp, raw - 1)
+    invalid = (raw == 0) | (idx < 0) | (idx >= nv)
+    if invalid.any():
+        j = int(np.flatnonzero(invalid)[0])
+        p = int(poly_of[j])
+        have = f"{int(nvp[j])} defined so far" if raw[j] < 0 else f"{nv} in file"
+        raise SceneError(f"{path}:{lines[p]}: vertex index {int(raw[j])} out of range ({have})")
+
+    tri, tri_poly = _triangulate(path, V, idx, start, counts, lines)
+
+    # buildings: 'o' statements, else 'g' statements, else connected components
+    if o_starts or g_starts:
+        starts = o_starts if o_starts else g_starts
+        group = np.array(fo if o_starts else fg, dtype=np.int64)[tri_poly]
+
+        def label(gid: int) -> tuple[str, str]:
+            if gid < 0:
+                return path.stem, f"{path.name}: faces before the first object"
+            line, name = starts[gid]
+            return name, f"{path.name}:{line}: object {name}"
+    else:
+        group = vertex_components(tri, nv, weld_vertices(V))
+
+        def label(gid: int) -> tuple[str, str]:
+            return f"{path.stem}_{gid}", f"{path.name}: component {gid}"
+    return _subsets(group, label, V, tri, lines[tri_poly])
+
+
+def _strict_scan(path: Path, text: str) -> None:
+    """Slow, line-by-line check of every v and f statement: raises SceneError at the first line
+    whose numbers do not parse or are not finite (only called once bulk parsing has failed)."""
+    for lineno, line in enumerate(text.splitlines(), 1):
+        parts = line.split("#", 1)[0].split()
+        if not parts or parts[0] not in ("v", "f"):
+            continue
+        toks = parts[1:4] if parts[0] == "v" else [t.split("/", 1)[0] for t in parts[1:]]
+        for t in toks:
+            try:
+                x = float(t) if parts[0] == "v" else int(t)
+            except ValueError:
+                x = None
+            if x is None or "_" in t or not math.isfinite(x):
+                what = "vertex coordinate" if parts[0] == "v" else "face index"
+                raise SceneError(f"{path}:{lineno}: malformed {what} {t!r} in {line.strip()!r}")
+
+
+def _split(group: np.ndarray) -> list[tuple[int, np.ndarray]]:
+    """(label, ascending indices) per distinct label, in order of each label's first index."""
+    order = np.argsort(group, kind="stable")
+    g = group[order]
+    cut = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
+    chunks = np.split(order, cut[1:])
+    chunks.sort(key=lambda c: c[0])
+    return [(int(group[c[0]]), c) for c in chunks]
+
+
+def _subsets(group: np.ndarray, label, V: np.ndarray, tri: np.ndarray,
+             tri_lines: np.ndarray) -> list[Building]:
+    """One building per distinct ``group`` value (per triangle), in order of first triangle, named
+    ``label(group value) -> (name, source)``, each with only the vertices its triangles use,
+    reindexed in input order (vectorised over all buildings)."""
+    chunks = _split(group)
+    order = np.concatenate([c for _, c in chunks])
+    sizes = np.array([len(c) for _, c in chunks])
+    rank = np.repeat(np.arange(len(chunks)), sizes)               # building of each ordered triangle
+    nv = len(V)
+    key = (rank[:, None] * nv + tri[order]).ravel()               # (building, vertex) per corner
+    ukey, inverse = np.unique(key, return_inverse=True)
+    ub = ukey // nv                                               # building of each used vertex
+    vstart = np.searchsorted(ub, np.arange(len(chunks) + 1))
+    local = (inverse.ravel() - vstart[np.repeat(rank, 3)]).reshape(-1, 3)
+    used = ukey % nv
+    tstart = np.r_[0, np.cumsum(sizes)]
+    out = []
+    for b, (gval, _) in enumerate(chunks):
+        name, source = label(gval)
+        t0, t1 = tstart[b], tstart[b + 1]
+        out.append(Building(name=name, vertices=V[used[vstart[b]:vstart[b + 1]]],
+                            faces=local[t0:t1].copy(), source=source,
+                            face_lines=np.asarray(tri_lines[order[t0:t1]], dtype=np.int64)))
+    return out
+
+
+def _triangulate(path: Path, V: np.ndarray, idx: np.ndarray, start: np.ndarray, counts: np.ndarray,
+                 lines: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles (T, 3) int64 and their polygon (T,) int64, in polygon order; raises SceneError
+    for a polygon with area < DEGENERATE_AREA_M2."""
+    npoly = len(counts)
+    ntri = counts - 2
+    tri_poly = np.repeat(np.arange(npoly), ntri)
+    k = np.arange(len(tri_poly)) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1   # 1..n-2
+    s = start[tri_poly]
+    fan = np.column_stack([idx[s], idx[s + k], idx[s + k + 1]])
+    a = V[fan[:, 0]]
+    cross = np.cross(V[fan[:, 1]] - a, V[fan[:, 2]] - a)                      # 2 x vector area
+    newell = np.column_stack([np.bincount(tri_poly, cross[:, i], npoly) for i in range(3)])
+    parea = 0.5 * np.linalg.norm(newell, axis=1)
+    bad = ~(parea >= DEGENERATE_AREA_M2)
+    if bad.any():
+        p = int(np.flatnonzero(bad)[0])
+        raise SceneError(f"{path}:{lines[p]}: degenerate (zero-area) face (area {parea[p]:.3g} m²)")
+
+    # strict convexity of polygons with more than 3 corners, vectorised over all corners;
+    # the others are ear-clipped (a fan of a concave outline folds over itself)
+    tri, poly = fan, tri_poly
+    big = counts > 3
+    if big.any():
+        corner_poly = np.repeat(np.arange(npoly), counts)
+        pos = np.arange(len(idx)) - start[corner_poly]
+        n = counts[corner_poly]
+        prev = idx[start[corner_poly] + (pos - 1) % n]
+        nxt = idx[start[corner_poly] + (pos + 1) % n]
+        e1 = V[idx] - V[prev]
+        e2 = V[nxt] - V[idx]
+        N = newell[corner_poly] / np.linalg.norm(newell[corner_poly], axis=1)[:, None]
+        turn = np.einsum("ij,ij->i", np.cross(e1, e2), N)
+        strict = turn > CONVEX_CORNER_FRACTION * np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1)
+        convex = np.ones(npoly, bool)
+        np.logical_and.at(convex, corner_poly, strict)
+        redo = np.flatnonzero(big & ~convex)
+        if len(redo):
+            keep = ~np.isin(tri_poly, redo)
+            new_tris, new_poly = [fan[keep]], [tri_poly[keep]]
+            for p in redo.tolist():
+                corners = idx[start[p]:start[p] + counts[p]]
+                tris = _ear_clip(V[corners], newell[p])
+                new_tris.append(corners[tris].reshape(-1, 3))
+                new_poly.append(np.full(len(tris), p, np.int64))
+            tri = np.concatenate(new_tris)
+            poly = np.concatenate(new_poly)
+            order = np.argsort(poly, kind="stable")
+            tri, poly = tri[order], poly[order]
+    # drop zero-area slivers (collinear corners) of otherwise good polygons
+    a = V[tri[:, 0]]
+    area = 0.5 * np.linalg.norm(np.cross(V[tri[:, 1]] - a, V[tri[:, 2]] - a), axis=1)
+    ok = area >= DEGENERATE_AREA_M2
+    if not ok.all():
+        tri, poly = tri[ok], poly[ok]
+    return tri, poly
+
+
+def _ear_clip(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Ear-clipping triangulation of one planar polygon.
+
+    points : (k, 3) float64 corners in order; normal : (3,) its Newell normal (any length).
+    Returns (k-2, 3) int64 local corner indices, wound like the polygon. Falls back to a fan
+    for what remains if no ear is found (self-intersecting input)."""
+    n = normal / np.linalg.norm(normal)
+    axis = np.eye(3)[int(np.argmin(np.abs(n)))]
+    e1 = np.cross(n, axis)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    p = points - points[0]
+    xy = np.column_stack([p @ e1, p @ e2])           # counter-clockwise seen along n
+    x, y = xy[:, 0].tolist(), xy[:, 1].tolist()
+    scale = max(max(x) - min(x), max(y) - min(y)) or 1.0
+    eps = CONVEX_CORNER_FRACTION * scale * scale
+
+    def cross(i, j, k):
+        return (x[j] - x[i]) * (y[k] - y[i]) - (y[j] - y[i]) * (x[k] - x[i])
+
+    rem = list(range(len(points)))
+    out = []
+    while len(rem) > 3:
+        m = len(rem)
+        for e in range(m):
+            i, j, k = rem[e - 1], rem[e], rem[(e + 1) % m]
+            if cross(i, j, k) <= eps:
+                continue                             # reflex or collinear corner: not an ear
+            if any(q not in (i, j, k) and cross(i, j, q) >= -eps and cross(j, k, q) >= -eps
+                   and cross(k, i, q) >= -eps for q in rem):
+                continue                             # another corner inside or on the ear
+            out.append((i, j, k))
+            rem.pop(e)
+            break
+        else:
+            out += [(rem[0], rem[t], rem[t + 1]) for t in range(1, len(rem) - 1)]
+            rem = []
+            break
+    if len(rem) == 3:
+        out.append(tuple(rem))
+    return np.array(out, dtype=np.int64).reshape(-1, 3)
+
+
+# --------------------------------------------------------------------------- PLY / GLB / glTF
+
+def _read_trimesh(path: Path) -> list[Building]:
+    import trimesh
+
+    try:
+        loaded = trimesh.load(path, process=False, maintain_order=True, force=None)
+    except Exception as e:  # trimesh raises many types for bad files
+        raise SceneError(f"{path}: cannot read {path.suffix.lstrip('.').upper()}: {e}") from e
+    pieces: list[tuple[str, str, np.ndarray, np.ndarray]] = []
+    if isinstance(loaded, trimesh.Scene):
+        geometry_nodes = loaded.graph.geometry_nodes
+        for gname, geom in loaded.geometry.items():
+            if not isinstance(geom, trimesh.Trimesh) or len(geom.faces) == 0:
+                continue
+            for node in sorted(geometry_nodes.get(gname, [])):
+                transform, _ = loaded.graph[node]
+                v = np.asarray(geom.vertices, dtype=np.float64)
+                T = np.asarray(transform, dtype=np.float64)
+                if not np.array_equal(T, np.eye(4)):
+                    v = v @ T[:3, :3].T + T[:3, 3]
+                pieces.append((str(node), f"{path.name}: node {node}", v, np.asarray(geom.faces, np.int64)))
+    elif isinstance(loaded, trimesh.Trimesh) and len(loaded.faces):
+        v = np.asarray(loaded.vertices, dtype=np.float64)
+        f = np.asarray(loaded.faces, dtype=np.int64)
+        check_degenerate(v, f, str(path))
+        comp = vertex_components(f, len(v), weld_vertices(v))
+        for k, t in _split(comp):
+            pieces.append((f"{path.stem}_{k}", f"{path.name}: component {k}", v, f[t]))
+    if not pieces:
+        raise SceneError(f"{path}: no faces in file")
+    out = []
+    for name, source, v, f in pieces:
+        if not np.isfinite(v).all():
+            raise SceneError(f"{path}: {name}: non-finite vertex coordinate")
+        check_degenerate(v, f, f"{path}: {name}")
+        out += _subsets(np.zeros(len(f), np.int64), lambda _, n=name, s=source: (n, s), v, f, np.zeros(len(f), np.int64))
+    return out
