@@ -61,3 +61,104 @@ def pack_charts(sizes: np.ndarray, page_size: int = PAGE_SIZE, gutter: int = GUT
         shelf_h = max(shelf_h, ch)
         page_sizes[cur][1] = max(page_sizes[cur][1], shelf_y + ch)
     return AtlasLayout(page, x, y, sizes[:, 0].copy(), sizes[:, 1].copy(), [tuple(p) for p in page_sizes], gutter)
+
+
+#: RGB of a chart that no photo supplied a single texel of (alpha stays 0 there).
+EMPTY_CHART_RGB = (128, 128, 128)
+
+
+def build_pages(layout: AtlasLayout, textures: list[np.ndarray]) -> list[np.ndarray]:
+    """Atlas pages: every chart placed at its rectangle, its gaps and gutter filled for mipmapping.
+
+    layout : the packing of the charts. textures : per chart i (layout order), (h[i], w[i], 4) uint8
+    RGBA, alpha 255 where a photo supplied the texel and 0 elsewhere (holes, texels outside the
+    facade polygon). Returns one (height, width, 4) uint8 array per page (row 0 at the top).
+
+    Supplied texels are copied unchanged. Every alpha-0 texel of a chart's rectangle gets RGB by
+    pull-push (``fill_chart``) from that chart's own supplied texels, and the gutter repeats the
+    chart's edge texels (clamp to edge), so bilinear and mipmapped sampling near a chart's edge
+    never mixes in another chart or the page background. Alpha stays 0 on all filled texels and
+    on the page background; a chart with no supplied texel is filled with EMPTY_CHART_RGB."""
+    n = len(layout.page)
+    if len(textures) != n:
+        raise ValueError(f"textures: expected {n} arrays (one per chart of the layout), got {len(textures)}")
+    pages = [np.zeros((int(h), int(w), 4), np.uint8) for w, h in layout.page_sizes]
+    g = int(layout.gutter)
+    for i, tex in enumerate(textures):
+        w, h = int(layout.w[i]), int(layout.h[i])
+        tex = np.asarray(tex)
+        if tex.shape != (h, w, 4) or tex.dtype != np.uint8:
+            raise ValueError(f"textures[{i}]: chart {i} needs an ({h}, {w}, 4) uint8 array, "
+                             f"got {tex.shape} {tex.dtype}")
+        rgb = np.pad(fill_chart(tex), ((g, g), (g, g), (0, 0)), mode="edge")
+        alpha = np.zeros(rgb.shape[:2], np.uint8)
+        alpha[g:g + h, g:g + w] = tex[..., 3]
+        page = pages[int(layout.page[i])]
+        # the chart plus its gutter, clipped to the page (pack_charts always leaves room for it)
+        y0, x0 = int(layout.y[i]) - g, int(layout.x[i]) - g
+        py0, px0 = max(y0, 0), max(x0, 0)
+        py1, px1 = min(y0 + h + 2 * g, page.shape[0]), min(x0 + w + 2 * g, page.shape[1])
+        if py1 <= py0 or px1 <= px0:
+            continue
+        src = (slice(py0 - y0, py1 - y0), slice(px0 - x0, px1 - x0))
+        page[py0:py1, px0:px1, :3] = rgb[src]
+        page[py0:py1, px0:px1, 3] = alpha[src]
+    return pages
+
+
+def fill_chart(rgba: np.ndarray) -> np.ndarray:
+    """RGB of one chart with every alpha-0 texel filled from the chart's supplied texels.
+
+    rgba : (h, w, 4) uint8, alpha > 0 = supplied. Returns (h, w, 3) uint8: supplied texels
+    unchanged; the others by pull-push (Gortler et al. 1996): a pyramid of 2 x 2 weighted means
+    (weights clamped to 1) is built up to 1 x 1, then pushed down with bilinear upsampling, each
+    level keeping its own colour in proportion to its weight. Every hole so takes a smooth blend of
+    the nearest supplied colours, at any hole size, in O(h w). No supplied texel: EMPTY_CHART_RGB."""
+    valid = rgba[..., 3] > 0
+    out = np.array(rgba[..., :3], dtype=np.uint8, copy=True)
+    if valid.all():
+        return out
+    if not valid.any():
+        out[...] = EMPTY_CHART_RGB
+        return out
+    filled = _pull_push(rgba[..., :3].astype(np.float32), valid.astype(np.float32))
+    holes = ~valid
+    out[holes] = np.clip(np.rint(filled[holes]), 0, 255).astype(np.uint8)
+    return out
+
+
+def _pull_push(colour: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """colour (h, w, 3) float32, weight (h, w) float32 in [0, 1] (some > 0) -> (h, w, 3) float32
+    with every texel defined (see fill_chart)."""
+    P = [colour * weight[..., None]]            # premultiplied colour per level
+    A = [weight]                                # weight per level, clamped to [0, 1]
+    while A[-1].shape[0] > 1 or A[-1].shape[1] > 1:
+        p, a = P[-1], A[-1]
+        eh, ew = a.shape[0] % 2, a.shape[1] % 2
+        if eh or ew:                            # odd size: a zero-weight row/column
+            p = np.pad(p, ((0, eh), (0, ew), (0, 0)))
+            a = np.pad(a, ((0, eh), (0, ew)))
+        sp = p[0::2, 0::2] + p[1::2, 0::2] + p[0::2, 1::2] + p[1::2, 1::2]
+        sa = a[0::2, 0::2] + a[1::2, 0::2] + a[0::2, 1::2] + a[1::2, 1::2]
+        clamped = np.minimum(sa, 1.0)
+        # mean colour of the supplied children, at weight min(1, total weight)
+        scale = np.divide(clamped, sa, out=np.zeros_like(sa), where=sa > 0)
+        P.append(sp * scale[..., None])
+        A.append(clamped)
+    F = P[-1] / A[-1][..., None]                # 1 x 1: the chart's mean colour (A > 0 there)
+    for k in range(len(P) - 2, -1, -1):
+        up = _upsample2(_upsample2(F, P[k].shape[0], 0), P[k].shape[1], 1)
+        F = P[k] + (1.0 - A[k])[..., None] * up
+    return F
+
+
+def _upsample2(a: np.ndarray, n: int, axis: int) -> np.ndarray:
+    """Bilinear 2x upsampling of ``a`` along ``axis`` (edge clamped), cropped to ``n`` samples:
+    fine sample i lies at coarse coordinate i / 2 - 1/4."""
+    c = np.moveaxis(a, axis, 0)
+    prev = np.concatenate([c[:1], c[:-1]])
+    nxt = np.concatenate([c[1:], c[-1:]])
+    out = np.empty((2 * len(c),) + c.shape[1:], c.dtype)
+    out[0::2] = 0.75 * c + 0.25 * prev
+    out[1::2] = 0.75 * c + 0.25 * nxt
+    return np.moveaxis(out[:n], 0, axis)

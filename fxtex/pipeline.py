@@ -65,6 +65,9 @@ class BakeResult:
     photos: list[PhotoReport]
     timings: dict[str, float] = field(default_factory=dict)
     samples: dict[int, list[FacadeSample]] | None = None
+    #: {facade id: {photo index: (mean incidence deg, mean GSD m)}} over the texels each photo
+    #: could supply (FacadeSample's means, kept without the textures; report.json uses them)
+    photo_means: dict[int, dict[int, tuple[float, float]]] = field(default_factory=dict)
 
 
 class _Timer:
@@ -192,7 +195,9 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,
-                        {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None)
+                        {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None,
+                        {targets[i].id: {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[i]}
+                         for i in range(len(local))})
     if out is not None:
         from .export import write_output
 

@@ -1,0 +1,494 @@
+"""The output folder (shared/scene-format.md, "Output folder"): ``write_output(result, out)``.
+
+    model.obj, model.mtl   vertices exactly as read (repr floats), outward faces, UV per facade corner
+    atlas_<k>.png          atlas pages, RGBA 8-bit, alpha 0 = no photo supplied the texel (atlas.build_pages)
+    model.glb              glTF 2.0 binary: positions relative to the scene's local origin (float32),
+                           one primitive per atlas page (+ one untextured), a root node turning Z-up to Y-up
+    facades/<id>.png       each baked facade's own texture (only with write_facade_pngs)
+    report.json            settings, per facade, per photo, totals, timings, local origin, version
+
+Everything is written into ``.<OUT>.tmp-<pid>`` beside OUT and renamed to OUT at the end; any
+failure removes the temporary folder, so nothing half-written ever carries OUT's name.
+
+UV convention: the facade's chart lies at (layout.x, layout.y) of its page, row 0 at the top;
+a point's atlas texel position is (X, Y) = chart position + ``Facade.world_to_texel`` (col, row).
+OBJ: u = X / W, v = 1 - Y / H (v up). glTF: u = X / W, v = Y / H (v down). W, H: the page's size.
+"""
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import logging
+import math
+import os
+import shutil
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .atlas import build_pages
+from .errors import OutputError
+from .facades import Facade, orient_faces, triangle_vector_areas
+from .mosaic import NO_PHOTO, FacadeTexture
+
+if TYPE_CHECKING:
+    from .pipeline import BakeResult
+
+log = logging.getLogger(__name__)
+
+OBJ_FILE = "model.obj"
+MTL_FILE = "model.mtl"
+GLB_FILE = "model.glb"
+REPORT_FILE = "report.json"
+FACADE_FOLDER = "facades"
+UNTEXTURED = "untextured"
+#: Diffuse colour of faces without a texture (floors, facades not baked), linear RGB in [0, 1].
+UNTEXTURED_RGB = (0.7, 0.7, 0.7)
+#: Decimal places of OBJ texture coordinates (1e-9 of a 16384-texel page is 2e-5 texel).
+UV_DECIMALS = 9
+#: zlib level of the PNG pages (6: Pillow's default balance of size and speed).
+PNG_COMPRESS_LEVEL = 6
+
+# glTF 2.0 constants
+_FLOAT, _UINT32 = 5126, 5125
+_ARRAY_BUFFER, _ELEMENT_ARRAY_BUFFER = 34962, 34963
+_LINEAR, _LINEAR_MIPMAP_LINEAR, _CLAMP_TO_EDGE = 9729, 9987, 33071
+_TRIANGLES = 4
+_GLB_MAGIC, _GLB_VERSION = 0x46546C67, 2
+_CHUNK_JSON, _CHUNK_BIN = 0x4E4F534A, 0x004E4942
+#: Rotation of the root node, quaternion (x, y, z, w): -90 degrees about X maps Z-up (E, N, H)
+#: to glTF's Y-up ((x, y, z) -> (x, z, -y)).
+Z_UP_TO_Y_UP = (-math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))
+
+
+def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, write_facade_pngs: bool = False) -> None:
+    """Write the output folder ``out`` of a bake (see the module docstring for its files).
+
+    result : what ``pipeline.bake`` returned. out : the folder to create; its parent is created if
+    missing. An existing ``out`` raises OutputError unless ``overwrite``; then the old folder is
+    renamed aside, the new one moved in and the old one deleted. On any error the temporary folder
+    is removed and ``out`` is left as it was; OS errors are raised as OutputError."""
+    out = Path(out)
+    if out.exists() and not overwrite:
+        raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{out.parent}: cannot create the output's parent folder: {exc.strerror or exc}") from exc
+    tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
+    try:
+        if tmp.exists() or tmp.is_symlink():   # left by an earlier process with our pid
+            _remove(tmp)
+        tmp.mkdir()
+        _write_all(result, tmp, write_facade_pngs)
+        _commit(tmp, out, overwrite)
+    except BaseException as exc:
+        _remove(tmp, missing_ok=True)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputError):
+            raise OutputError(f"{out}: cannot write the output folder: {exc}") from exc
+        raise
+    log.info("wrote %s", out)
+
+
+def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
+    pieces = facade_pieces(result)
+    layout = result.layout
+    (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
+    (folder / MTL_FILE).write_text(mtl_text(len(layout.page_sizes), any(p.chart < 0 for p in pieces)),
+                                   encoding="utf-8")
+    pages = build_pages(layout, [result.textures[fid].rgba for fid in result.atlas_facades])
+    pngs = []
+    for k, page in enumerate(pages):
+        data = _png_bytes(page)
+        (folder / f"atlas_{k}.png").write_bytes(data)
+        pngs.append(data)
+    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs))
+    if write_facade_pngs:
+        (folder / FACADE_FOLDER).mkdir()
+        for fid in result.atlas_facades:
+            (folder / FACADE_FOLDER / f"{fid}.png").write_bytes(_png_bytes(result.textures[fid].rgba))
+    text = json.dumps(report(result), indent=1, allow_nan=False)
+    (folder / REPORT_FILE).write_text(text + "\n", encoding="utf-8")
+
+
+def _commit(tmp: Path, out: Path, overwrite: bool) -> None:
+    """Move the finished ``tmp`` to ``out`` (replacing an old ``out`` only when ``overwrite``)."""
+    if not (out.exists() or out.is_symlink()):
+        os.rename(tmp, out)
+        return
+    if not overwrite:   # appeared while we were writing
+        raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
+    aside = out.parent / f".{out.name}.old-{os.getpid()}"
+    if aside.exists() or aside.is_symlink():
+        _remove(aside)
+    os.rename(out, aside)
+    try:
+        os.rename(tmp, out)
+    except BaseException:
+        os.rename(aside, out)   # put the old output back
+        raise
+    try:
+        _remove(aside)
+    except OSError as exc:
+        log.warning("%s: could not delete the replaced output: %s", aside, exc)
+
+
+def _remove(path: Path, missing_ok: bool = False) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=missing_ok)
+    elif path.exists() or path.is_symlink():
+        path.unlink()
+    elif not missing_ok:
+        raise FileNotFoundError(path)
+
+
+def _png_bytes(rgba: np.ndarray) -> bytes:
+    """PNG file of an (h, w, 4) uint8 RGBA image (8 bits per channel)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(rgba, dtype=np.uint8), "RGBA").save(
+        buf, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
+    return buf.getvalue()
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+@dataclass(frozen=True)
+class FacadePiece:
+    """The triangles of one facade (or one stray triangle) as they are written.
+
+    building : index into Scene.buildings. facade : facade id, -1 for a triangle in no facade.
+    chart : chart index in the layout, -1 when untextured. vertices : (n,) int64 indices into the
+    building's vertices. faces : (k, 3) int64 indices into ``vertices``, outward winding.
+    normal : (3,) float64 outward unit normal. texel : (n, 2) float64 atlas texel position (X, Y)
+    of each vertex on the chart's page (None when untextured)."""
+
+    building: int
+    facade: int
+    chart: int
+    page: int
+    vertices: np.ndarray
+    faces: np.ndarray
+    normal: np.ndarray
+    texel: np.ndarray | None
+
+
+def facade_pieces(result: BakeResult) -> list[FacadePiece]:
+    """Every triangle of every building, grouped by facade, in building then facade id order.
+
+    Faces are the outward ones (``orient_faces``); baked facades carry their atlas texel positions.
+    Triangles that no facade lists (none, for ``extract_facades`` output) come last per building,
+    one untextured piece each."""
+    layout = result.layout
+    chart_of = {fid: i for i, fid in enumerate(result.atlas_facades)}
+    by_building: dict[int, list[Facade]] = {}
+    for f in result.facades:
+        by_building.setdefault(f.building, []).append(f)
+    pieces = []
+    for bi, building in enumerate(result.scene.buildings):
+        if len(building.faces) == 0:
+            continue
+        verts = np.asarray(building.vertices, np.float64)
+        oriented = orient_faces(building)
+        covered = np.zeros(len(oriented), bool)
+        for f in sorted(by_building.get(bi, []), key=lambda f: f.id):
+            covered[f.triangles] = True
+            uniq, inverse = np.unique(oriented[f.triangles], return_inverse=True)
+            c = chart_of.get(f.id, -1)
+            texel = page = None
+            if c >= 0:
+                col_row = f.world_to_texel(verts[uniq])
+                texel = col_row + np.array([layout.x[c], layout.y[c]], np.float64)
+                page = int(layout.page[c])
+            pieces.append(FacadePiece(bi, f.id, c, -1 if page is None else page, uniq,
+                                      inverse.reshape(-1, 3).astype(np.int64), np.asarray(f.normal, np.float64), texel))
+        for t in np.flatnonzero(~covered).tolist():
+            tri = oriented[t]
+            vec = triangle_vector_areas(verts - verts.min(axis=0), tri[None])[0]
+            pieces.append(FacadePiece(bi, -1, -1, -1, tri.astype(np.int64), np.array([[0, 1, 2]], np.int64),
+                                      vec / np.linalg.norm(vec), None))
+    return pieces
+
+
+def _obj_name(name: str, index: int) -> str:
+    """A building name as one OBJ token run (no newlines; whitespace runs become one space)."""
+    return " ".join(str(name).split()) or f"building_{index + 1}"
+
+
+def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
+    """model.obj: ``o`` per building, all its vertices as ``v`` with repr floats (reading them back
+    gives bit-identical float64), ``vt`` per facade vertex, faces ``f v/vt`` under ``usemtl
+    atlas_<page>`` and untextured faces ``f v`` under ``usemtl untextured``."""
+    sizes = result.layout.page_sizes
+    lines = ["# fxtex " + _version(), f"mtllib {MTL_FILE}"]
+    base_v = 0       # 1-based OBJ index of the building's first vertex, minus one
+    base_vt = 0
+    by_building: dict[int, list[FacadePiece]] = {}
+    for p in pieces:
+        by_building.setdefault(p.building, []).append(p)
+    for bi, building in enumerate(result.scene.buildings):
+        verts = np.asarray(building.vertices, np.float64)
+        lines.append(f"o {_obj_name(building.name, bi)}")
+        lines += [f"v {x!r} {y!r} {z!r}" for x, y, z in verts.tolist()]
+        groups: dict[int, list[str]] = {}
+        for p in by_building.get(bi, []):
+            v = p.vertices[p.faces] + base_v + 1                        # (k, 3) OBJ vertex indices
+            if p.texel is None:
+                groups.setdefault(-1, []).extend(f"f {a} {b} {c}" for a, b, c in v.tolist())
+                continue
+            w, h = sizes[p.page]
+            uv = np.column_stack([p.texel[:, 0] / w, 1.0 - p.texel[:, 1] / h])
+            lines += [f"vt {u:.{UV_DECIMALS}f} {t:.{UV_DECIMALS}f}" for u, t in uv.tolist()]
+            vt = p.faces + base_vt + 1
+            base_vt += len(uv)
+            groups.setdefault(p.page, []).extend(
+                f"f {a}/{ta} {b}/{tb} {c}/{tc}" for (a, b, c), (ta, tb, tc) in zip(v.tolist(), vt.tolist()))
+        for page in sorted(k for k in groups if k >= 0):
+            lines.append(f"usemtl atlas_{page}")
+            lines += groups[page]
+        if -1 in groups:
+            lines.append(f"usemtl {UNTEXTURED}")
+            lines += groups[-1]
+        base_v += len(verts)
+    return "\n".join(lines) + "\n"
+
+
+def mtl_text(n_pages: int, untextured: bool) -> str:
+    """model.mtl: ``atlas_<k>`` per page (map_Kd atlas_<k>.png, white, opaque) and, when used,
+    ``untextured`` (grey, opaque)."""
+    lines = ["# fxtex " + _version()]
+    for k in range(n_pages):
+        lines += ["", f"newmtl atlas_{k}", "Ka 1 1 1", "Kd 1 1 1", "Ks 0 0 0", "d 1", "illum 1",
+                  f"map_Kd atlas_{k}.png"]
+    if untextured:
+        r, g, b = UNTEXTURED_RGB
+        lines += ["", f"newmtl {UNTEXTURED}", f"Ka {r} {g} {b}", f"Kd {r} {g} {b}", "Ks 0 0 0", "d 1", "illum 1"]
+    return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------- glTF binary
+
+
+class _Bin:
+    """The GLB binary buffer and its bufferViews, every view starting 4-byte aligned."""
+
+    def __init__(self):
+        self.parts: list[bytes] = []
+        self.length = 0
+        self.views: list[dict] = []
+
+    def add(self, data: bytes, target: int | None = None) -> int:
+        pad = (-self.length) % 4
+        if pad:
+            self.parts.append(b"\0" * pad)
+            self.length += pad
+        view = {"buffer": 0, "byteOffset": self.length, "byteLength": len(data)}
+        if target is not None:
+            view["target"] = target
+        self.parts.append(data)
+        self.length += len(data)
+        self.views.append(view)
+        return len(self.views) - 1
+
+    def bytes(self) -> bytes:
+        data = b"".join(self.parts)
+        return data + b"\0" * ((-len(data)) % 4)
+
+
+def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes]) -> bytes:
+    """model.glb: one mesh, one primitive per atlas page (material with the page's PNG as
+    baseColorTexture) plus one untextured primitive; POSITION float32 = vertex - scene.origin
+    (E, N, H metres), NORMAL the facade's (flat), TEXCOORD_0 (u = X / W, v = Y / H), uint32
+    indices; the root node rotates Z-up to Y-up. The local origin is in asset.extras and the
+    scene's extras as ``fxtex_local_origin``."""
+    origin = np.asarray(result.scene.origin, np.float64)
+    sizes = result.layout.page_sizes
+    buf = _Bin()
+    accessors: list[dict] = []
+
+    def accessor(array: np.ndarray, kind: str, target: int, bounds: bool = False) -> int:
+        comp = _UINT32 if array.dtype == np.uint32 else _FLOAT
+        acc = {"bufferView": buf.add(np.ascontiguousarray(array).astype("<" + array.dtype.str[1:]).tobytes(), target),
+               "componentType": comp, "count": int(len(array)), "type": kind}
+        if bounds:
+            acc["min"] = [float(x) for x in array.min(axis=0)]
+            acc["max"] = [float(x) for x in array.max(axis=0)]
+        accessors.append(acc)
+        return len(accessors) - 1
+
+    groups: dict[int, list[FacadePiece]] = {}
+    for p in pieces:
+        groups.setdefault(p.page, []).append(p)
+    materials = [{"name": f"atlas_{k}", "pbrMetallicRoughness": {"baseColorTexture": {"index": k},
+                                                                  "metallicFactor": 0.0, "roughnessFactor": 1.0}}
+                 for k in range(len(sizes))]
+    primitives = []
+    for page in sorted(k for k in groups if k >= 0) + ([-1] if -1 in groups else []):
+        group = groups[page]
+        verts = {bi: np.asarray(result.scene.buildings[bi].vertices, np.float64) for bi in {p.building for p in group}}
+        pos = np.concatenate([verts[p.building][p.vertices] - origin for p in group]).astype(np.float32)
+        nrm = np.concatenate([np.repeat(p.normal[None], len(p.vertices), 0) for p in group]).astype(np.float32)
+        offsets = np.cumsum([0] + [len(p.vertices) for p in group])
+        idx = np.concatenate([p.faces + o for p, o in zip(group, offsets)]).astype(np.uint32).ravel()
+        attributes = {"POSITION": accessor(pos, "VEC3", _ARRAY_BUFFER, bounds=True),
+                      "NORMAL": accessor(nrm, "VEC3", _ARRAY_BUFFER)}
+        if page >= 0:
+            w, h = sizes[page]
+            uv = np.concatenate([p.texel / np.array([w, h], np.float64) for p in group]).astype(np.float32)
+            attributes["TEXCOORD_0"] = accessor(uv, "VEC2", _ARRAY_BUFFER)
+            material = page
+        else:
+            materials.append({"name": UNTEXTURED, "pbrMetallicRoughness": {
+                "baseColorFactor": [*UNTEXTURED_RGB, 1.0], "metallicFactor": 0.0, "roughnessFactor": 1.0}})
+            material = len(materials) - 1
+        primitives.append({"attributes": attributes, "indices": accessor(idx, "SCALAR", _ELEMENT_ARRAY_BUFFER),
+                           "material": material, "mode": _TRIANGLES})
+    images = [{"name": f"atlas_{k}", "bufferView": buf.add(data), "mimeType": "image/png"} for k, data in enumerate(pngs)]
+
+    extras = {"fxtex_local_origin": [float(x) for x in origin],
+              "crs": "projected metres, Z up; node applies Z-up -> Y-up"}
+    root = {"name": "fxtex_z_up", "rotation": list(Z_UP_TO_Y_UP)}
+    nodes = [root]
+    if primitives:
+        root["children"] = [1]
+        nodes.append({"name": "buildings", "mesh": 0})
+    binary = buf.bytes()
+    doc = {
+        "asset": {"version": "2.0", "generator": f"fxtex {_version()}", "extras": extras},
+        "scene": 0,
+        "scenes": [{"name": "fxtex", "nodes": [0], "extras": extras}],
+        "nodes": nodes,
+        "buffers": [{"byteLength": len(binary)}],
+        "bufferViews": buf.views,
+        "accessors": accessors,
+    }
+    if primitives:
+        doc["meshes"] = [{"name": "buildings", "primitives": primitives}]
+        doc["materials"] = materials
+    if images:
+        doc["samplers"] = [{"magFilter": _LINEAR, "minFilter": _LINEAR_MIPMAP_LINEAR,
+                            "wrapS": _CLAMP_TO_EDGE, "wrapT": _CLAMP_TO_EDGE}]
+        doc["images"] = images
+        doc["textures"] = [{"sampler": 0, "source": k} for k in range(len(images))]
+    if not buf.views:
+        del doc["buffers"], doc["bufferViews"], doc["accessors"]
+    js = json.dumps(doc, separators=(",", ":"), allow_nan=False).encode("utf-8")
+    js += b" " * ((-len(js)) % 4)
+    chunks = struct.pack("<II", len(js), _CHUNK_JSON) + js
+    if buf.views:
+        chunks += struct.pack("<II", len(binary), _CHUNK_BIN) + binary
+    return struct.pack("<III", _GLB_MAGIC, _GLB_VERSION, 12 + len(chunks)) + chunks
+
+
+# --------------------------------------------------------------------------- report
+
+
+def _finite(x) -> float | None:
+    return float(x) if x is not None and math.isfinite(float(x)) else None
+
+
+def _photo_means(result: BakeResult, fid: int) -> dict[int, tuple[float, float]]:
+    """{photo index: (mean incidence deg, mean GSD m)} of one facade, from result.samples when
+    kept, else from result.photo_means (empty when neither has it)."""
+    if result.samples is not None and fid in result.samples:
+        return {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in result.samples[fid]}
+    return dict(result.photo_means.get(fid, {}))
+
+
+def _weighted_mean(counts: dict[int, int], means: dict[int, float]) -> float | None:
+    num = den = 0.0
+    for photo, n in counts.items():
+        m = means.get(photo)
+        if m is not None and math.isfinite(m):
+            num += n * m
+            den += n
+    return num / den if den > 0 else None
+
+
+def facade_report(result: BakeResult, facade: Facade, chart: int) -> dict:
+    """One facade's entry of report.json. Photo statistics count the texels inside the polygon
+    (FacadeTexture.mask) that each photo supplied; mean incidence / GSD are the per-photo means
+    (over the texels each photo could supply) weighted by those counts."""
+    photos = result.scene.photos
+    building = result.scene.buildings[facade.building]
+    entry = {"id": int(facade.id), "building": building.name, "building_index": int(facade.building),
+             "kind": facade.kind, "area_m2": float(facade.area), "texel_size_m": float(facade.texel_size),
+             "size_texels": [int(facade.size[0]), int(facade.size[1])], "baked": chart >= 0, "chart": None,
+             "polygon_texels": 0, "covered_texels": 0, "coverage": 0.0, "master_photo": None,
+             "photos_used": [], "texels_by_photo": {}, "mean_incidence_deg": None, "mean_gsd_m": None}
+    tex: FacadeTexture | None = result.textures.get(facade.id)
+    if chart < 0 or tex is None:
+        return entry
+    lay = result.layout
+    entry["chart"] = {"page": int(lay.page[chart]), "x": int(lay.x[chart]), "y": int(lay.y[chart]),
+                      "w": int(lay.w[chart]), "h": int(lay.h[chart])}
+    src = tex.source[tex.mask]
+    ids, n = np.unique(src[src != NO_PHOTO], return_counts=True)
+    counts = dict(zip(ids.tolist(), n.tolist()))
+    used = [p for p in tex.ranking if counts.get(p, 0) > 0]
+    used += sorted(p for p in counts if p not in used)     # a source outside the ranking (not from mosaic_facade)
+    means = _photo_means(result, facade.id)
+    entry.update(
+        polygon_texels=int(tex.mask.sum()), covered_texels=int(n.sum()), coverage=float(tex.coverage),
+        master_photo=photos[tex.master].id if tex.master != NO_PHOTO else None,
+        photos_used=[photos[p].id for p in used],
+        texels_by_photo={photos[p].id: int(counts[p]) for p in used},
+        mean_incidence_deg=_finite(_weighted_mean(counts, {p: m[0] for p, m in means.items()})),
+        mean_gsd_m=_finite(_weighted_mean(counts, {p: m[1] for p, m in means.items()})))
+    return entry
+
+
+def report(result: BakeResult) -> dict:
+    """report.json's content (plain JSON types; None for values that are unknown or not finite)."""
+    chart_of = {fid: i for i, fid in enumerate(result.atlas_facades)}
+    facades = [facade_report(result, f, chart_of.get(f.id, -1)) for f in sorted(result.facades, key=lambda f: f.id)]
+    supplied: dict[str, int] = {}
+    used_by: dict[str, int] = {}
+    for e in facades:
+        for pid, n in e["texels_by_photo"].items():
+            supplied[pid] = supplied.get(pid, 0) + n
+            used_by[pid] = used_by.get(pid, 0) + 1
+    photos = [{"id": p.id, "facades_visible": int(p.facades_visible), "facades_served": int(p.facades_served),
+               "facades_used": used_by.get(p.id, 0), "texels_supplied": supplied.get(p.id, 0),
+               "seconds": float(p.seconds)} for p in result.photos]
+    baked = [e for e in facades if e["baked"]]
+    texels = sum(e["polygon_texels"] for e in baked)
+    covered = sum(e["covered_texels"] for e in baked)
+    lay = result.layout
+    return {
+        "fxtex_version": _version(),
+        "settings": dataclasses.asdict(result.settings),
+        "local_origin": [float(x) for x in np.asarray(result.scene.origin, np.float64)],
+        "files": {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
+                  "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
+                            for k, (w, h) in enumerate(lay.page_sizes)]},
+        "totals": {"facades": len(baked), "facades_in_scene": len(facades), "texels": int(texels),
+                   "covered_texels": int(covered), "coverage": covered / texels if texels else 0.0,
+                   "photos": len(result.photos), "atlas_pages": len(lay.page_sizes)},
+        "timings": {k: float(v) for k, v in result.timings.items()},
+        "facades": facades,
+        "photos": photos,
+    }
+
+
+def _version() -> str:
+    """fxtex's version: the installed distribution's, else pyproject.toml's (source checkout)."""
+    from importlib import metadata
+
+    try:
+        return metadata.version("fxtex")
+    except metadata.PackageNotFoundError:
+        pass
+    try:
+        import tomllib
+
+        pyproject = Path(__file__).resolve().parent.parent / "pyproject.toml"
+        return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])
+    except (OSError, KeyError, ValueError):
+        return "unknown"
