@@ -1,0 +1,13 @@
+"""fxtex: facade and roof textures for LOD2 city models from aerial oblique photographs.
+
+    scene = fxtex.load_scene("scenes/demo")        # or fxtex.make_scene(buildings, photos)
+    result = fxtex.bake(scene, out="out")           # textures as numpy arrays; OUT written if asked
+"""
+from .errors import FxtexError, GLError, OutputError, SceneError
+from .pipeline import BakeResult, bake
+from .scene import load_scene, make_scene
+from .settings import BakeSettings
+
+__version__ = "0.1.0"
+__all__ = ["bake", "BakeResult", "load_scene", "make_scene", "BakeSettings", "FxtexError", "SceneError", "GLError",
+           "OutputError"]

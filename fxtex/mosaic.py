@@ -78,7 +78,9 @@ def mosaic_facade(samples: list[FacadeSample], mask: np.ndarray, texel_size: flo
         s.score = photo_score(s, texel_size)
     ranked = sorted((s for s in samples if s.score > 0), key=lambda s: (-s.score, s.photo))
     for s in ranked:
-        fill = (s.rgba[..., 3] == STATUS_USABLE) & (source == NO_PHOTO)
+        # only polygon texels: outside it the rectangle shows other surfaces; the atlas fill
+        # extends the facade's own colours there instead
+        fill = (s.rgba[..., 3] == STATUS_USABLE) & mask & (source == NO_PHOTO)
         rgba[fill, :3] = s.rgba[fill, :3]
         rgba[fill, 3] = 255
         source[fill] = s.photo
