@@ -35,6 +35,9 @@ from .visibility import facade_corners, visible_facades
 
 log = logging.getLogger(__name__)
 
+#: texels per (facade, photo) sampled for the mean incidence and ground sampling distance
+STATS_TEXELS = 256
+
 #: progress(stage, done, total, detail) — called by bake() as it goes
 Progress = Callable[[str, int, int, str], None]
 
@@ -154,8 +157,9 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-decode")
     try:
         with timer.stage("gl setup"):
-            renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, local, scene.origin))
-            resampler = Resampler(gl, local, layout, scene.origin)
+            # every building occludes, whatever subset is being baked
+            renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, all_facades, scene.origin))
+            resampler = Resampler(gl, local, layout, scene.origin, depth_ids=np.array([f.id for f in targets]))
         # decode one photo ahead while the GPU works on the current one
         pending = pool.submit(photos[0].load) if photos else None
         for k, photo in enumerate(photos):
@@ -215,7 +219,11 @@ def _sample(photo_index: int, rgba: np.ndarray, mask: np.ndarray, centres_local:
     n = int(usable.sum())
     if n == 0 or n_mask == 0:
         return None
-    pts = centres_local[usable.ravel()] + origin
+    # Means over at most STATS_TEXELS usable texels (evenly strided): the score needs means, not
+    # every texel, and this keeps the per-photo cost independent of facade size.
+    idx = np.flatnonzero(usable.ravel())
+    idx = idx[:: max(1, len(idx) // STATS_TEXELS)]
+    pts = centres_local[idx] + origin
     inc = incidence_angle(pts, facade.normal, camera.exterior.position)
     gsd = ground_sampling_distance(pts, camera, normals=facade.normal)
     return FacadeSample(photo_index, rgba, n / n_mask, float(inc.mean()), float(np.nanmean(gsd)))

@@ -3,7 +3,8 @@
 All building triangles are rendered from a photo's camera (lens distortion per vertex, edges
 tessellated on the GPU until a chord deviates < ``EDGE_TOLERANCE_PX`` from the curved image of the
 edge) into two targets of the photo's size: the facade id + 1 (0 = nothing) and the distance from
-the perspective centre in metres. Array row r is image row r (pixel centre v = r + 0.5)."""
+the perspective centre in metres (0 = nothing rendered there; the id is valid only where the
+distance is > 0). Array row r is image row r (pixel centre v = r + 0.5)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -104,7 +105,6 @@ class DepthIdRenderer:
             t.filter = (self.gl.mgl.NEAREST, self.gl.mgl.NEAREST)
         self.depth = ctx.depth_renderbuffer(size)
         self.fbo = ctx.framebuffer([self.id_texture, self.distance_texture], self.depth)
-        self._zeros = bytes(4 * size[0] * size[1])
         self.size = size
 
     def render(self, camera: Camera, origin: np.ndarray) -> None:
@@ -121,9 +121,9 @@ class DepthIdRenderer:
         })
         self.fbo.use()
         self.fbo.viewport = (0, 0, cal.width, cal.height)
+        # Clears the float distance target to 0 = "nothing here"; the integer id target is not
+        # cleared (glClear on integer targets is undefined) and is only read where distance > 0.
         self.fbo.clear(depth=1.0)
-        # glClear on an integer target is undefined in GL: zero the id target explicitly
-        self.id_texture.write(self._zeros)
         ctx.enable(mgl.DEPTH_TEST)
         ctx.disable(mgl.CULL_FACE)
         try:
@@ -134,11 +134,11 @@ class DepthIdRenderer:
             ctx.disable(mgl.DEPTH_TEST)
 
     def read(self) -> tuple[np.ndarray, np.ndarray]:
-        """(ids (h, w) uint32 facade id + 1, distance (h, w) float32 metres; 0 where nothing)."""
+        """(ids (h, w) uint32 facade id + 1, distance (h, w) float32 metres; both 0 where nothing)."""
         w, h = self.size
         ids = np.frombuffer(self.id_texture.read(), np.uint32).reshape(h, w)
         dist = np.frombuffer(self.distance_texture.read(), np.float32).reshape(h, w)
-        return ids.copy(), dist.copy()
+        return np.where(dist > 0, ids, 0).astype(np.uint32), dist.copy()
 
     def _release_targets(self) -> None:
         self.gl.home()

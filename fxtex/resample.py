@@ -64,7 +64,10 @@ def chart_quads(facades: list[Facade], layout: AtlasLayout, origin: np.ndarray) 
 class Resampler:
     """Owns the chart vertex buffer, the page target and the photo texture; ``release()`` frees them."""
 
-    def __init__(self, gl: GLContext, facades: list[Facade], layout: AtlasLayout, origin: np.ndarray):
+    def __init__(self, gl: GLContext, facades: list[Facade], layout: AtlasLayout, origin: np.ndarray,
+                 depth_ids: np.ndarray | None = None):
+        """facades : the charts to resample, chart i = facades[i] (their ``id`` must be i).
+        depth_ids : (n,) the id each chart's facade has in the depth + ID pass (default: i)."""
         self.gl = gl
         self.layout = layout
         self.program = gl.program("resample")
@@ -74,7 +77,7 @@ class Resampler:
         verts = np.zeros((n, 4), dtype=[("p", "f4", 2), ("w", "f4", 3), ("n", "f4", 3), ("id", "u4")])
         verts["p"], verts["w"] = q.page_xy, q.world
         verts["n"] = q.normal[:, None, :]
-        verts["id"] = np.arange(n, dtype=np.uint32)[:, None]
+        verts["id"] = (np.arange(n) if depth_ids is None else np.asarray(depth_ids)).astype(np.uint32)[:, None]
         ctx = gl.ctx
         self._vbo = ctx.buffer(verts.tobytes() or bytes(36))
         self._ibo = None

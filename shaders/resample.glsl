@@ -24,8 +24,8 @@ void main() {
 
 #ifdef FRAGMENT_SHADER
 uniform sampler2D photo;            // mipmapped, anisotropic; row 0 = top image row
-uniform usampler2D id_buffer;       // facade id + 1 per photo pixel (depth_id pass)
-uniform sampler2D distance_buffer;  // metres from the perspective centre
+uniform usampler2D id_buffer;       // facade id + 1 per photo pixel (depth_id pass; valid where distance > 0)
+uniform sampler2D distance_buffer;  // metres from the perspective centre, 0 = nothing rendered
 uniform float max_incidence_deg;
 uniform float depth_bias_m;         // constant part of the visibility bias
 uniform float depth_bias_px;        // per-pixel-footprint part, scaled by tan(incidence)
@@ -41,9 +41,9 @@ const float STATUS_GRAZING = 3.0;
 // The surface seen at photo pixel q does not hide the texel (distance dist from the camera).
 bool unoccluded(ivec2 q, float dist, float bias) {
     q = clamp(q, ivec2(0), ivec2(cam_width, cam_height) - 1);
-    uint id = texelFetch(id_buffer, q, 0).r;
-    if (id == vs_facade + 1u || id == 0u) return true;
-    return dist <= texelFetch(distance_buffer, q, 0).r + bias;
+    float seen = texelFetch(distance_buffer, q, 0).r;   // 0: nothing rendered at this pixel
+    if (seen == 0.0 || texelFetch(id_buffer, q, 0).r == vs_facade + 1u) return true;
+    return dist <= seen + bias;
 }
 
 void main() {

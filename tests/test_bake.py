@@ -151,3 +151,15 @@ def test_cli_bake_options_reach_the_settings(synthetic, tmp_path):
     assert main(["bake", str(synthetic), "-o", str(out), "--texel-size", "0.5", "--max-incidence-deg", "70"]) == 0
     settings = json.loads((out / "report.json").read_text())["settings"]
     assert settings["texel_size"] == 0.5 and settings["max_incidence_deg"] == 70.0
+
+
+def test_a_subset_is_still_occluded_by_the_rest(baked, gl):
+    """Baking one facade alone marks the same texels occluded as baking all of them."""
+    busiest = max(baked.samples, key=lambda f: sum(int((s.rgba[..., 3] == STATUS_OCCLUDED).sum()) for s in baked.samples[f]))
+    alone = bake(baked.scene, facade_ids=[busiest], keep_samples=True, gl=gl)
+    full = {s.photo: s.rgba[..., 3] for s in baked.samples[busiest]}
+    part = {s.photo: s.rgba[..., 3] for s in alone.samples[busiest]}
+    assert full.keys() == part.keys()
+    assert any((a == STATUS_OCCLUDED).any() for a in full.values())
+    for k in full:
+        assert (full[k] == part[k]).mean() > 0.999

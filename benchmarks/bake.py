@@ -1,0 +1,82 @@
+"""Bake benchmark: synthetic scenes at several sizes, per-stage times, texels per second, and the
+ratio of the whole bake's wall time to the time it takes only to decode every photo once.
+
+    .venv/bin/python benchmarks/bake.py [--sizes S,M,L,XL] [--cache DIR]
+
+Scenes are generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from fxtex.gl import GLContext  # noqa: E402
+from fxtex.pipeline import bake  # noqa: E402
+from fxtex.scene import decode_image, load_scene  # noqa: E402
+from fxtex.synth import SynthSpec, write_synthetic_scene  # noqa: E402
+
+# buildings x photos (4 directions x stations), 2000 x 1500 photos (3 MP)
+SIZES = {
+    "S": dict(n_buildings=4, photos_per_direction=2),
+    "M": dict(n_buildings=9, photos_per_direction=4),
+    "L": dict(n_buildings=16, photos_per_direction=6),
+    "XL": dict(n_buildings=25, photos_per_direction=8),
+}
+PHOTO = dict(width=2000, height=1500, seed=21)
+
+
+def scene_for(name: str, cache: Path) -> Path:
+    root = cache / f"{name}-{PHOTO['width']}x{PHOTO['height']}"
+    if not (root / "scene.toml").exists():
+        t = time.perf_counter()
+        write_synthetic_scene(root, SynthSpec(**SIZES[name], **PHOTO), overwrite=True)
+        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
+    return root
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default="S,M,L,XL")
+    ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
+    args = ap.parse_args()
+    cache = Path(args.cache)
+    gl = GLContext.shared()
+    print(f"renderer: {gl.renderer}; {os.cpu_count()} CPUs")
+    rows = []
+    for name in args.sizes.split(","):
+        root = scene_for(name, cache)
+        scene = load_scene(root)
+        decode = float("inf")
+        for _ in range(2):  # best of two: the first pass may also read the files from disk
+            t = time.perf_counter()
+            for p in scene.photos:
+                decode_image(p.image)
+            decode = min(decode, time.perf_counter() - t)
+        bake(scene, gl=gl, photo_ids=[scene.photos[0].id])  # warm-up: shader compiles, first allocations
+        result = bake(scene, gl=gl)
+        tm = result.timings
+        texels = sum(int(t.mask.sum()) for t in result.textures.values())
+        pairs = sum(p.facades_visible for p in result.photos)
+        rows.append((name, len(scene.buildings), len(scene.photos), len(result.textures), pairs, texels, decode, tm))
+    stages = ["facades", "layout", "gl setup", "decode (waiting)", "visibility", "depth + id", "resample",
+              "imaging geometry", "mosaic", "total"]
+    head = ["scene", "bldg", "photos", "facades", "photo x visible facade", "texels", "decode all (s)"] + stages + [
+        "texels/s", "s per photo x facade (ms)", "bake / decode"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for name, nb, nph, nf, pairs, texels, decode, tm in rows:
+        cells = [name, nb, nph, nf, pairs, texels, f"{decode:.2f}"] + [f"{tm.get(s, 0.0):.2f}" for s in stages]
+        cells += [f"{texels * nph / tm['total'] / 1e6:.2f} M", f"{1000 * tm['total'] / max(pairs, 1):.1f}",
+                  f"{tm['total'] / decode:.2f}"]
+        print("| " + " | ".join(map(str, cells)) + " |")
+    print("texels/s counts every facade texel once per photo (the resample work); bake / decode is the"
+          " bake's wall time over decoding every photo once.")
+
+
+if __name__ == "__main__":
+    main()
