@@ -6,7 +6,14 @@ from dataclasses import fields, replace
 
 from .settings import BakeSettings
 
-_HELP = {"texel_size": "metres per texel on the facade", "max_incidence_deg": "texels seen at a larger incidence angle are unusable"}
+_HELP = {
+    "texel_size": "metres per texel on the facade",
+    "max_incidence_deg": "texels seen at a larger incidence angle are unusable",
+    "trim": "NCC trimming of wrong texels along occlusion borders",
+    "balance": "per-photo colour balancing solved over the scene",
+    "consensus": "rejection of samples that disagree with 3+ photos (trees, cars)",
+    "blend": "distance-weighted seamless mosaicking",
+}
 
 
 def register(sub) -> None:
@@ -15,8 +22,13 @@ def register(sub) -> None:
     p.add_argument("-o", "--out", required=True, help="output folder (written atomically)")
     p.add_argument("--overwrite", action="store_true", help="replace OUT if it exists")
     for f in fields(BakeSettings):
-        p.add_argument("--" + f.name.replace("_", "-"), type=float, default=None,
-                       help=f"{_HELP.get(f.name, f.name)} (default: scene.toml [bake], else {f.default})")
+        flag = f.name.replace("_", "-")
+        if isinstance(f.default, bool):
+            p.add_argument(f"--no-{flag}", dest=f.name, action="store_const", const=False, default=None,
+                           help=f"switch off: {_HELP.get(f.name, f.name)}")
+        else:
+            p.add_argument(f"--{flag}", dest=f.name, type=type(f.default), default=None,
+                           help=f"{_HELP.get(f.name, f.name)} (default: scene.toml [bake], else {f.default})")
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")

@@ -194,8 +194,26 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             if obj is not None:
                 obj.release()
 
+    # Passes over every photo's samples (issue 4), each switchable; all off = master + fill.
+    # Each takes and returns {facade: [FacadeSample]} (new arrays; STATUS_* alphas updated).
+    if settings.trim:
+        with timer.stage("trim"):
+            from .trim import trim_samples
+            samples = trim_samples(gl, samples, masks, settings)
+    if settings.balance:
+        with timer.stage("balance"):
+            from .balance import balance_samples
+            samples = balance_samples(gl, samples, masks, settings, n_photos=len(scene.photos))
+    if settings.consensus:
+        with timer.stage("consensus"):
+            from .consensus import consensus_samples
+            samples = consensus_samples(gl, samples, masks, settings)
     with timer.stage("mosaic"):
-        textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
+        if settings.blend:
+            from .blend import blend_facade
+            textures = {f.id: blend_facade(gl, samples[f.id], masks[f.id], settings) for f in local}
+        else:
+            textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,

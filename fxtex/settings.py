@@ -1,4 +1,7 @@
-"""Bake settings: one dataclass whose defaults also drive the CLI help and scene.toml's [bake]."""
+"""Bake settings: one dataclass whose defaults also drive the CLI help and scene.toml's [bake].
+
+Every field can be set in scene.toml's [bake] table, as a keyword of ``bake()``'s settings and on
+the command line (``--texel-size 0.1``; booleans as ``--no-trim``). They are recorded in report.json."""
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
@@ -8,6 +11,24 @@ from dataclasses import dataclass, fields
 class BakeSettings:
     texel_size: float = 0.10          # metres per texel on the facade
     max_incidence_deg: float = 80.0   # texels seen at a larger incidence angle are unusable (paper 2.3)
+
+    # Passes after resampling (issue 4); with all four off the result is the plain master + fill bake.
+    trim: bool = False                # NCC trimming of wrong texels along occlusion borders (paper 2.5)
+    balance: bool = False             # per-photo colour transfer solved jointly over the scene
+    consensus: bool = False           # reject samples that disagree with 3+ other photos (unmodelled occluders)
+    blend: bool = False               # inverse-distance-weighted seamless mosaicking (paper 2.6)
+
+    # NCC border trimming
+    trim_band_texels: int = 10        # B: width of the band along each occluded area that is examined
+    trim_window_texels: int = 7       # window along the border over which the NCC is computed
+    trim_min_ncc: float = 0.5         # rows k, k+1 with a lower correlation are removed (moving outward)
+
+    # Seamless mosaicking
+    blend_band_texels: int = 8        # width of the buffer zone around each filled area
+
+    # Consensus of 3+ photos
+    consensus_min_photos: int = 3     # below this many photos the paper's master + fill rule applies
+    consensus_max_delta_e: float = 20.0  # CIE76 distance to the per-texel median beyond which a sample is rejected
 
     @classmethod
     def keys(cls) -> set[str]:

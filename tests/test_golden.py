@@ -11,6 +11,7 @@ Regenerate the goldens on purpose (say why in the commit):
     FXTEX_REGENERATE_GOLDENS=1 .venv/bin/python -m pytest tests/test_golden.py
 """
 import os
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -31,9 +32,15 @@ FAR_OFF_LEVELS = 24
 FAR_OFF_MAX = 0.02
 
 
+#: The goldens pin the plain bake (issue 3: master + fill), with every later pass switched off,
+#: so that adding or tuning a pass does not silently move them.
+PLAIN = dict(trim=False, balance=False, consensus=False, blend=False)
+
+
 @pytest.fixture(scope="module")
 def demo_bake(gl):
-    return bake(load_scene(DEMO), gl=gl)
+    scene = load_scene(DEMO)
+    return bake(scene, replace(scene.settings, **PLAIN), gl=gl)
 
 
 def compare(got: np.ndarray, want: np.ndarray) -> dict:
