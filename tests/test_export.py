@@ -1,3 +1,4 @@
+import dataclasses
 """The output folder: OBJ/MTL round trip, atlas UVs, GLB structure, report.json, atomic writes.
 
 A BakeResult is built by hand (no GL): real facades of two buildings at a large projected origin,
@@ -303,7 +304,8 @@ def test_report_has_settings_facades_photos_totals_timings_origin_version(baked)
     result, out = baked
     rep = json.loads((out / "report.json").read_text())
     assert {"settings", "facades", "photos", "totals", "timings", "local_origin", "fxtex_version"} <= set(rep)
-    assert rep["settings"] == {"texel_size": TEXEL, "max_incidence_deg": 80.0}
+    assert rep["settings"] == dataclasses.asdict(result.settings)
+    assert rep["settings"]["texel_size"] == TEXEL
     assert rep["local_origin"] == result.scene.origin.tolist()
     assert rep["timings"] == result.timings
     assert rep["fxtex_version"] and rep["fxtex_version"] != "unknown"
