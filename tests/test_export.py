@@ -1,8 +1,8 @@
-import dataclasses
 """The output folder: OBJ/MTL round trip, atlas UVs, GLB structure, report.json, atomic writes.
 
 A BakeResult is built by hand (no GL): real facades of two buildings at a large projected origin,
 one solid colour per chart, texels supplied by three photos with a few holes."""
+import dataclasses
 import json
 import os
 import struct
