@@ -24,6 +24,8 @@ STATUS_OCCLUDED = 1
 STATUS_OUTSIDE = 2
 STATUS_GRAZING = 3
 STATUS_NONE = 0  # not drawn (outside every chart, or facade not visible in this photo)
+STATUS_TRIMMED = 4   # removed by NCC border trimming (trim.py)
+STATUS_REJECTED = 5  # disagrees with the consensus of 3+ photos (consensus.py)
 
 #: Visibility bias: constant metres + this many pixel footprints times tan(incidence).
 DEPTH_BIAS_M = 0.05
