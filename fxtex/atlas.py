@@ -33,7 +33,8 @@ def pack_charts(sizes: np.ndarray, page_size: int = PAGE_SIZE, gutter: int = GUT
     """Shelf packing, tallest charts first (ties by index, so the layout is deterministic).
 
     sizes : (n, 2) int (width, height) texels. A chart larger than a page gets a page of its own,
-    sized to fit. Pages are cropped to the rows actually used (width stays page_size)."""
+    sized to fit. Pages are cropped to the rows actually used, rounded up to a power of two (width
+stays page_size; an oversize page gets power-of-two sides)."""
     sizes = np.asarray(sizes, dtype=np.int64).reshape(-1, 2)
     n = len(sizes)
     page = np.zeros(n, np.int64)
@@ -60,7 +61,13 @@ def pack_charts(sizes: np.ndarray, page_size: int = PAGE_SIZE, gutter: int = GUT
         cursor_x += cw
         shelf_h = max(shelf_h, ch)
         page_sizes[cur][1] = max(page_sizes[cur][1], shelf_y + ch)
-    return AtlasLayout(page, x, y, sizes[:, 0].copy(), sizes[:, 1].copy(), [tuple(p) for p in page_sizes], gutter)
+    # Power-of-two page sides: WebGL 1 viewers (and some older engines) mipmap only those.
+    pages = [(_next_pow2(w), _next_pow2(h)) for w, h in page_sizes]
+    return AtlasLayout(page, x, y, sizes[:, 0].copy(), sizes[:, 1].copy(), pages, gutter)
+
+
+def _next_pow2(n: int) -> int:
+    return 1 << max(0, int(n) - 1).bit_length()
 
 
 #: RGB of a chart that no photo supplied a single texel of (alpha stays 0 there).

@@ -99,8 +99,15 @@ def test_oversize_chart_gets_its_own_page_with_its_gutter():
     layout = pack_charts(np.array([[100, 20], [10, 10]]), page_size=64)
     pages = build_pages(layout, [solid(100, 20, (9, 8, 7)), solid(10, 10, (1, 2, 3))])
     big = pages[layout.page[0]]
-    assert big.shape == (20 + 2 * layout.gutter, 100 + 2 * layout.gutter, 4)
-    assert (big[..., :3] == (9, 8, 7)).all()
+    g = layout.gutter
+    assert big.shape == (32, 128, 4)  # chart + gutter (20 + 2g, 100 + 2g) rounded up to powers of two
+    assert (big[: 20 + 2 * g, : 100 + 2 * g, :3] == (9, 8, 7)).all()
+
+
+def test_page_sides_are_powers_of_two():
+    layout = pack_charts(np.array([[30, 17], [12, 9], [50, 3]]), page_size=64)
+    for w, h in layout.page_sizes:
+        assert w & (w - 1) == 0 and h & (h - 1) == 0
 
 
 def test_texture_shape_or_dtype_mismatch_names_the_chart():
