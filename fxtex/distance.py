@@ -1,0 +1,197 @@
+"""Distance index (issue 4, paper 2.5 / 2.6): per texel, the distance to an area, capped.
+
+``distance_to_area(gl, area, cap)`` gives, for every texel of a (h, w) grid, the Euclidean distance
+in texels (centre to centre) to the nearest texel of ``area`` — 0 inside it — capped at ``cap``:
+texels farther away, and every texel when the area is empty, get ``cap``. The paper indexes these
+distances by repeated morphological erosion; here the GPU computes them by jump flooding
+(shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over int32 SSBOs, ping-pong), which is
+exact except in rare configurations (see ``JFA_TOLERANCE``).
+
+``distance_to_areas(gl, areas, cap)`` does many masks in one set of dispatches: they are packed on
+shelves of a canvas, each texel labelled with its mask, and seeds are accepted only from the same
+label, so a mask's result equals the one it would get alone (the per-facade masks of a photo are
+small; one dispatch per mask would cost more in overhead than in work).
+
+``distance_to_area_reference(area, cap)`` is the exact numpy reference (brute force over the
+offsets of the disc of radius ``cap``; no scipy)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .gl.context import GLContext
+
+#: compute work group (shaders/distance_jfa.glsl: local_size 8 x 8)
+_GROUP = 8
+#: width of the packing canvas, texels (a mask wider than this gets a canvas of its own width)
+CANVAS_WIDTH = 2048
+#: at most this many texels per canvas (4 buffers of 4 bytes each); more masks -> more canvases
+MAX_CANVAS_TEXELS = 1 << 22
+#: largest side of a canvas, texels (seeds are packed as 16-bit x and y)
+MAX_SIDE = 1 << 15
+#: Stated accuracy of the GPU result against the exact reference, on random blobs: the share of
+#: texels that are exact (|error| <= 1e-4 texel), and of those within 1 texel. JFA with the two
+#: extra passes (steps 2, 1: "JFA+2") is exact almost everywhere; its rare misses are a seed
+#: slightly nearer than the one found, hidden behind a Voronoi cell that was cut off.
+JFA_TOLERANCE = {"exact_share": 0.99, "within_1_share": 0.999, "max_abs_texels": 2.0}
+
+
+def jfa_steps(cap: float) -> list[int]:
+    """Jump lengths of the passes: powers of two from the largest below max(cap, 1) down to 1
+    (together they reach cap texels), then 2 and 1 again (JFA+2: mends most of JFA's errors)."""
+    top = 1
+    while top * 2 <= max(float(cap), 1.0):
+        top *= 2
+    steps = []
+    while top >= 1:
+        steps.append(top)
+        top //= 2
+    return steps + [2, 1] if steps[0] >= 2 else steps + [1]
+
+
+def distance_to_area(gl: GLContext, area: np.ndarray, cap: float) -> np.ndarray:
+    """area : (h, w) bool, the texels distances are measured to; cap : > 0, texels.
+
+    Returns (h, w) float32 texels: Euclidean distance to the nearest texel of ``area`` (0 on it),
+    min(distance, cap); cap everywhere when ``area`` is empty. Computed on the GPU (jump flooding)."""
+    return distance_to_areas(gl, [area], cap)[0]
+
+
+def distance_to_areas(gl: GLContext, areas: list[np.ndarray], cap: float) -> list[np.ndarray]:
+    """``distance_to_area`` of each mask of ``areas`` (list of (h_i, w_i) bool), in few dispatches.
+
+    Returns a list of (h_i, w_i) float32 (texels, capped at ``cap``), in the order given."""
+    areas = [_check_area(a, f"areas[{i}]") for i, a in enumerate(areas)]
+    if not np.isfinite(cap) or cap <= 0:
+        raise ValueError(f"cap = {cap!r}: must be a positive number of texels")
+    out: list[np.ndarray | None] = [None] * len(areas)
+    for canvas in _pack(areas):
+        if canvas.width == 0:  # masks without texels
+            for i in canvas.members:
+                out[i] = np.zeros(areas[i].shape, np.float32)
+            continue
+        dist = _run_canvas(gl, canvas, areas, float(cap))
+        for i, (x, y) in zip(canvas.members, canvas.offsets):
+            h, w = areas[i].shape
+            out[i] = dist[y:y + h, x:x + w].copy()
+    return out  # type: ignore[return-value]
+
+
+def distance_to_area_reference(area: np.ndarray, cap: float) -> np.ndarray:
+    """Exact numpy twin of ``distance_to_area``: (h, w) bool -> (h, w) float32 texels, capped.
+
+    For every offset (dy, dx) of the disc of radius cap (sorted by length), the texels whose
+    shifted neighbour lies in the area and that have no nearer one yet get that offset's length:
+    O(cap^2) vectorised shifts, exact."""
+    area = _check_area(area, "area")
+    if not np.isfinite(cap) or cap <= 0:
+        raise ValueError(f"cap = {cap!r}: must be a positive number of texels")
+    h, w = area.shape
+    out = np.full((h, w), np.float64(cap))
+    r = int(np.floor(cap))
+    dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
+    length = np.hypot(dy, dx).ravel()
+    keep = length < cap
+    order = np.argsort(length[keep], kind="stable")
+    for oy, ox, d in zip(dy.ravel()[keep][order], dx.ravel()[keep][order], length[keep][order]):
+        # texel (y, x) sees area texel (y + oy, x + ox)
+        ys, ye = max(0, -oy), min(h, h - oy)
+        xs, xe = max(0, -ox), min(w, w - ox)
+        if ys >= ye or xs >= xe:
+            continue
+        hit = area[ys + oy:ye + oy, xs + ox:xe + ox]
+        view = out[ys:ye, xs:xe]
+        np.minimum(view, np.where(hit, d, cap), out=view)
+    return out.astype(np.float32)
+
+
+# --------------------------------------------------------------------------------------------
+@dataclass
+class _Canvas:
+    width: int
+    height: int
+    members: list[int]
+    offsets: list[tuple[int, int]]  # (x, y) of each member's top-left texel
+
+
+def _check_area(area, name: str) -> np.ndarray:
+    a = np.asarray(area)
+    if a.ndim != 2:
+        raise ValueError(f"{name}: expected a (h, w) bool mask, got shape {a.shape}")
+    if a.dtype != bool:
+        raise ValueError(f"{name}: expected dtype bool, got {a.dtype}")
+    return a
+
+
+def _pack(areas: list[np.ndarray]) -> list[_Canvas]:
+    """Shelf packing, tallest first (ties by index: reproducible); a canvas per MAX_CANVAS_TEXELS."""
+    order = sorted((i for i, a in enumerate(areas) if a.size), key=lambda i: (-areas[i].shape[0], i))
+    canvases: list[_Canvas] = []
+    cur: _Canvas | None = None
+    shelf_y = shelf_h = x = 0
+    for i in order:
+        h, w = areas[i].shape
+        if cur is not None and x + w > cur.width:  # next shelf
+            shelf_y, shelf_h, x = shelf_y + shelf_h, 0, 0
+        if cur is None or w > cur.width or (shelf_y + h) * cur.width > MAX_CANVAS_TEXELS:
+            cur = _Canvas(max(CANVAS_WIDTH, w), 0, [], [])
+            canvases.append(cur)
+            shelf_y = shelf_h = x = 0
+        cur.members.append(i)
+        cur.offsets.append((x, shelf_y))
+        x += w
+        shelf_h = max(shelf_h, h)
+        cur.height = max(cur.height, shelf_y + h)
+    for c in canvases:  # trim the canvas to what is used
+        c.width = max(x0 + areas[i].shape[1] for i, (x0, _) in zip(c.members, c.offsets))
+    empties = [i for i, a in enumerate(areas) if not a.size]
+    if empties:
+        canvases.append(_Canvas(0, 0, empties, [(0, 0)] * len(empties)))
+    return canvases
+
+
+def _run_canvas(gl: GLContext, canvas: _Canvas, areas: list[np.ndarray], cap: float) -> np.ndarray:
+    """(canvas.height, canvas.width) float32 capped distances of every member, by jump flooding."""
+    W, H = canvas.width, canvas.height
+    if W > MAX_SIDE or H > MAX_SIDE:
+        raise ValueError(f"mask of {H} x {W} texels: the distance pass takes at most {MAX_SIDE} a side")
+    labels = np.full((H, W), -1, np.int32)
+    seeds = np.full((H, W), -1, np.int32)
+    yy, xx = np.mgrid[:H, :W].astype(np.int32)
+    index = (yy << 16) | xx  # the shader's packed seed (y << 16) | x
+    for k, (i, (x, y)) in enumerate(zip(canvas.members, canvas.offsets)):
+        h, w = areas[i].shape
+        labels[y:y + h, x:x + w] = k
+        seeds[y:y + h, x:x + w] = np.where(areas[i], index[y:y + h, x:x + w], -1)
+    ctx = gl.ctx
+    jump = gl.program("distance_jfa", PASS=0)
+    final = gl.program("distance_jfa", PASS=1)
+    groups = ((W + _GROUP - 1) // _GROUP, (H + _GROUP - 1) // _GROUP, 1)
+    bufs = []
+    try:
+        a = ctx.buffer(seeds.tobytes()); bufs.append(a)
+        b = ctx.buffer(reserve=seeds.nbytes); bufs.append(b)
+        lab = ctx.buffer(labels.tobytes()); bufs.append(lab)
+        out = ctx.buffer(reserve=H * W * 4); bufs.append(out)
+        lab.bind_to_storage_buffer(1)
+        jump["size"].value = (W, H)
+        for step in jfa_steps(cap):
+            a.bind_to_storage_buffer(0)
+            b.bind_to_storage_buffer(2)
+            jump["step"].value = step
+            jump.run(*groups)
+            ctx.memory_barrier()
+            a, b = b, a
+        a.bind_to_storage_buffer(0)
+        out.bind_to_storage_buffer(2)
+        final["size"].value = (W, H)
+        final["cap"].value = cap
+        final.run(*groups)
+        ctx.memory_barrier()
+        dist = np.frombuffer(out.read(), np.float32).reshape(H, W)
+        gl.check("distance_jfa")
+        return dist
+    finally:
+        for buf in bufs:
+            buf.release()
