@@ -34,15 +34,18 @@ def south_wall(result):
     return fa, result.textures[fa.id]
 
 
-def test_minified_checkerboard_averages_to_grey(gl):
-    """1 m texels on a 0.25 m/pixel photo: each texel spans 4 x 4 pixels of a 1-pixel checkerboard."""
-    yy, xx = np.mgrid[0:300, 0:400]
-    photo = np.repeat((((xx + yy) % 2) * 255).astype(np.uint8)[..., None], 3, axis=2)
+def test_minified_noise_averages_over_the_texel_footprint(gl):
+    """1 m texels on a 0.25 m/pixel photo of white noise: each texel spans 4 x 4 pixels, so its
+    value must average about 16 of them (std 74 / 4 = 18), not pick one (nearest: 74) or four
+    (bilinear without mipmaps: 37)."""
+    rng = np.random.default_rng(0)
+    photo = np.repeat(rng.integers(0, 256, (300, 400), dtype=np.uint8)[..., None], 3, axis=2)
     fa, tex = south_wall(bake(scene_with(photo, 1.0), gl=gl))
     inner = tex.rgba[2:-2, 2:-2]
     assert (inner[..., 3] == 255).all()
     grey = inner[..., 0].astype(float)
-    assert abs(grey.mean() - 127.5) < 6 and grey.std() < 8  # aliasing would give 0/255 texels
+    assert abs(grey.mean() - 127.5) < 6
+    assert grey.std() < 28
 
 
 def test_magnified_ramp_interpolates(gl):
