@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import qa
 from .atlas import build_pages
 from .errors import OutputError
 from .facades import Facade, orient_faces, triangle_vector_areas
@@ -85,6 +86,7 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
             _remove(tmp)
         tmp.mkdir()
         _write_all(result, tmp, write_facade_pngs)
+        qa.write_qa_report(tmp)
         _commit(tmp, out, overwrite)
     except BaseException as exc:
         _remove(tmp, missing_ok=True)
