@@ -14,9 +14,9 @@ class BakeSettings:
 
     # Passes after resampling (issue 4); with all four off the result is the plain master + fill bake.
     trim: bool = False                # NCC trimming of wrong texels along occlusion borders (paper 2.5)
-    balance: bool = False             # per-photo colour transfer solved jointly over the scene
+    balance: bool = True              # per-photo linear-RGB gains solved jointly over the scene (balance.py)
     consensus: bool = False           # reject samples that disagree with 3+ other photos (unmodelled occluders)
-    blend: bool = False               # inverse-distance-weighted seamless mosaicking (paper 2.6)
+    blend: bool = True                # inverse-distance-weighted seamless mosaicking (paper 2.6, blend.py)
 
     # NCC border trimming
     trim_band_texels: int = 10        # B: width of the band along each occluded area that is examined
@@ -24,7 +24,7 @@ class BakeSettings:
     trim_min_ncc: float = 0.5         # rows k, k+1 with a lower correlation are removed (moving outward)
 
     # Seamless mosaicking
-    blend_band_texels: int = 8        # width of the buffer zone around each filled area
+    blend_band_texels: int = 8        # B: width of the buffer zone around each filled area, texels (0: direct fill)
 
     # Consensus of 3+ photos
     consensus_min_photos: int = 3     # below this many photos the paper's master + fill rule applies
