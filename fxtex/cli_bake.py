@@ -1,10 +1,21 @@
-"""``fxtex bake SCENE -o OUT``: parse, call fxtex.pipeline.bake, print a summary."""
+"""``fxtex bake SCENE -o OUT`` and ``fxtex merge OUT``: parse, call fxtex.farm, print a summary.
+
+Every bake goes through the farm (fxtex.farm): the city in chunks of nearby buildings, each written
+to OUT/chunks/ and merged into the output folder, so a run can be split (--chunk K/N on a scheduler's
+array job, then ``fxtex merge``), spread (--workers N, --scheduler URL), killed and resumed.
+
+Exit status: 0 success, 3 completed with warnings (unreadable photos skipped; report.json lists
+them), 2 bad input, 1 failure (a chunk failed after its retries; run the command again to resume)."""
 from __future__ import annotations
 
+import re
 import sys
 from dataclasses import fields, replace
 
 from .settings import BakeSettings
+
+#: exit status of a run that completed but skipped input (cli.EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT: 0, 1, 2)
+EXIT_WARNINGS = 3
 
 _HELP = {
     "texel_size": "metres per texel on the facade",
@@ -32,16 +43,77 @@ def register(sub) -> None:
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
+    farm = p.add_argument_group("render farm")
+    farm.add_argument("--chunk", default=None, metavar="K/N",
+                      help="bake only chunk K of N into OUT/chunks/ (array jobs); then run `fxtex merge OUT`")
+    farm.add_argument("--chunks", type=int, default=None, metavar="N",
+                      help="split the city into N chunks of nearby buildings (default: the resumed OUT's, else "
+                           "one per 16.8 M texels, at least one per Dask worker)")
+    farm.add_argument("--workers", type=int, default=None, metavar="N",
+                      help='bake the chunks on a local Dask cluster of N processes (pip install "fxtex[farm]")')
+    farm.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                      help="bake the chunks on an existing Dask cluster (OUT must be on a filesystem its workers share)")
+    farm.add_argument("--photo-cache", default="2GB", metavar="SIZE",
+                      help="decoded photos kept per process, e.g. 2GB, 512MiB, 0 (default: 2GB)")
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
-    from .errors import SceneError
-    from .pipeline import bake
-    from .progress import ProgressPrinter
-    from .scene import load_scene
+def register_merge(sub) -> None:
+    p = sub.add_parser("merge", help="assemble the chunks baked with --chunk K/N into the textured model",
+                       description="Merge OUT/chunks/*-of-N into model.obj/mtl, atlas pages, model.glb and "
+                                   "report.json (the same pages as one unchunked bake).")
+    p.add_argument("out", help="output folder the chunks were baked into")
+    p.set_defaults(func=run_merge)
 
-    scene = load_scene(args.scene)
+
+def _say(line: str) -> None:
+    print(f"fxtex: {line}", file=sys.stderr, flush=True)
+
+
+def _progress():
+    """One ProgressPrinter per stage (photos, chunks), each with its own ETA."""
+    from .progress import ProgressPrinter
+
+    printers = {}
+
+    def progress(stage, done, total, detail=""):
+        printers.setdefault(stage, ProgressPrinter())(stage, done, total, detail)
+    return progress
+
+
+def _finish(summary) -> int:
+    for w in summary.warnings:
+        print(f"fxtex: warning: {w}", file=sys.stderr)
+    for name, why in summary.failed:
+        print(f"fxtex: error: chunk {name.replace('-of-', '/')} failed: {why}", file=sys.stderr)
+    print(summary.line())
+    if summary.failed:
+        print("fxtex: the other chunks are done; run the same command again to retry the failed ones",
+              file=sys.stderr)
+        return 1
+    return EXIT_WARNINGS if summary.skipped_photos else 0
+
+
+def run(args) -> int:
+    from . import farm
+    from .cache import parse_bytes
+    from .errors import FxtexError, SceneError
+
+    cache_bytes = parse_bytes(args.photo_cache)
+    chunk = None
+    if args.chunk:
+        m = re.fullmatch(r"\s*(\d+)\s*/\s*(\d+)\s*", args.chunk)
+        if not m or not 1 <= int(m.group(1)) <= int(m.group(2)):
+            raise FxtexError(f"--chunk: expected K/N with 1 <= K <= N, got {args.chunk!r}")
+        chunk = int(m.group(1)), int(m.group(2))
+        if args.chunks is not None or args.workers or args.scheduler:
+            raise FxtexError("--chunk bakes one chunk here; it takes no --chunks, --workers or --scheduler")
+    if args.workers is not None and args.scheduler:
+        raise FxtexError("--workers starts a local cluster, --scheduler names an existing one: give one of them")
+    for name in ("chunks", "workers"):
+        if getattr(args, name) is not None and getattr(args, name) < 1:
+            raise FxtexError(f"--{name}: expected a positive number, got {getattr(args, name)}")
+    scene, load_skipped = farm.load_scene_lenient(args.scene)
     overrides = {f.name: getattr(args, f.name) for f in fields(BakeSettings) if getattr(args, f.name) is not None}
     settings = replace(scene.settings, **overrides)
     facade_ids = None
@@ -53,11 +125,25 @@ def run(args) -> int:
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]
-    result = bake(scene, settings, facade_ids=facade_ids, photo_ids=photo_ids, out=args.out, overwrite=args.overwrite,
-                  write_facade_pngs=args.facade_pngs, progress=ProgressPrinter())
-    tex = result.textures
-    n_mask = sum(int(t.mask.sum()) for t in tex.values())
-    n_cov = sum(int((t.source[t.mask] >= 0).sum()) for t in tex.values())
-    print(f"baked {len(tex)} facades from {len(result.photos)} photos: {n_cov}/{n_mask} texels covered "
-          f"({100.0 * n_cov / max(n_mask, 1):.1f}%) in {result.timings.get('total', 0):.1f} s -> {args.out}")
-    return 0
+    common = dict(facade_ids=facade_ids, photo_ids=photo_ids, overwrite=args.overwrite, photo_cache_bytes=cache_bytes,
+                  facade_pngs=args.facade_pngs, progress=_progress(), say=_say, scene=scene, load_skipped=load_skipped)
+    if chunk is not None:
+        summary = farm.run_chunk(args.scene, args.out, *chunk, settings, **common)
+    else:
+        summary = farm.run_bake(args.scene, args.out, settings, chunks=args.chunks, workers=args.workers,
+                                scheduler=args.scheduler, **common)
+    return _finish(summary)
+
+
+def run_merge(args) -> int:
+    import time
+    from pathlib import Path
+
+    from . import farm
+
+    t0 = time.perf_counter()
+    totals = farm.merge(args.out, say=_say)
+    summary = farm.FarmSummary(Path(args.out), 0, facades=totals["facades"], texels=totals["texels"],
+                               covered=totals["covered_texels"], photos=totals["photos"],
+                               skipped_photos=totals["skipped"], seconds=time.perf_counter() - t0, merged=True)
+    return _finish(summary)

@@ -26,7 +26,7 @@ import shutil
 import struct
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 
@@ -97,23 +97,37 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
 
 
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
-    pieces = facade_pieces(result)
-    layout = result.layout
-    (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
-    (folder / MTL_FILE).write_text(mtl_text(len(layout.page_sizes), any(p.chart < 0 for p in pieces)),
-                                   encoding="utf-8")
-    pages = build_pages(layout, [result.textures[fid].rgba for fid in result.atlas_facades])
-    pngs = []
-    for k, page in enumerate(pages):
-        data = _png_bytes(page)
-        (folder / f"atlas_{k}.png").write_bytes(data)
-        pngs.append(data)
-    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs))
+    pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
+    write_model_files(result, folder, (_png_bytes(page) for page in pages))
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
         for fid in result.atlas_facades:
             (folder / FACADE_FOLDER / f"{fid}.png").write_bytes(_png_bytes(result.textures[fid].rgba))
-    text = json.dumps(report(result), indent=1, allow_nan=False)
+    write_report(folder, report(result))
+
+
+def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[bytes]) -> None:
+    """model.obj, model.mtl, atlas_<k>.png and model.glb into the existing ``folder``.
+
+    Needs of ``result`` only the scene, facades, layout and atlas_facades (not the textures), so
+    the render farm's merge (fxtex.farm) writes a city's model through it. page_pngs : the PNG
+    file of each atlas page in page order, written as it comes (a page at a time in memory)."""
+    pieces = facade_pieces(result)
+    n_pages = len(result.layout.page_sizes)
+    (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
+    (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces)), encoding="utf-8")
+    pngs = []
+    for k, data in enumerate(page_pngs):
+        (folder / f"atlas_{k}.png").write_bytes(data)
+        pngs.append(data)
+    if len(pngs) != n_pages:
+        raise ValueError(f"page_pngs: expected {n_pages} pages, got {len(pngs)}")
+    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs))
+
+
+def write_report(folder: Path, content: dict) -> None:
+    """report.json (``report(result)``, or what the farm's merge assembled) into ``folder``."""
+    text = json.dumps(content, indent=1, allow_nan=False)
     (folder / REPORT_FILE).write_text(text + "\n", encoding="utf-8")
 
 
@@ -450,6 +464,15 @@ def report(result: BakeResult) -> dict:
     """report.json's content (plain JSON types; None for values that are unknown or not finite)."""
     chart_of = {fid: i for i, fid in enumerate(result.atlas_facades)}
     facades = [facade_report(result, f, chart_of.get(f.id, -1)) for f in sorted(result.facades, key=lambda f: f.id)]
+    return report_from_entries(result, facades, result.photos, result.skipped_photos)
+
+
+def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: list,
+                        skipped: list[dict] = ()) -> dict:
+    """report.json from per-facade entries (``facade_report``, in facade id order), per-photo
+    ``PhotoReport``s and the photos skipped as unreadable ({"photo", "file", "reason"}); of
+    ``result`` only the settings, scene origin, layout and timings are read (the farm's merge
+    assembles a city's report from its chunks' entries through it)."""
     supplied: dict[str, int] = {}
     used_by: dict[str, int] = {}
     for e in facades:
@@ -458,7 +481,7 @@ def report(result: BakeResult) -> dict:
             used_by[pid] = used_by.get(pid, 0) + 1
     photos = [{"id": p.id, "facades_visible": int(p.facades_visible), "facades_served": int(p.facades_served),
                "facades_used": used_by.get(p.id, 0), "texels_supplied": supplied.get(p.id, 0),
-               "seconds": float(p.seconds)} for p in result.photos]
+               "seconds": float(p.seconds)} for p in photo_reports]
     baked = [e for e in facades if e["baked"]]
     texels = sum(e["polygon_texels"] for e in baked)
     covered = sum(e["covered_texels"] for e in baked)
@@ -472,10 +495,11 @@ def report(result: BakeResult) -> dict:
                             for k, (w, h) in enumerate(lay.page_sizes)]},
         "totals": {"facades": len(baked), "facades_in_scene": len(facades), "texels": int(texels),
                    "covered_texels": int(covered), "coverage": covered / texels if texels else 0.0,
-                   "photos": len(result.photos), "atlas_pages": len(lay.page_sizes)},
+                   "photos": len(photo_reports), "atlas_pages": len(lay.page_sizes)},
         "timings": {k: float(v) for k, v in result.timings.items()},
         "facades": facades,
         "photos": photos,
+        "skipped": [dict(s) for s in skipped],
     }
 
 

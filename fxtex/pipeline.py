@@ -26,10 +26,10 @@ from .camera import ground_sampling_distance, incidence_angle
 from .errors import OutputError, SceneError
 from .facades import Facade, extract_facades
 from .gl.context import GLContext
-from .mosaic import FacadeSample, FacadeTexture, mosaic_facade
+from .mosaic import FacadeSample, FacadeTexture, mosaic_facade, photo_score
 from .render import DepthIdRenderer, facade_mesh
 from .resample import STATUS_USABLE, Resampler
-from .scene import Scene
+from .scene import Photo, Scene
 from .settings import BakeSettings
 from .visibility import facade_corners, visible_facades
 
@@ -71,6 +71,11 @@ class BakeResult:
     #: {facade id: {photo index: (mean incidence deg, mean GSD m)}} over the texels each photo
     #: could supply (FacadeSample's means, kept without the textures; report.json uses them)
     photo_means: dict[int, dict[int, tuple[float, float]]] = field(default_factory=dict)
+    #: what the bake skipped and went on without: one line each ("<file>: <reason>")
+    warnings: list[str] = field(default_factory=list)
+    #: photos that could not be decoded: {"photo": id, "file": path, "reason": why}; the facades
+    #: they would have served were filled from the other photos
+    skipped_photos: list[dict] = field(default_factory=list)
 
 
 class _Timer:
@@ -121,12 +126,23 @@ def _select(items: Sequence, wanted: Sequence | None, key, what: str) -> list:
 def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequence[int] | None = None,
          photo_ids: Sequence[str] | None = None, out: str | Path | None = None, overwrite: bool = False,
          write_facade_pngs: bool = False, keep_samples: bool = False, progress: Progress | None = None,
-         gl: GLContext | None = None) -> BakeResult:
+         gl: GLContext | None = None, layout: AtlasLayout | None = None, photo_cache=None, gains=None,
+         prune_samples: bool = False) -> BakeResult:
     """Bake facade textures of ``scene`` from its photos.
 
     settings : overrides scene.settings. facade_ids / photo_ids : bake only these (facade ids as in
     ``extract_facades``; photo ids as PhotoIDs). out : when given, write the output folder there
-    (atomically; refused if it exists unless overwrite). Returns the textures as numpy arrays."""
+    (atomically; refused if it exists unless overwrite). Returns the textures as numpy arrays.
+
+    Render-farm hooks (fxtex.farm): layout : the charts to resample in, chart i = facade_ids[i]
+    (default: ``pack_charts`` of the baked facades); a chunk resamples at its charts' places in the
+    whole city's atlas, so its texels are those of an unchunked bake bit for bit. photo_cache :
+    decodes photos (``cache.PhotoCache``; default ``Photo.load``). gains : passed to the balance
+    pass (per-photo gains solved over the whole city). prune_samples : drop a photo's sample of a
+    facade once higher-ranked samples cover every texel it could supply (it could never fill one),
+    so memory does not grow with the photos that see a facade; only with every post-resample pass
+    off and not keep_samples, where the result is the same. A photo that cannot be decoded is
+    skipped and named in ``warnings`` / ``skipped_photos``."""
     settings = settings or scene.settings
     progress = progress or (lambda *a: None)
     if out is not None and Path(out).exists() and not overwrite:
@@ -143,7 +159,11 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         photos = _select(scene.photos, photo_ids, lambda p: p.id, "photo")
         photo_index = {p.id: i for i, p in enumerate(scene.photos)}
     with timer.stage("layout"):
-        layout = pack_charts(np.array([f.size for f in local]).reshape(-1, 2))
+        sizes = np.array([f.size for f in local]).reshape(-1, 2)
+        if layout is None:
+            layout = pack_charts(sizes)
+        elif len(layout.page) != len(local) or not (np.column_stack([layout.w, layout.h]) == sizes).all():
+            raise ValueError(f"layout: expected {len(local)} charts of the baked facades' sizes, got {len(layout.page)}")
         from .facades import orient_faces
         oriented = [orient_faces(b) for b in scene.buildings]
         masks = [texel_mask(f, scene.buildings[f.building].vertices, oriented[f.building]) for f in local]
@@ -152,6 +172,10 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
 
     samples: dict[int, list[FacadeSample]] = {f.id: [] for f in local}
     reports: list[PhotoReport] = []
+    skipped: list[dict] = []
+    load = photo_cache.get if photo_cache is not None else Photo.load
+    prune = prune_samples and not keep_samples and not (settings.trim or settings.balance or settings.consensus
+                                                         or settings.blend)
     gl = gl or GLContext.shared()
     renderer = resampler = None
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-decode")
@@ -161,13 +185,21 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, all_facades, scene.origin))
             resampler = Resampler(gl, local, layout, scene.origin, depth_ids=np.array([f.id for f in targets]))
         # decode one photo ahead while the GPU works on the current one
-        pending = pool.submit(photos[0].load) if photos else None
+        pending = pool.submit(load, photos[0]) if photos else None
         for k, photo in enumerate(photos):
             t_photo = time.perf_counter()
             rep = PhotoReport(photo.id)
             with timer.stage("decode (waiting)"):
-                image = pending.result()
-            pending = pool.submit(photos[k + 1].load) if k + 1 < len(photos) else None
+                try:
+                    image = pending.result()
+                except SceneError as exc:   # corrupt or vanished file: go on without it
+                    image = None
+                    skipped.append(_skipped(photo, exc))
+                    log.warning("skipped photo %s: %s", photo.id, exc)
+            pending = pool.submit(load, photos[k + 1]) if k + 1 < len(photos) else None
+            if image is None:
+                progress("photos", k + 1, len(photos), photo.id)
+                continue
             cam = photo.camera
             with timer.stage("visibility"):
                 vis = visible_facades(local, scene.buildings, cam, corners)
@@ -183,7 +215,10 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                         s = _sample(photo_index[photo.id], rgba, masks[fid],
                                     centres[fid], local[fid], cam, scene.origin)
                         if s is not None:
-                            samples[fid].append(s)
+                            if prune:
+                                _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
+                            else:
+                                samples[fid].append(s)
                             rep.facades_served += 1
             rep.seconds = time.perf_counter() - t_photo
             reports.append(rep)
@@ -203,7 +238,8 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     if settings.balance:
         with timer.stage("balance"):
             from .balance import balance_samples
-            samples = balance_samples(gl, samples, masks, settings, n_photos=len(scene.photos))
+            samples = balance_samples(gl, samples, masks, settings, n_photos=len(scene.photos),
+                                      **({"gains": gains} if gains is not None else {}))
     if settings.consensus:
         with timer.stage("consensus"):
             from .consensus import consensus_samples
@@ -219,7 +255,8 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                         [f.id for f in targets], reports, timer.seconds,
                         {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None,
                         {targets[i].id: {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[i]}
-                         for i in range(len(local))})
+                         for i in range(len(local))},
+                        [f"{s['file']}: {s['reason']}" for s in skipped], skipped)
     if out is not None:
         from .export import write_output
 
@@ -227,6 +264,33 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
         timer.seconds["total"] = time.perf_counter() - t_all
     return result
+
+
+def _skipped(photo, exc: Exception) -> dict:
+    """{"photo", "file", "reason"} of a photo whose decode raised ``exc`` (a SceneError "<file>: <why>")."""
+    file = str(photo.image) if isinstance(photo.image, Path) else photo.id
+    reason = str(exc)
+    return {"photo": photo.id, "file": file, "reason": reason[len(file) + 2:] if reason.startswith(file + ": ") else reason}
+
+
+def _keep_sample(kept: list[FacadeSample], sample: FacadeSample, mask: np.ndarray, texel_size: float) -> None:
+    """Add ``sample`` to one facade's ``kept`` samples (left in mosaic_facade's rank order) and drop
+    every sample whose usable polygon texels all lie in those of higher-ranked samples: master +
+    fill takes every texel from the highest-ranked sample that has it, so such a sample fills
+    nothing, and the texture is the same without it."""
+    sample.score = photo_score(sample, texel_size)
+    if sample.score <= 0:       # mosaic_facade ranks only samples with a positive score
+        return
+    kept.append(sample)
+    kept.sort(key=lambda s: (-s.score, s.photo))
+    covered = np.zeros(mask.shape, bool)
+    keep = []
+    for s in kept:
+        usable = (s.rgba[..., 3] == STATUS_USABLE) & mask
+        if (usable & ~covered).any():
+            keep.append(s)
+            covered |= usable
+    kept[:] = keep
 
 
 def _sample(photo_index: int, rgba: np.ndarray, mask: np.ndarray, centres_local: np.ndarray, facade: Facade,

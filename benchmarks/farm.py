@@ -1,0 +1,113 @@
+"""Render-farm benchmark: peak memory of one bake process against the number of photos (it must
+stay flat once the photo cache is full), and wall time of 1 vs 2 local Dask workers.
+
+    .venv/bin/python benchmarks/farm.py [--photos 50,200,800] [--cache-budget 32MB] [--cache DIR]
+
+Scenes: one small synthetic city photographed BASE_PHOTOS times (640 x 480); the larger scenes
+repeat those photos under new PhotoIDs (hard links, same poses), so generating 800 photos costs
+no more than generating BASE_PHOTOS. Every bake runs as its own child process (`python -m fxtex
+bake`); its peak RSS is that child's ru_maxrss (os.wait4)."""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from fxtex.cache import parse_bytes  # noqa: E402
+from fxtex.synth import SynthSpec, write_synthetic_scene  # noqa: E402
+
+#: photos actually rendered: 4 directions x 12 stations
+BASE = SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=12, supersample=1, seed=5)
+BASE_PHOTOS = len(BASE.directions) * BASE.photos_per_direction
+
+
+def base_scene(cache: Path) -> Path:
+    root = cache / f"base-{BASE_PHOTOS}"
+    if not (root / "scene.toml").exists():
+        t = time.perf_counter()
+        write_synthetic_scene(root, BASE, overwrite=True)
+        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
+    return root
+
+
+def scene_with(n: int, cache: Path) -> Path:
+    """The base scene with its photos repeated to ``n`` (hard-linked images, repeated exterior lines)."""
+    base = base_scene(cache)
+    root = cache / f"photos-{n}"
+    if (root / "scene.toml").exists():
+        return root
+    shutil.rmtree(root, ignore_errors=True)
+    (root / "images").mkdir(parents=True)
+    for name in ("scene.toml", "buildings.obj", "calibration.xml"):
+        shutil.copy(base / name, root / name)
+    header, records = [], []
+    for line in (base / "exterior.txt").read_text().splitlines():
+        (header if line.startswith("#") or not line.strip() else records).append(line)
+    out = list(header)
+    for i in range(n):
+        rec = records[i % len(records)].split("\t")
+        pid = rec[0] if i < len(records) else f"{rec[0]}_r{i // len(records):03d}"
+        os.link(base / "images" / f"{rec[0]}.jpg", root / "images" / f"{pid}.jpg")
+        out.append("\t".join([pid] + rec[1:]))
+    (root / "exterior.txt").write_text("\n".join(out) + "\n")
+    return root
+
+
+def run_bake(scene: Path, out: Path, *args: str) -> tuple[float, float, int]:
+    """(wall s, peak RSS MiB of the child, exit status) of one `fxtex bake` in a fresh process."""
+    shutil.rmtree(out, ignore_errors=True)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t = time.perf_counter()
+    proc = subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(scene), "-o", str(out), *args],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t
+    err = proc.stderr.read().decode(errors="replace")
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode not in (0, 3):
+        print(err[-2000:], file=sys.stderr)
+    return wall, usage.ru_maxrss / 1024.0, proc.returncode   # ru_maxrss: KiB on Linux
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--photos", default="50,200,800")
+    ap.add_argument("--cache-budget", default="32MB", help="--photo-cache of each bake")
+    ap.add_argument("--chunks", type=int, default=4)
+    ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench-farm"))
+    args = ap.parse_args()
+    cache = Path(args.cache)
+    cache.mkdir(parents=True, exist_ok=True)
+    photo_mb = BASE.width * BASE.height * 3 / 2**20
+    budget_mb = parse_bytes(args.cache_budget) / 2**20
+    print(f"{os.cpu_count()} CPUs; photos {BASE.width} x {BASE.height} ({photo_mb:.2f} MiB decoded); "
+          f"photo cache {args.cache_budget} = {budget_mb:.0f} MiB (~{budget_mb / photo_mb:.0f} photos); "
+          f"{args.chunks} chunks")
+    print("| photos | wall (s) | peak RSS (MiB) | exit |")
+    print("|---|---|---|---|")
+    counts = [int(x) for x in args.photos.split(",")]
+    for n in counts:
+        scene = scene_with(n, cache)
+        wall, rss, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks", str(args.chunks))
+        print(f"| {n} | {wall:.1f} | {rss:.0f} | {rc} |", flush=True)
+    scene = scene_with(counts[len(counts) // 2], cache)
+    print(f"\nlocal Dask workers, {counts[len(counts) // 2]} photos, {args.chunks} chunks "
+          "(wall time includes starting the cluster)")
+    print("| workers | wall (s) | exit |")
+    print("|---|---|---|")
+    for workers in (1, 2):
+        wall, _, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks", str(args.chunks),
+                               "--workers", str(workers))
+        print(f"| {workers} | {wall:.1f} | {rc} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
