@@ -86,6 +86,8 @@ def _finish(summary) -> int:
         print(f"fxtex: warning: {w}", file=sys.stderr)
     for name, why in summary.failed:
         print(f"fxtex: error: chunk {name.replace('-of-', '/')} failed: {why}", file=sys.stderr)
+    if summary.pending:     # a --chunk run of a balanced city, waiting for the others' statistics
+        return EXIT_WARNINGS if summary.skipped_photos else 0
     print(summary.line())
     if summary.failed:
         print("fxtex: the other chunks are done; run the same command again to retry the failed ones",

@@ -295,6 +295,22 @@ class Plan:
     chunk_photos: list[list[str]]
     hashes: list[str]
     load_skipped: list[dict] = field(default_factory=list)
+    #: (n_photos, 3) float64 colour gains solved over the whole city (balance with N > 1), else None
+    gains: np.ndarray | None = None
+
+    @property
+    def needs_gains(self) -> bool:
+        """Balance solves its gains over the scene: with several chunks, over all of their
+        statistics first (phase 1), then every chunk is baked with those gains (phase 2)."""
+        return bool(self.settings.balance) and len(self.chunks) > 1
+
+    def digest(self, k: int) -> str:
+        """The hash a finished chunk ``k`` holds: its inputs', and the city's gains when used."""
+        if not self.needs_gains:
+            return self.hashes[k - 1]
+        if self.gains is None:
+            raise RuntimeError("the city's colour gains are not solved yet")
+        return hashlib.sha256(self.hashes[k - 1].encode() + np.ascontiguousarray(self.gains, "<f8").tobytes()).hexdigest()
 
     def chunk_layout(self, chunk: Chunk) -> AtlasLayout:
         """The city layout's charts of ``chunk``'s facades, chart i = chunk.facades[i]."""
@@ -446,7 +462,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
     from .pipeline import bake
 
     chunk = plan.chunks[k - 1]
-    digest = plan.hashes[k - 1]
+    digest = plan.digest(k)
     work = Path(work)
     folder = work / CHUNK_DIR
     final = folder / chunk.name
@@ -461,7 +477,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
     if chunk.facades:
         result = bake(plan.scene, plan.settings, facade_ids=list(chunk.facades), photo_ids=photos,
                       layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
-                      prune_samples=True)
+                      prune_samples=True, gains=plan.gains)
         entries = [facade_report(result, plan.facades[fid], i) for i, fid in enumerate(chunk.facades)]
         photo_reports = [{"id": p.id, "facades_visible": p.facades_visible, "facades_served": p.facades_served,
                           "seconds": p.seconds} for p in result.photos]
@@ -516,6 +532,69 @@ def _remove(path: Path, missing_ok: bool = False) -> None:
         path.unlink()
     elif not missing_ok:
         raise FileNotFoundError(path)
+
+
+# --------------------------------------------------------------------------- city-wide colour gains
+
+BALANCE_DIR = "balance"
+
+
+def _stats_path(work: Path, chunk: Chunk) -> Path:
+    return Path(work) / BALANCE_DIR / f"{chunk.name}.npz"
+
+
+def stats_are_current(plan: Plan, k: int, work: Path) -> bool:
+    try:
+        with np.load(_stats_path(work, plan.chunks[k - 1])) as z:
+            return str(z["hash"]) == plan.hashes[k - 1]
+    except (OSError, KeyError, ValueError):
+        return False
+
+
+def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
+                gl=None) -> dict:
+    """Phase 1 of a balanced city: chunk ``k``'s overlap statistics (balance.overlap_statistics of
+    its samples after the passes that run before balance) -> OUT/balance/K-of-N.npz."""
+    from .balance import OverlapStats, overlap_statistics
+    from .pipeline import bake
+
+    chunk = plan.chunks[k - 1]
+    t0 = time.perf_counter()
+    skipped: list[dict] = []
+    if chunk.facades:
+        before = dataclasses.replace(plan.settings, balance=False, consensus=False, blend=False)
+        result = bake(plan.scene, before, facade_ids=list(chunk.facades), photo_ids=plan.chunk_photos[k - 1],
+                      layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
+                      keep_samples=True)
+        stats = overlap_statistics(result.samples, {fid: t.mask for fid, t in result.textures.items()})
+        skipped = result.skipped_photos
+        del result
+    else:
+        stats = OverlapStats.empty()
+    path = _stats_path(Path(work), chunk)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.stem}.tmp-{socket.gethostname()}-{os.getpid()}.npz"
+    np.savez(tmp, pairs=stats.pairs, log_ratio=stats.log_ratio, weight=stats.weight, facade=stats.facade,
+             hash=np.array(plan.hashes[k - 1]))
+    os.replace(tmp, path)
+    return {"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)), "skipped_photos": skipped,
+            "seconds": time.perf_counter() - t0}
+
+
+def solve_city_gains(plan: Plan, work: str | Path) -> np.ndarray:
+    """The gains of one unchunked bake, from every chunk's statistics: rows in facade order as
+    overlap_statistics gives them for the whole scene, then balance.solve_gains. Sets plan.gains."""
+    from .balance import OverlapStats, solve_gains
+
+    parts = []
+    for chunk in plan.chunks:
+        with np.load(_stats_path(Path(work), chunk)) as z:
+            parts.append(OverlapStats(z["pairs"], z["log_ratio"], z["weight"], z["facade"]))
+    stats = OverlapStats.concatenate(parts)
+    order = np.argsort(stats.facade, kind="stable")
+    stats = OverlapStats(stats.pairs[order], stats.log_ratio[order], stats.weight[order], stats.facade[order])
+    plan.gains = solve_gains(stats, len(plan.scene.photos))
+    return plan.gains
 
 
 # --------------------------------------------------------------------------- manifest and OUT
@@ -605,6 +684,8 @@ class FarmSummary:
     skipped_photos: list[dict] = field(default_factory=list)
     seconds: float = 0.0
     merged: bool = False
+    #: a --chunk run of a balanced city that wrote its statistics and waits for the others'
+    pending: bool = False
 
     @property
     def coverage(self) -> float:
@@ -650,7 +731,21 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
             if not old.name.endswith(f"-of-{n}"):
                 _remove(old, missing_ok=True)
     summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
-    s = bake_chunk(plan, k, out, photo_cache=PhotoCache(photo_cache_bytes), progress=progress, force=overwrite)
+    cache = PhotoCache(photo_cache_bytes)
+    if plan.needs_gains:
+        if overwrite or not stats_are_current(plan, k, out):
+            st = chunk_stats(plan, k, out, photo_cache=cache, progress=progress)
+            say(f"chunk {k}/{n}: colour statistics written ({st['rows']} overlaps)")
+        waiting = [c.label for c in plan.chunks if not stats_are_current(plan, c.k, out)]
+        if waiting:
+            say(f"chunk {k}/{n}: waiting for the colour statistics of chunk{'s' * (len(waiting) > 1)} "
+                f"{', '.join(waiting[:10])}{' ...' if len(waiting) > 10 else ''}: the city's gains are solved from "
+                "all of them; run this command again once every chunk has run once")
+            summary.seconds = time.perf_counter() - t0
+            summary.pending = True
+            return summary
+        solve_city_gains(plan, out)
+    s = bake_chunk(plan, k, out, photo_cache=cache, progress=progress, force=overwrite)
     if s["status"] == "skipped":
         say(f"chunk {k}/{n}: up to date, skipped")
         summary.up_to_date.append(s["chunk"])
@@ -667,6 +762,10 @@ def _add(summary: FarmSummary, s: dict) -> None:
     summary.texels += s["texels"]
     summary.covered += s["covered"]
     summary.photos += s["photos"]
+    _add_skipped(summary, s)
+
+
+def _add_skipped(summary: FarmSummary, s: dict) -> None:
     seen = {x["photo"] for x in summary.skipped_photos}
     summary.skipped_photos += [x for x in s["skipped_photos"] if x["photo"] not in seen]
 
@@ -710,20 +809,30 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
             if not old.name.endswith(f"-of-{n}") or old.name.startswith("."):
                 _remove(old, missing_ok=True)       # another split's chunks, or left by a killed run
         summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
+        if plan.needs_gains:        # phase 1: every chunk's colour statistics, then the city's gains
+            todo = [c.k for c in plan.chunks if not stats_are_current(plan, c.k, work)]
+            if todo:
+                say(f"colour balance: statistics of {len(todo)} chunk{'s' * (len(todo) > 1)} first")
+                client, cluster = _run_chunks(plan, todo, work, workers, scheduler, client, cluster,
+                                              photo_cache_bytes, summary, progress, say, phase="stats")
+            if summary.failed:
+                if work != out:
+                    _remove(work, missing_ok=True)
+                summary.seconds = time.perf_counter() - t0
+                return summary
+            solve_city_gains(plan, work)
+            summary.skipped_photos = list(plan.load_skipped)    # phase 2 reports them again
         stale = []
-        for chunk, digest in zip(plan.chunks, plan.hashes):
-            if chunk_is_current(work, chunk, digest):
+        for chunk in plan.chunks:
+            if chunk_is_current(work, chunk, plan.digest(chunk.k)):
                 say(f"chunk {chunk.label}: up to date, skipped")
                 summary.up_to_date.append(chunk.name)
                 update_manifest(work, _record_chunk(dict(_read_chunk_info(work / CHUNK_DIR / chunk.name)["summary"])))
             else:
                 stale.append(chunk.k)
-        if stale and (workers or scheduler):
-            if client is None:      # a local cluster, started only when there is work for it
-                client, cluster = _dask_client(workers, None, say)
-            _bake_on_dask(client, plan, stale, work, photo_cache_bytes, summary, say)
-        elif stale:
-            _bake_here(plan, stale, work, photo_cache_bytes, summary, progress, say)
+        if stale:
+            client, cluster = _run_chunks(plan, stale, work, workers, scheduler, client, cluster, photo_cache_bytes,
+                                          summary, progress, say, phase="bake")
         if summary.failed:      # not merged; the finished chunks stay for a rerun (unless OUT was to be replaced)
             if work != out:
                 _remove(work, missing_ok=True)
@@ -747,6 +856,18 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     return summary
 
 
+def _run_chunks(plan, todo, work, workers, scheduler, client, cluster, cache_bytes, summary, progress, say, phase):
+    """One phase ("stats" or "bake") of the chunks ``todo``, here or on Dask (a local cluster is
+    started only when there is work for it). Returns the client and cluster, for later phases."""
+    if workers or scheduler:
+        if client is None:
+            client, cluster = _dask_client(workers, scheduler, say)
+        _bake_on_dask(client, plan, todo, work, cache_bytes, summary, say, phase)
+    else:
+        _bake_here(plan, todo, work, cache_bytes, summary, progress, say, phase)
+    return client, cluster
+
+
 def _replace(work: Path, out: Path) -> None:
     aside = out.parent / f".{out.name}.old-{os.getpid()}"
     _remove(aside, missing_ok=True)
@@ -760,7 +881,7 @@ def _replace(work: Path, out: Path) -> None:
 
 
 def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
-               progress: Progress | None, say: Say) -> None:
+               progress: Progress | None, say: Say, phase: str = "bake") -> None:
     """The stale chunks one after the other in this process (its one GL context, one photo cache)."""
     from .cache import PhotoCache
 
@@ -777,7 +898,10 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
 
         for attempt in range(CHUNK_RETRIES + 1):
             try:
-                s = bake_chunk(plan, k, work, photo_cache=cache, progress=photos_progress, force=True)
+                if phase == "stats":
+                    s = chunk_stats(plan, k, work, photo_cache=cache, progress=photos_progress)
+                else:
+                    s = bake_chunk(plan, k, work, photo_cache=cache, progress=photos_progress, force=True)
                 break
             except (KeyboardInterrupt, SystemExit):
                 raise
@@ -789,11 +913,13 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
                     say(f"chunk {chunk.label}: failed after {CHUNK_RETRIES + 1} tries: {type(exc).__name__}: {exc}")
                     s = None
         done = base + len(plan.chunk_photos[k - 1])
-        if s is not None:
+        if s is not None and phase == "stats":
+            _add_skipped(summary, s)
+        elif s is not None:
             update_manifest(work, _record_chunk(s))
             summary.baked.append(s["chunk"])
             _add(summary, s)
-        progress("chunks", i + 1, len(stale), chunk.label)
+        progress("chunks" if phase == "bake" else "colour statistics", i + 1, len(stale), chunk.label)
 
 
 # --------------------------------------------------------------------------- Dask
@@ -834,22 +960,29 @@ def _close_client(client, cluster) -> None:
 
 
 def _bake_on_dask(client, plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
-                  say: Say) -> None:
+                  say: Say, phase: str = "bake") -> None:
     """The stale chunks as Dask tasks: each worker process loads the scene, keeps one GL context
     and one photo cache across its tasks and writes its chunks into ``work`` itself; only small
     summaries travel back. A task that raises is retried CHUNK_RETRIES times."""
     _, distributed = _dask()
     spec = {"scene": str(plan.scene_file), "settings": dataclasses.asdict(plan.settings), "n": len(plan.chunks),
             "facades": plan.facade_filter, "photos": plan.photo_filter, "work": str(Path(work).resolve()),
-            "cache_bytes": cache_bytes}
+            "cache_bytes": cache_bytes, "phase": phase,
+            "gains": None if plan.gains is None or phase == "stats" else plan.gains.tolist()}
     futures = {}
     for k in stale:
-        f = client.submit(_chunk_task, dict(spec, k=k, hash=plan.hashes[k - 1]), retries=CHUNK_RETRIES,
-                          pure=False, key=f"fxtex-chunk-{k}-of-{len(plan.chunks)}-{plan.hashes[k - 1][:12]}")
+        digest = plan.hashes[k - 1] if phase == "stats" else plan.digest(k)
+        f = client.submit(_chunk_task, dict(spec, k=k, hash=digest), retries=CHUNK_RETRIES,
+                          pure=False, key=f"fxtex-{phase}-{k}-of-{len(plan.chunks)}-{digest[:12]}")
         futures[f] = plan.chunks[k - 1]
     for f in distributed.as_completed(list(futures)):
         chunk = futures[f]
-        if f.status == "finished":
+        if f.status == "finished" and phase == "stats":
+            s = f.result()
+            _add_skipped(summary, s)
+            say(f"chunk {chunk.label}: colour statistics ({s['rows']} overlaps) in {s['seconds']:.1f} s "
+                f"({s.get('worker', '?')})")
+        elif f.status == "finished":
             s = f.result()
             update_manifest(work, _record_chunk(s))
             summary.baked.append(s["chunk"])
@@ -877,14 +1010,18 @@ def _chunk_task(spec: dict) -> dict:
                                         facade_ids=spec["facades"], photo_ids=spec["photos"])
             _WORKER["key"] = key
         plan = _WORKER["plan"]
-        if plan.hashes[spec["k"] - 1] == spec["hash"]:
+        plan.gains = None if spec.get("gains") is None else np.asarray(spec["gains"], np.float64)
+        if (plan.hashes[spec["k"] - 1] if spec["phase"] == "stats" else plan.digest(spec["k"])) == spec["hash"]:
             break
     else:
         raise FxtexError(f"chunk {spec['k']}/{spec['n']}: the inputs changed while the run was going on")
     cache = _WORKER.get("cache")
     if cache is None or cache.budget != parse_bytes(spec["cache_bytes"]):
         cache = _WORKER["cache"] = PhotoCache(spec["cache_bytes"])
-    s = bake_chunk(plan, spec["k"], spec["work"], photo_cache=cache, force=True)
+    if spec["phase"] == "stats":
+        s = chunk_stats(plan, spec["k"], spec["work"], photo_cache=cache)
+    else:
+        s = bake_chunk(plan, spec["k"], spec["work"], photo_cache=cache, force=True)
     return dict(s, worker=f"{socket.gethostname()}:{os.getpid()}")
 
 
@@ -911,7 +1048,14 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
                          facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
     problems = []
     infos = []
-    for chunk, digest in zip(plan.chunks, plan.hashes):
+    if plan.needs_gains and plan.gains is None:
+        missing = [c.label for c in plan.chunks if not stats_are_current(plan, c.k, out)]
+        if missing:
+            raise OutputError(f"{out}: cannot merge: no current colour statistics of chunk{'s' * (len(missing) > 1)} "
+                              f"{', '.join(missing[:5])} (bake them with --chunk K/N)")
+        solve_city_gains(plan, out)
+    for chunk in plan.chunks:
+        digest = plan.digest(chunk.k)
         info = _read_chunk_info(out / CHUNK_DIR / chunk.name)
         if info is None or not chunk_is_current(out, chunk, digest):
             problems.append(f"chunk {chunk.label} " + ("is missing" if info is None else "is out of date"))
@@ -919,7 +1063,7 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
     if problems:
         raise OutputError(f"{out}: cannot merge: {'; '.join(problems[:5])}"
                           f"{' ...' if len(problems) > 5 else ''} (bake them with --chunk K/N)")
-    merged = hashlib.sha256("".join(plan.hashes).encode()).hexdigest()
+    merged = hashlib.sha256("".join(plan.digest(c.k) for c in plan.chunks).encode()).hexdigest()
     if manifest.get("merged") == merged and all((out / f).is_file() for f in (OBJ_FILE, GLB_FILE, REPORT_FILE,
                                                                                 qa.REPORT_HTML)):
         say("merge: up to date")
@@ -980,7 +1124,7 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
                     (tmp / "facades" / f"{fid}.png").write_bytes(_png_bytes(npz[where[fid]][f"rgba_{fid}"]))
             timings["merge"] = time.perf_counter() - t0
             content = report_from_entries(result, facade_entries, photos, sorted(skipped.values(), key=lambda s: s["photo"]))
-            content["chunks"] = {"n": len(plan.chunks), "hashes": plan.hashes,
+            content["chunks"] = {"n": len(plan.chunks), "hashes": [plan.digest(c.k) for c in plan.chunks],
                                  "facades": [len(c.facades) for c in plan.chunks],
                                  "photos": [len(p) for p in plan.chunk_photos]}
             content["warnings"] = list(plan.scene.warnings)     # the skipped photos are in "skipped"

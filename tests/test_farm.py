@@ -25,8 +25,9 @@ MODEL_FILES = ("model.obj", "model.mtl", "model.glb")
 @pytest.fixture(scope="module")
 def scene_dir(tmp_path_factory):
     root = tmp_path_factory.mktemp("farm") / "scene"
+    # per-photo colour gains, so that the balance pass (on by default) has something to solve
     write_synthetic_scene(root, SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=2,
-                                          supersample=1, seed=3))
+                                          supersample=1, gain_jitter=0.08, seed=3))
     return root
 
 
@@ -68,10 +69,18 @@ def test_unchunked_cli_bake_equals_the_api_bake(scene_dir, unchunked, tmp_path, 
 
 
 def test_chunks_then_merge_equal_one_unchunked_run(scene_dir, unchunked, tmp_path, capsys):
+    """With colour balance on, the array runs twice: the first round writes every chunk's colour
+    statistics (the last chunk then has them all and bakes), the second bakes with the city's gains."""
     out = tmp_path / "out"
     for k in (1, 2, 3):
         assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", f"{k}/3"]) == 0
+    err = capsys.readouterr().err
+    assert "chunk 1/3: waiting for the colour statistics of chunks 2/3, 3/3" in err
+    assert not (out / "chunks" / "1-of-3").exists() and (out / "chunks" / "3-of-3" / "textures.npz").is_file()
+    for k in (1, 2, 3):
+        assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", f"{k}/3"]) == 0
         assert (out / "chunks" / f"{k}-of-3" / "textures.npz").is_file()
+    assert "chunk 3/3: up to date, skipped" in capsys.readouterr().err
     assert not (out / "model.obj").exists()
     assert main(["merge", str(out)]) == 0
     assert_same_output(unchunked, out)
@@ -89,7 +98,7 @@ def test_merge_refuses_an_incomplete_output(scene_dir, tmp_path, capsys):
     capsys.readouterr()
     assert main(["merge", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "chunk 2/2 is missing" in err and err.count("\n") == 1
+    assert "cannot merge" in err and "chunk 2/2" in err and err.count("\n") == 1
 
 
 def test_two_dask_workers_give_the_same_output(scene_dir, unchunked, tmp_path):
