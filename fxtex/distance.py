@@ -66,15 +66,19 @@ def distance_to_areas(gl: GLContext, areas: list[np.ndarray], cap: float) -> lis
     if not np.isfinite(cap) or cap <= 0:
         raise ValueError(f"cap = {cap!r}: must be a positive number of texels")
     out: list[np.ndarray | None] = [None] * len(areas)
-    for canvas in _pack(areas):
+    shapes = [a.shape for a in areas]
+    for canvas in pack_tiles(shapes):
         if canvas.width == 0:  # masks without texels
             for i in canvas.members:
                 out[i] = np.zeros(areas[i].shape, np.float32)
             continue
-        dist = _run_canvas(gl, canvas, areas, float(cap))
-        for i, (x, y) in zip(canvas.members, canvas.offsets):
-            h, w = areas[i].shape
-            out[i] = dist[y:y + h, x:x + w].copy()
+        buf = flood_canvas(gl, canvas.place(areas, False, bool), canvas.labels(shapes), float(cap))
+        try:
+            dist = np.frombuffer(buf.read(), np.float32).reshape(canvas.height, canvas.width)
+        finally:
+            buf.release()
+        for i, part in canvas.cut(dist, shapes).items():
+            out[i] = part
     return out  # type: ignore[return-value]
 
 
@@ -107,12 +111,69 @@ def distance_to_area_reference(area: np.ndarray, cap: float) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------------------
+# Packing many (h, w) tiles on canvases (also used by trim.py)
 @dataclass
-class _Canvas:
+class Canvas:
+    """Tiles packed side by side: tile ``members[t]`` has its top-left texel at ``offsets[t]``
+    (x, y) and the label t. width, height : texels (0 for a canvas of empty tiles)."""
+
     width: int
     height: int
     members: list[int]
-    offsets: list[tuple[int, int]]  # (x, y) of each member's top-left texel
+    offsets: list[tuple[int, int]]
+
+    def labels(self, shapes: list[tuple[int, int]]) -> np.ndarray:
+        """(height, width) int32: the tile label of each texel, -1 between tiles."""
+        labels = np.full((self.height, self.width), -1, np.int32)
+        for t, (i, (x, y)) in enumerate(zip(self.members, self.offsets)):
+            h, w = shapes[i]
+            labels[y:y + h, x:x + w] = t
+        return labels
+
+    def place(self, arrays: list[np.ndarray], fill, dtype) -> np.ndarray:
+        """The member arrays (h_i, w_i, ...) pasted at their offsets; ``fill`` elsewhere."""
+        first = arrays[self.members[0]]
+        out = np.full((self.height, self.width) + first.shape[2:], fill, dtype)
+        for i, (x, y) in zip(self.members, self.offsets):
+            h, w = arrays[i].shape[:2]
+            out[y:y + h, x:x + w] = arrays[i]
+        return out
+
+    def cut(self, canvas_array: np.ndarray, shapes: list[tuple[int, int]]) -> dict[int, np.ndarray]:
+        """{member index: its (h, w, ...) part of a (height, width, ...) canvas array} (copies)."""
+        return {i: canvas_array[y:y + shapes[i][0], x:x + shapes[i][1]].copy()
+                for i, (x, y) in zip(self.members, self.offsets)}
+
+
+def pack_tiles(shapes: list[tuple[int, int]]) -> list[Canvas]:
+    """Shelf packing of (h, w) tiles, tallest first (ties by index: reproducible), on canvases of
+    CANVAS_WIDTH (or the widest tile) with at most MAX_CANVAS_TEXELS each; tiles without texels
+    go to a last canvas of size 0."""
+    order = sorted((i for i, (h, w) in enumerate(shapes) if h * w), key=lambda i: (-shapes[i][0], i))
+    canvases: list[Canvas] = []
+    cur: Canvas | None = None
+    shelf_y = shelf_h = x = 0
+    for i in order:
+        h, w = shapes[i]
+        if cur is not None and x + w > cur.width:  # next shelf
+            shelf_y, shelf_h, x = shelf_y + shelf_h, 0, 0
+        if cur is None or w > cur.width or (shelf_y + h) * cur.width > MAX_CANVAS_TEXELS:
+            cur = Canvas(max(CANVAS_WIDTH, w), 0, [], [])
+            canvases.append(cur)
+            shelf_y = shelf_h = x = 0
+        cur.members.append(i)
+        cur.offsets.append((x, shelf_y))
+        x += w
+        shelf_h = max(shelf_h, h)
+        cur.height = max(cur.height, shelf_y + h)
+    for c in canvases:  # trim the canvas to what is used
+        c.width = max(x0 + shapes[i][1] for i, (x0, _) in zip(c.members, c.offsets))
+        if c.width > MAX_SIDE or c.height > MAX_SIDE:
+            raise ValueError(f"tile of {c.height} x {c.width} texels: the GPU passes take at most {MAX_SIDE} a side")
+    empties = [i for i, (h, w) in enumerate(shapes) if not h * w]
+    if empties:
+        canvases.append(Canvas(0, 0, empties, [(0, 0)] * len(empties)))
+    return canvases
 
 
 def _check_area(area, name: str) -> np.ndarray:
@@ -124,57 +185,26 @@ def _check_area(area, name: str) -> np.ndarray:
     return a
 
 
-def _pack(areas: list[np.ndarray]) -> list[_Canvas]:
-    """Shelf packing, tallest first (ties by index: reproducible); a canvas per MAX_CANVAS_TEXELS."""
-    order = sorted((i for i, a in enumerate(areas) if a.size), key=lambda i: (-areas[i].shape[0], i))
-    canvases: list[_Canvas] = []
-    cur: _Canvas | None = None
-    shelf_y = shelf_h = x = 0
-    for i in order:
-        h, w = areas[i].shape
-        if cur is not None and x + w > cur.width:  # next shelf
-            shelf_y, shelf_h, x = shelf_y + shelf_h, 0, 0
-        if cur is None or w > cur.width or (shelf_y + h) * cur.width > MAX_CANVAS_TEXELS:
-            cur = _Canvas(max(CANVAS_WIDTH, w), 0, [], [])
-            canvases.append(cur)
-            shelf_y = shelf_h = x = 0
-        cur.members.append(i)
-        cur.offsets.append((x, shelf_y))
-        x += w
-        shelf_h = max(shelf_h, h)
-        cur.height = max(cur.height, shelf_y + h)
-    for c in canvases:  # trim the canvas to what is used
-        c.width = max(x0 + areas[i].shape[1] for i, (x0, _) in zip(c.members, c.offsets))
-    empties = [i for i, a in enumerate(areas) if not a.size]
-    if empties:
-        canvases.append(_Canvas(0, 0, empties, [(0, 0)] * len(empties)))
-    return canvases
-
-
-def _run_canvas(gl: GLContext, canvas: _Canvas, areas: list[np.ndarray], cap: float) -> np.ndarray:
-    """(canvas.height, canvas.width) float32 capped distances of every member, by jump flooding."""
-    W, H = canvas.width, canvas.height
-    if W > MAX_SIDE or H > MAX_SIDE:
-        raise ValueError(f"mask of {H} x {W} texels: the distance pass takes at most {MAX_SIDE} a side")
-    labels = np.full((H, W), -1, np.int32)
-    seeds = np.full((H, W), -1, np.int32)
+def flood_canvas(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer=None):
+    """Jump flooding over one canvas: area, labels : (H, W) bool / int32 (tile per texel, -1 =
+    none). Returns a moderngl Buffer of H * W float32 capped distances (texels, row-major), which
+    the caller releases. ``labels_buffer`` : the labels already on the GPU (else uploaded here)."""
+    H, W = area.shape
     yy, xx = np.mgrid[:H, :W].astype(np.int32)
-    index = (yy << 16) | xx  # the shader's packed seed (y << 16) | x
-    for k, (i, (x, y)) in enumerate(zip(canvas.members, canvas.offsets)):
-        h, w = areas[i].shape
-        labels[y:y + h, x:x + w] = k
-        seeds[y:y + h, x:x + w] = np.where(areas[i], index[y:y + h, x:x + w], -1)
+    seeds = np.where(area & (labels >= 0), (yy << 16) | xx, -1).astype(np.int32)  # (y << 16) | x
     ctx = gl.ctx
     jump = gl.program("distance_jfa", PASS=0)
     final = gl.program("distance_jfa", PASS=1)
     groups = ((W + _GROUP - 1) // _GROUP, (H + _GROUP - 1) // _GROUP, 1)
     bufs = []
+    out = None
     try:
         a = ctx.buffer(seeds.tobytes()); bufs.append(a)
         b = ctx.buffer(reserve=seeds.nbytes); bufs.append(b)
-        lab = ctx.buffer(labels.tobytes()); bufs.append(lab)
-        out = ctx.buffer(reserve=H * W * 4); bufs.append(out)
-        lab.bind_to_storage_buffer(1)
+        if labels_buffer is None:
+            labels_buffer = ctx.buffer(np.ascontiguousarray(labels, np.int32).tobytes()); bufs.append(labels_buffer)
+        out = ctx.buffer(reserve=H * W * 4)
+        labels_buffer.bind_to_storage_buffer(1)
         jump["size"].value = (W, H)
         for step in jfa_steps(cap):
             a.bind_to_storage_buffer(0)
@@ -186,12 +216,14 @@ def _run_canvas(gl: GLContext, canvas: _Canvas, areas: list[np.ndarray], cap: fl
         a.bind_to_storage_buffer(0)
         out.bind_to_storage_buffer(2)
         final["size"].value = (W, H)
-        final["cap"].value = cap
+        final["cap"].value = float(cap)
         final.run(*groups)
         ctx.memory_barrier()
-        dist = np.frombuffer(out.read(), np.float32).reshape(H, W)
         gl.check("distance_jfa")
-        return dist
+        result, out = out, None
+        return result
     finally:
         for buf in bufs:
             buf.release()
+        if out is not None:
+            out.release()

@@ -19,9 +19,12 @@ class BakeSettings:
     blend: bool = True                # inverse-distance-weighted seamless mosaicking (paper 2.6, blend.py)
 
     # NCC border trimming
-    trim_band_texels: int = 10        # B: width of the band along each occluded area that is examined
-    trim_window_texels: int = 7       # window along the border over which the NCC is computed
-    trim_min_ncc: float = 0.5         # rows k, k+1 with a lower correlation are removed (moving outward)
+    trim_band_texels: int = 10        # B: rows 1 .. B-1 of texels (by distance to an occluded area) are examined
+    trim_window_texels: int = 7       # W: texels along the border (W x W square, one row) over which each NCC is taken
+    trim_min_ncc: float = 0.5         # rows k, k+1 correlating less are inconsistent (trim.py defines it all)
+    trim_stable_rows: int = 4         # S: a row is stable when the S row pairs outward from it are consistent (1..6)
+    trim_max_step: float = 0.05       # luminance step (of 1 = white) between two rows' means that makes them inconsistent
+    trim_flat_std: float = 0.02       # luminance std under which both rows are flat: judged by the step alone
 
     # Seamless mosaicking
     blend_band_texels: int = 8        # B: width of the buffer zone around each filled area, texels (0: direct fill)

@@ -78,3 +78,26 @@ def test_bad_inputs_are_named(gl_clean):
         distance_to_area(gl_clean, np.zeros((4, 4), bool), 0)
     with pytest.raises(ValueError, match=r"\(h, w\)"):
         distance_to_area_reference(np.zeros(4, bool), 3)
+
+
+def test_tiles_are_packed_without_overlap():
+    from fxtex.distance import CANVAS_WIDTH, MAX_CANVAS_TEXELS, pack_tiles
+
+    rng = np.random.default_rng(2)
+    shapes = [(int(rng.integers(1, 400)), int(rng.integers(1, 400))) for _ in range(80)]
+    shapes += [(3, CANVAS_WIDTH + 17), (0, 5), (7, 0)]
+    canvases = pack_tiles(shapes)
+    placed = sorted(i for c in canvases for i in c.members)
+    assert placed == list(range(len(shapes)))
+    assert len([c for c in canvases if c.width]) >= 2  # more than one canvas's worth
+    for c in canvases:
+        if not c.width:
+            assert all(shapes[i][0] * shapes[i][1] == 0 for i in c.members)
+            continue
+        assert c.width * c.height <= max(MAX_CANVAS_TEXELS, max(shapes[i][1] for i in c.members) * c.height)
+        labels = c.labels(shapes)
+        for t, i in enumerate(c.members):
+            x, y = c.offsets[t]
+            h, w = shapes[i]
+            assert (labels[y:y + h, x:x + w] == t).all()
+        assert (labels >= 0).sum() == sum(shapes[i][0] * shapes[i][1] for i in c.members)
