@@ -1,7 +1,12 @@
 """Render-farm benchmark: peak memory of one bake process against the number of photos (it must
 stay flat once the photo cache is full), and wall time of 1 vs 2 local Dask workers.
 
-    .venv/bin/python benchmarks/farm.py [--photos 50,200,800] [--cache-budget 32MB] [--cache DIR]
+    .venv/bin/python benchmarks/farm.py [--photos 50,200,800] [--cache-budget 32MB] [--passes off|on] [--cache DIR]
+
+--passes off (default) bakes master + fill (--no-balance --no-blend): samples a higher-ranked photo
+covers are dropped, so memory is bounded. With balance/blend on, each chunk keeps every photo's
+sample of its facades (the passes need the whole stack): memory then grows with the photos per
+facade, bounded only by the chunk size.
 
 Scenes: one small synthetic city photographed BASE_PHOTOS times (640 x 480); the larger scenes
 repeat those photos under new PhotoIDs (hard links, same poses), so generating 800 photos costs
@@ -81,31 +86,35 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--photos", default="50,200,800")
     ap.add_argument("--cache-budget", default="32MB", help="--photo-cache of each bake")
-    ap.add_argument("--chunks", type=int, default=4)
+    ap.add_argument("--chunks", type=int, default=1, help="chunks of the memory runs (1: the whole city in one process)")
+    ap.add_argument("--worker-chunks", type=int, default=2, help="chunks of the 1 vs 2 workers runs")
+    ap.add_argument("--passes", choices=("off", "on"), default="off")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench-farm"))
     args = ap.parse_args()
+    passes = ["--no-balance", "--no-blend"] if args.passes == "off" else []
     cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
     photo_mb = BASE.width * BASE.height * 3 / 2**20
     budget_mb = parse_bytes(args.cache_budget) / 2**20
     print(f"{os.cpu_count()} CPUs; photos {BASE.width} x {BASE.height} ({photo_mb:.2f} MiB decoded); "
           f"photo cache {args.cache_budget} = {budget_mb:.0f} MiB (~{budget_mb / photo_mb:.0f} photos); "
-          f"{args.chunks} chunks")
+          f"{args.chunks} chunk(s); balance/blend {args.passes}")
     print("| photos | wall (s) | peak RSS (MiB) | exit |")
     print("|---|---|---|---|")
     counts = [int(x) for x in args.photos.split(",")]
     for n in counts:
         scene = scene_with(n, cache)
-        wall, rss, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks", str(args.chunks))
+        wall, rss, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks", str(args.chunks),
+                                 *passes)
         print(f"| {n} | {wall:.1f} | {rss:.0f} | {rc} |", flush=True)
     scene = scene_with(counts[len(counts) // 2], cache)
-    print(f"\nlocal Dask workers, {counts[len(counts) // 2]} photos, {args.chunks} chunks "
+    print(f"\nlocal Dask workers, {counts[len(counts) // 2]} photos, {args.worker_chunks} chunks "
           "(wall time includes starting the cluster)")
     print("| workers | wall (s) | exit |")
     print("|---|---|---|")
     for workers in (1, 2):
-        wall, _, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks", str(args.chunks),
-                               "--workers", str(workers))
+        wall, _, rc = run_bake(scene, cache / "out", "--photo-cache", args.cache_budget, "--chunks",
+                               str(args.worker_chunks), "--workers", str(workers), *passes)
         print(f"| {workers} | {wall:.1f} | {rc} |", flush=True)
 
 
