@@ -218,7 +218,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                             if prune:
                                 _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
                             else:
-                                samples[fid].append(s)
+                                _keep_best(samples[fid], s, settings)
                             rep.facades_served += 1
             rep.seconds = time.perf_counter() - t_photo
             reports.append(rep)
@@ -271,6 +271,18 @@ def _skipped(photo, exc: Exception) -> dict:
     file = str(photo.image) if isinstance(photo.image, Path) else photo.id
     reason = str(exc)
     return {"photo": photo.id, "file": file, "reason": reason[len(file) + 2:] if reason.startswith(file + ": ") else reason}
+
+
+def _keep_best(kept: list[FacadeSample], sample: FacadeSample, settings: BakeSettings) -> None:
+    """Add ``sample`` to one facade's ``kept`` samples, keeping only the max_photos_per_facade best
+    by score (ties by photo index): memory is bounded by facades x that cap, however many photos
+    the scene has, and photos beyond it add little (each texel is seen by the best few)."""
+    sample.score = photo_score(sample, settings.texel_size)
+    if sample.score <= 0:
+        return
+    kept.append(sample)
+    kept.sort(key=lambda s: (-s.score, s.photo))
+    del kept[settings.max_photos_per_facade:]
 
 
 def _keep_sample(kept: list[FacadeSample], sample: FacadeSample, mask: np.ndarray, texel_size: float) -> None:

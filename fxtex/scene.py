@@ -47,6 +47,12 @@ _PIL_OPEN_LOCK = threading.Lock()
 _BAKE_RANGES: dict[str, tuple[float, float, bool]] = {
     "texel_size": (0.0, math.inf, False),
     "max_incidence_deg": (0.0, 90.0, False),
+    "max_photos_per_facade": (1, math.inf, True),
+    "trim_band_texels": (1, math.inf, True),
+    "trim_window_texels": (1, math.inf, True),
+    "blend_band_texels": (0, math.inf, True),
+    "consensus_min_photos": (2, math.inf, True),
+    "consensus_max_delta_e": (0.0, math.inf, False),
 }
 
 

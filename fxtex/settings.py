@@ -11,9 +11,10 @@ from dataclasses import dataclass, fields
 class BakeSettings:
     texel_size: float = 0.10          # metres per texel on the facade
     max_incidence_deg: float = 80.0   # texels seen at a larger incidence angle are unusable (paper 2.3)
+    max_photos_per_facade: int = 8    # best-scored photos kept per facade for the passes (bounds memory)
 
     # Passes after resampling (issue 4); with all four off the result is the plain master + fill bake.
-    trim: bool = False                # NCC trimming of wrong texels along occlusion borders (paper 2.5)
+    trim: bool = True                 # NCC trimming of wrong texels along occlusion borders (paper 2.5, trim.py)
     balance: bool = True              # per-photo linear-RGB gains solved jointly over the scene (balance.py)
     consensus: bool = False           # reject samples that disagree with 3+ other photos (unmodelled occluders)
     blend: bool = True                # inverse-distance-weighted seamless mosaicking (paper 2.6, blend.py)
