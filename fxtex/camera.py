@@ -13,7 +13,7 @@ the two equal. Uniform names there are ``cam_<field>`` of the dataclasses below.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

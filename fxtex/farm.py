@@ -28,16 +28,13 @@ from __future__ import annotations
 
 import dataclasses
 import fcntl
-import glob
 import hashlib
 import json
 import logging
 import os
 import shutil
 import socket
-import tempfile
 import time
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
@@ -47,7 +44,7 @@ import numpy as np
 from .atlas import AtlasLayout, build_pages, pack_charts
 from .errors import FxtexError, OutputError, SceneError
 from .facades import Facade, extract_facades
-from .scene import SCENE_FILE, Scene, load_scene, read_image_size
+from .scene import SCENE_FILE, Scene, load_scene
 from .settings import BakeSettings
 from .visibility import facade_corners, visible_facades
 
@@ -77,116 +74,11 @@ Progress = Callable[[str, int, int, str], None]
 
 def load_scene_lenient(path: str | Path) -> tuple[Scene, list[dict]]:
     """``load_scene``, but a photo whose image is missing or whose header is unreadable is
-    skipped instead of failing the run: returns (scene, [{"photo", "file", "reason"}]).
-
-    load_scene stays the judge of everything else: when it refuses the scene, the photos are
-    screened (each exterior record matched to its image as load_scene does, each header read);
-    the bad records are commented out of a temporary copy of the exterior file (line numbers
-    kept) and the scene is loaded again from a temporary scene.toml that names the original
-    files. If that fails too, the first error is raised."""
-    try:
-        return load_scene(path), []
-    except SceneError as first:
-        try:
-            toml_path, bad = _unusable_photos(Path(path))
-        except SceneError:
-            raise first from None
-        if not bad:
-            raise
-        try:
-            scene = _load_without(toml_path, bad)
-        except SceneError:
-            raise first from None
-    for b in bad:
+    skipped instead of failing the run: returns (scene, [{"photo", "file", "reason"}])."""
+    scene = load_scene(path, skip_unusable_photos=True)
+    for b in scene.skipped:
         log.warning("skipped photo %s: %s: %s", b["photo"], b["file"], b["reason"])
-    return scene, [{k: b[k] for k in ("photo", "file", "reason")} for b in bad]
-
-
-def _unusable_photos(path: Path) -> tuple[Path, list[dict]]:
-    toml_path = path / SCENE_FILE if path.is_dir() else path
-    try:
-        return toml_path, _screen_photos(toml_path)
-    except (OSError, KeyError, TypeError, ValueError, AttributeError) as exc:   # load_scene's error stands
-        raise SceneError(f"{toml_path}: cannot screen the photos: {exc}") from None
-
-
-def _screen_photos(toml_path: Path) -> list[dict]:
-    from .formats.metashape_xml import read_calibration
-    from .formats.opk import read_opk
-
-    root = toml_path.parent
-    doc = tomllib.loads(toml_path.read_text(encoding="utf-8"))
-    images: list[tuple[Path, int]] = []
-    sizes = []
-    for i, st in enumerate(doc.get("sensors") or []):
-        cal = read_calibration(root / st["calibration"], allow_old_format=bool(st.get("allow_old_format", False)))
-        sizes.append((cal.width, cal.height))
-        pattern = os.path.join(glob.escape(str(root)), st["images"])
-        images += [(Path(m), i) for m in sorted(glob.glob(pattern, recursive=True)) if os.path.isfile(m)]
-    by_name: dict[str, list[int]] = {}
-    by_stem: dict[str, list[int]] = {}
-    for k, (img, _) in enumerate(images):
-        by_name.setdefault(img.name, []).append(k)
-        by_stem.setdefault(img.stem, []).append(k)
-    bad = []
-    for rec in read_opk(root / doc["exterior"]["path"]):
-        hits = by_name.get(rec.photo_id) or by_stem.get(rec.photo_id) or []
-        if not hits:
-            bad.append({"photo": rec.photo_id, "file": str(_expected_file(root, doc, rec.photo_id)),
-                        "reason": "image not found", "line": rec.line})
-        elif len(hits) == 1:
-            img, s = images[hits[0]]
-            try:
-                if read_image_size(img) != sizes[s]:
-                    bad.append({"photo": rec.photo_id, "file": str(img), "line": rec.line,
-                                "reason": f"image size is not the calibration's {sizes[s][0]} x {sizes[s][1]} px"})
-            except SceneError as exc:
-                msg = str(exc)
-                bad.append({"photo": rec.photo_id, "file": str(img), "line": rec.line,
-                            "reason": msg[len(str(img)) + 2:] if msg.startswith(f"{img}: ") else msg})
-    return bad
-
-
-def _expected_file(root: Path, doc: dict, photo_id: str) -> Path:
-    """Where a missing photo was looked for: the first images glob with its '*' as the PhotoID."""
-    sensors = doc.get("sensors") or [{}]
-    pattern = str(sensors[0].get("images", "*"))
-    if Path(photo_id).suffix or "*" not in pattern:
-        return root / Path(pattern).parent / photo_id
-    return root / pattern.replace("*", photo_id, 1)
-
-
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v) if v == v and abs(v) != float("inf") else ("nan" if v != v else ("inf" if v > 0 else "-inf"))
-    return json.dumps(str(v))
-
-
-def _load_without(toml_path: Path, bad: list[dict]) -> Scene:
-    root = toml_path.parent.resolve()
-    doc = tomllib.loads(toml_path.read_text(encoding="utf-8"))
-    exterior = root / doc["exterior"]["path"]
-    lines = exterior.read_bytes().split(b"\n")
-    for b in bad:
-        lines[b["line"] - 1] = b"# fxtex: skipped, " + b["reason"].encode("utf-8", "replace").replace(b"\n", b" ")
-    with tempfile.TemporaryDirectory(prefix="fxtex-scene-") as tmp:
-        tmp = Path(tmp)
-        (tmp / "exterior.txt").write_bytes(b"\n".join(lines))
-        out = [f"[buildings]\npath = {_toml_value(str(root / doc['buildings']['path']))}"]
-        for st in doc.get("sensors") or []:
-            st = dict(st, calibration=str(root / st["calibration"]),
-                      images=os.path.join(glob.escape(str(root)), st["images"]))
-            out.append("[[sensors]]\n" + "\n".join(f"{k} = {_toml_value(v)}" for k, v in st.items()))
-        out.append(f"[exterior]\npath = {_toml_value(str(tmp / 'exterior.txt'))}")
-        if doc.get("bake"):
-            out.append("[bake]\n" + "\n".join(f"{k} = {_toml_value(v)}" for k, v in doc["bake"].items()))
-        (tmp / SCENE_FILE).write_text("\n\n".join(out) + "\n", encoding="utf-8")
-        scene = load_scene(tmp / SCENE_FILE)
-    scene.root = toml_path.parent
-    scene.files = {"scene": toml_path, "buildings": toml_path.parent / doc["buildings"]["path"], "exterior": exterior}
-    return scene
+    return scene, [{k: b[k] for k in ("photo", "file", "reason")} for b in scene.skipped]
 
 
 # --------------------------------------------------------------------------- partition
@@ -1092,7 +984,6 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
     photo_ids = plan.photo_filter if plan.photo_filter is not None else [p.id for p in plan.scene.photos]
     photos = [PhotoReport(pid, *photo_sums.get(pid, [0, 0, 0.0])) for pid in photo_ids if pid not in skipped]
     result = BakeResult(plan.scene, plan.settings, plan.facades, {}, plan.layout, list(plan.targets), photos, timings)
-    chart_of = {fid: i for i, fid in enumerate(plan.targets)}
     facade_entries = [entries.get(f.id) or facade_report(result, f, -1) for f in sorted(plan.facades, key=lambda f: f.id)]
 
     npz = [np.load(out / CHUNK_DIR / c.name / TEXTURES_FILE) for c in plan.chunks]

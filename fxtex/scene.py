@@ -132,6 +132,8 @@ class Scene:
     root: Path | None = None
     warnings: list[str] = field(default_factory=list)
     files: dict[str, Path] = field(default_factory=dict)
+    #: photos left out by load_scene(skip_unusable_photos=True): {"photo", "file", "reason"}
+    skipped: list[dict] = field(default_factory=list)
 
     @cached_property
     def facades(self) -> list:
@@ -373,12 +375,16 @@ def _validate_settings(values: Mapping[str, Any], where) -> BakeSettings:
 _SENSOR_KEYS = {"calibration", "images", "label", "allow_old_format"}
 
 
-def load_scene(path: str | Path) -> Scene:
+def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene:
     """Read a scene folder (or its scene.toml) into a Scene.
 
     Reads the buildings, each sensor's calibration, the exterior orientations, and every matched
     image's header (size and EXIF orientation; nothing is decoded). Images with no orientation
-    are skipped with a warning (``Scene.warnings``). Raises SceneError naming file and line."""
+    are skipped with a warning (``Scene.warnings``). Raises SceneError naming file and line.
+
+    skip_unusable_photos : a photo whose image is missing or whose header cannot be read is left
+    out (listed in ``Scene.skipped`` and the warnings) instead of failing the load, as a render
+    farm run wants; an image whose size contradicts its calibration still fails."""
     path = Path(path)
     toml_path = path / SCENE_FILE if path.is_dir() else path
     root = toml_path.parent
@@ -448,11 +454,18 @@ def load_scene(path: str | Path) -> Scene:
         by_stem.setdefault(img.stem, []).append(k)
     used: dict[int, int] = {}                     # image index -> OPK line
     photos: list[Photo] = []
+    skipped_photos: list[dict] = []
     for rec in records:
         hits = by_name.get(rec.photo_id) or by_stem.get(rec.photo_id) or []
         if not hits:
-            raise SceneError(f"{exterior_path}:{rec.line}: photo {rec.photo_id!r} has no image "
-                             f"(no file named {rec.photo_id!r} or {rec.photo_id!r} + extension in the sensors' images globs)")
+            why = (f"photo {rec.photo_id!r} has no image "
+                   f"(no file named {rec.photo_id!r} or {rec.photo_id!r} + extension in the sensors' images globs)")
+            if not skip_unusable_photos:
+                raise SceneError(f"{exterior_path}:{rec.line}: {why}")
+            skipped_photos.append({"photo": rec.photo_id, "file": _expected_image(root, sensors_t, rec.photo_id),
+                                   "reason": "image not found", "line": rec.line})
+            warnings.append(f"{exterior_path}:{rec.line}: {why}; skipped")
+            continue
         if len(hits) > 1:
             names = ", ".join(str(images[k][0]) for k in hits)
             raise SceneError(f"{exterior_path}:{rec.line}: photo {rec.photo_id!r} matches {len(hits)} images: {names}")
@@ -463,7 +476,18 @@ def load_scene(path: str | Path) -> Scene:
         used[k] = rec.line
         img, s = images[k]
         sensor = sensors[s]
-        _check_image_size(img, sensor.calibration, sensor.source)
+        try:
+            _check_image_size(img, sensor.calibration, sensor.source)
+        except SceneError as exc:
+            # an unreadable header (corrupt or truncated file) can be skipped; a size that
+            # contradicts the calibration is a configuration error and always stops the load
+            if not skip_unusable_photos or "calibration" in str(exc):
+                raise
+            reason = str(exc)
+            skipped_photos.append({"photo": rec.photo_id, "file": str(img), "line": rec.line,
+                                   "reason": reason[len(str(img)) + 2:] if reason.startswith(f"{img}: ") else reason})
+            warnings.append(f"{reason}; photo {rec.photo_id!r} skipped")
+            continue
         photos.append(Photo(rec.photo_id, s, rec.exterior, img, sensor.calibration))
 
     for s, sensor in enumerate(sensors):
@@ -478,7 +502,16 @@ def load_scene(path: str | Path) -> Scene:
     photos.sort(key=lambda p: p.id)
     return Scene(buildings=buildings, sensors=sensors, photos=photos, origin=local_origin(buildings),
                  settings=settings, root=root, warnings=warnings,
-                 files={"scene": toml_path, "buildings": buildings_path, "exterior": exterior_path})
+                 files={"scene": toml_path, "buildings": buildings_path, "exterior": exterior_path},
+                 skipped=skipped_photos)
+
+
+def _expected_image(root: Path, sensors_t: list, photo_id: str) -> str:
+    """Where a missing photo was looked for: the first images glob with its '*' as the PhotoID."""
+    pattern = str(sensors_t[0].get("images", "*")) if sensors_t else "*"
+    if Path(photo_id).suffix or "*" not in pattern:
+        return str(root / Path(pattern).parent / photo_id)
+    return str(root / pattern.replace("*", photo_id, 1))
 
 
 def _label_sensors(sensors: list[Sensor]) -> list[Sensor]:

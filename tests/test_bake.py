@@ -4,7 +4,6 @@ Ground truth: a synthetic scene (fxtex.synth: pinhole GL render + OpenCV lens, n
 code) with known textures; visibility from a numpy ray cast (Truth.visible), not fxtex's renderer."""
 import json
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from fxtex.camera import (
-    Calibration, Camera, ExteriorOrientation, ground_sampling_distance, incidence_angle, opk_from_rotation,
+    Calibration, Camera, ground_sampling_distance, incidence_angle, opk_from_rotation,
     pixel_to_ray, project, rotation_from_opk, world_to_camera_cv,
 )
 

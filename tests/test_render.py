@@ -1,6 +1,5 @@
 """Depth + facade-ID pass: curved edges within the stated bound, nearest surface wins, distances exact."""
 import numpy as np
-import pytest
 
 from fxtex.camera import project
 from fxtex.gl.uniforms import camera_uniforms, set_uniforms

@@ -1,10 +1,8 @@
 """Texture-space resampling: filtering neither aliases when a texel covers many photo pixels nor
 when a photo pixel covers many texels; texels map to the right photo pixels (orientation of rows,
 columns, half-pixel convention)."""
-from dataclasses import replace
 
 import numpy as np
-import pytest
 
 from fxtex.camera import Calibration, ExteriorOrientation, project
 from fxtex.pipeline import bake

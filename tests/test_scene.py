@@ -330,3 +330,29 @@ def test_unreadable_files_are_scene_errors(tmp_path, monkeypatch):
     monkeypatch.setattr(pathlib.Path, "read_bytes", read_bytes)
     msg = error_of(load_scene, tmp_path)
     assert msg.startswith(f"{target}: ") and "Permission denied" in msg
+
+
+def test_unusable_photos_can_be_skipped_instead_of_failing(tmp_path):
+    """A render farm loads a scene with a missing and an unreadable photo, and goes on without them."""
+    from scenefiles import write_scene
+
+    root = write_scene(tmp_path, n_photos=4)
+    (root / "images" / "IMG_0001.jpg").unlink()
+    (root / "images" / "IMG_0002.jpg").write_bytes(b"not a jpeg at all")
+    with pytest.raises(SceneError):
+        load_scene(root)
+    scene = load_scene(root, skip_unusable_photos=True)
+    assert [p.id for p in scene.photos] == ["IMG_0000", "IMG_0003"]
+    files = {s["photo"]: s for s in scene.skipped}
+    assert files["IMG_0001"]["file"].endswith("IMG_0001.jpg") and files["IMG_0001"]["reason"] == "image not found"
+    assert files["IMG_0002"]["file"].endswith("IMG_0002.jpg") and files["IMG_0002"]["reason"]
+    assert sum("skipped" in w for w in scene.warnings) == 2
+
+
+def test_skipping_never_hides_a_size_that_contradicts_the_calibration(tmp_path):
+    from scenefiles import image_bytes, write_scene
+
+    root = write_scene(tmp_path, n_photos=2)
+    (root / "images" / "IMG_0001.jpg").write_bytes(image_bytes(10, 10))
+    with pytest.raises(SceneError, match="calibration"):
+        load_scene(root, skip_unusable_photos=True)
