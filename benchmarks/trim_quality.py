@@ -23,7 +23,7 @@ plain    evaluate.py's leak definition on the same texels: against the truth at 
 other    share of covered band texels whose photo shows another surface there (X' hidden in the
          true photo by the ray-cast oracle, or on another face), whatever its colour.
 coverage evaluate_bake's coverage (covered / seeable texels, seeded sample of 400 per facade).
-time     the trim stage of bake() (GPU pass, seconds), and the plain bake's total."""
+time     the trim stage of bake() (GPU pass, seconds) and the plain bake's total, both warm."""
 from __future__ import annotations
 
 import argparse
@@ -139,16 +139,21 @@ def band_figures(result, truth, band: dict[int, np.ndarray], max_texels: int | N
             "other": other / n if n else float("nan")}
 
 
-def measure(scene, truth, gl, max_texels: int | None = None, **trim_settings) -> dict:
-    """Bake ``scene`` without and with trimming (other passes off); the figures of both."""
+def measure(scene, truth, gl, max_texels: int | None = None, timing: bool = False, **trim_settings) -> dict:
+    """Bake ``scene`` without and with trimming (other passes off); the figures of both. timing :
+    bake both once more, warm (shaders compiled), for bake_s (plain bake) and trim_s (trim stage)."""
     base_settings = replace(scene.settings, **PLAIN)
-    t = time.perf_counter()
+    trim_settings = replace(base_settings, trim=True, **trim_settings)
     base = bake(scene, base_settings, keep_samples=True, gl=gl)
-    t_base = time.perf_counter() - t
-    trimmed = bake(scene, replace(base_settings, trim=True, **trim_settings), gl=gl)
+    trimmed = bake(scene, trim_settings, gl=gl)
     band = border_band(base)
-    out = {"band_texels": int(sum(b.sum() for b in band.values())), "bake_s": t_base,
+    out = {"band_texels": int(sum(b.sum() for b in band.values())), "bake_s": float("nan"),
            "trim_s": trimmed.timings.get("trim", float("nan"))}
+    if timing:
+        t = time.perf_counter()
+        bake(scene, base_settings, gl=gl)
+        out["bake_s"] = time.perf_counter() - t
+        out["trim_s"] = bake(scene, trim_settings, gl=gl).timings["trim"]
     for name, res in (("without", base), ("with", trimmed)):
         out[name] = band_figures(res, truth, band, max_texels)
         out[name]["coverage"] = evaluate_bake(res, truth, texels_per_facade=400, seed=1).coverage
@@ -170,7 +175,7 @@ def main() -> None:
         write_synthetic_scene(root, spec_for(args.size, args.seed), overwrite=True)
     gl = GLContext.shared()
     scene, truth = load_scene(root), load_truth(root / "truth")
-    r = measure(scene, truth, gl)
+    r = measure(scene, truth, gl, timing=True)
     print(f"renderer: {gl.renderer}; {os.cpu_count()} CPUs; scene {root.name}: {len(scene.photos)} photos, "
           f"orientation errors {POSITION_NOISE_M} m / {ANGLE_NOISE_DEG} deg")
     print(f"band: {r['band_texels']} texels within {BAND_TEXELS} texels of an occluded area")
@@ -180,7 +185,8 @@ def main() -> None:
         print(f"{name:10s} {100 * f['leak']:7.3f}% {100 * f['plain']:7.2f}% {100 * f['other']:7.2f}% {100 * f['coverage']:8.2f}%")
     w, t = r["without"], r["with"]
     print(f"leak cut by {100 * (1 - t['leak'] / w['leak']):.0f}%; coverage {100 * (t['coverage'] - w['coverage']):+.2f} points")
-    print(f"time: trim pass {r['trim_s']:.2f} s; the plain bake {r['bake_s']:.2f} s")
+    print(f"time (warm): trim pass {r['trim_s']:.2f} s; the plain bake {r['bake_s']:.2f} s "
+          f"(+{100 * r['trim_s'] / r['bake_s']:.0f}%)")
 
 
 if __name__ == "__main__":

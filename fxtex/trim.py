@@ -48,10 +48,12 @@ Settings (fxtex.settings.BakeSettings, defaults):
   trim_flat_std = 0.02      luminance standard deviation under which a profile counts as flat
 
 ``trim_samples`` runs on the GPU (shaders/trim_border.glsl: profiles, windows, one propagation
-pass per row; every sample of the scene packed on a few canvases); ``trim_reference`` is the
-numpy twin. They agree on the removal of >= 99.5 % of the examined texels (``TWIN_TOLERANCE``):
-float32 against float64 moves a texel across a threshold only where a quantity lies within about
-1e-4 of it (and such a flip can carry on outward along its path)."""
+pass per row, over the examined texels only; every sample cropped to its occluded area's
+neighbourhood and packed with the others on a few canvases); ``trim_reference`` is the numpy twin
+(whole sample, exact distances). Stated agreement (``TWIN_TOLERANCE``): the same decision on
+>= 99.5 % of the examined texels. A decision can differ only where float32 and float64 (or JFA
+and the exact distance) fall on two sides of a threshold, and then along the path outward from
+it; on the tests' crafted samples and on the 49 occluded samples of the test scene, none does."""
 from __future__ import annotations
 
 import logging
