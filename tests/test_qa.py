@@ -277,7 +277,8 @@ def test_chromium_renders_figures_table_and_thumbnails(demo_out, demo_report, ch
     assert dom.rows["grid photos"] == 1 + len(demo_report["photos"])
     assert len(dom.thumbs["grid buildings"]) == len(buildings)
     assert all((demo_out / src).exists() for src in dom.thumbs["grid buildings"])
-    assert "92.8 %" in chromium(demo_out / "report.html")            # overall coverage of the demo
+    coverage = f"{100 * demo_report['totals']['coverage']:.1f} %"
+    assert coverage in chromium(demo_out / "report.html")            # overall coverage of the demo
 
 
 def test_chromium_opens_a_buildings_facades_from_its_chunk(demo_out, demo_report, chromium):
