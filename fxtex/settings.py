@@ -16,7 +16,7 @@ class BakeSettings:
     # Passes after resampling (issue 4); with all four off the result is the plain master + fill bake.
     trim: bool = True                 # NCC trimming of wrong texels along occlusion borders (paper 2.5, trim.py)
     balance: bool = True              # per-photo linear-RGB gains solved jointly over the scene (balance.py)
-    consensus: bool = False           # reject samples that disagree with 3+ other photos (unmodelled occluders)
+    consensus: bool = True            # reject samples that disagree with the consensus of 3+ photos (consensus.py)
     blend: bool = True                # inverse-distance-weighted seamless mosaicking (paper 2.6, blend.py)
 
     # NCC border trimming
