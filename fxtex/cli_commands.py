@@ -17,7 +17,7 @@ from .errors import FxtexError
 log = logging.getLogger(__name__)
 
 #: Modules that add their own subcommands when present: each defines ``register_cli(sub)``.
-OPTIONAL_COMMAND_MODULES = ("fxtex.synth", "fxtex.pipeline", "fxtex.farm")
+OPTIONAL_COMMAND_MODULES = ("fxtex.synth", "fxtex.pipeline", "fxtex.farm", "fxtex.figures")
 #: ``fxtex info`` lists this many warnings, then a count of the rest.
 INFO_MAX_WARNINGS = 20
 
