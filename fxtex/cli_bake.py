@@ -12,19 +12,11 @@ import re
 import sys
 from dataclasses import fields, replace
 
-from .settings import BakeSettings
+from .settings import BakeSettings, help_of
 
 #: exit status of a run that completed but skipped input (cli.EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT: 0, 1, 2)
 EXIT_WARNINGS = 3
 
-_HELP = {
-    "texel_size": "metres per texel on the facade",
-    "max_incidence_deg": "texels seen at a larger incidence angle are unusable",
-    "trim": "NCC trimming of wrong texels along occlusion borders",
-    "balance": "per-photo colour balancing solved over the scene",
-    "consensus": "rejection of samples that disagree with 3+ photos (trees, cars)",
-    "blend": "distance-weighted seamless mosaicking",
-}
 
 
 def register(sub) -> None:
@@ -36,10 +28,10 @@ def register(sub) -> None:
         flag = f.name.replace("_", "-")
         if isinstance(f.default, bool):
             p.add_argument(f"--no-{flag}", dest=f.name, action="store_const", const=False, default=None,
-                           help=f"switch off: {_HELP.get(f.name, f.name)}")
+                           help=f"switch off: {help_of(f.name)}")
         else:
             p.add_argument(f"--{flag}", dest=f.name, type=type(f.default), default=None,
-                           help=f"{_HELP.get(f.name, f.name)} (default: scene.toml [bake], else {f.default})")
+                           help=f"{help_of(f.name)} (default: scene.toml [bake], else {f.default})")
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
