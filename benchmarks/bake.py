@@ -11,6 +11,7 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -57,23 +58,35 @@ def main() -> None:
             for p in scene.photos:
                 decode_image(p.image)
             decode = min(decode, time.perf_counter() - t)
-        bake(scene, gl=gl, photo_ids=[scene.photos[0].id])  # warm-up: shader compiles, first allocations
-        result = bake(scene, gl=gl)
+        plain = replace(scene.settings, trim=False, balance=False, consensus=False, blend=False)
+        bake(scene, gl=gl, photo_ids=[p.id for p in scene.photos[:3]])  # warm-up: shader compiles, first allocations
+        result = bake(scene, plain, gl=gl)
         tm = result.timings
+        full = bake(scene, gl=gl).timings
         texels = sum(int(t.mask.sum()) for t in result.textures.values())
         pairs = sum(p.facades_visible for p in result.photos)
-        rows.append((name, len(scene.buildings), len(scene.photos), len(result.textures), pairs, texels, decode, tm))
+        rows.append((name, len(scene.buildings), len(scene.photos), len(result.textures), pairs, texels, decode, tm, full))
     stages = ["facades", "layout", "gl setup", "decode (waiting)", "visibility", "depth + id", "resample",
               "imaging geometry", "mosaic", "total"]
     head = ["scene", "bldg", "photos", "facades", "photo x visible facade", "texels", "decode all (s)"] + stages + [
         "texels/s", "s per photo x facade (ms)", "bake / decode"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
-    for name, nb, nph, nf, pairs, texels, decode, tm in rows:
+    for name, nb, nph, nf, pairs, texels, decode, tm, _ in rows:
         cells = [name, nb, nph, nf, pairs, texels, f"{decode:.2f}"] + [f"{tm.get(s, 0.0):.2f}" for s in stages]
         cells += [f"{texels * nph / tm['total'] / 1e6:.2f} M", f"{1000 * tm['total'] / max(pairs, 1):.1f}",
                   f"{tm['total'] / decode:.2f}"]
         print("| " + " | ".join(map(str, cells)) + " |")
+    print()
+    passes = ["trim", "balance", "consensus", "mosaic"]
+    head = ["scene", "plain bake (s)"] + [f"{p} (s)" for p in passes] + ["bake with passes (s)", "with / plain"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for name, *_, tm, full in rows:
+        cells = [name, f"{tm['total']:.2f}"] + [f"{full.get(p, 0.0):.2f}" for p in passes]
+        cells += [f"{full['total']:.2f}", f"{full['total'] / tm['total']:.2f}"]
+        print("| " + " | ".join(cells) + " |")
+    print("(first table: the plain bake, master + fill, all passes off)")
     print("texels/s counts every facade texel once per photo (the resample work); bake / decode is the"
           " bake's wall time over decoding every photo once.")
 
