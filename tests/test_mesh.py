@@ -1,5 +1,4 @@
 """formats/mesh.py: our OBJ reader (exact float64, file:line errors) and the trimesh formats."""
-import time
 
 import numpy as np
 import pytest
@@ -173,14 +172,13 @@ def test_missing_file_and_unknown_extension_name_the_file(tmp_path):
         read_buildings(p)
 
 
-def test_obj_million_lines_parse_in_a_few_seconds(tmp_path):
-    cases = [box(origin=(LARGE_ORIGIN[0] + 20.5 * i, LARGE_ORIGIN[1], 0.0)) for i in range(71500)]
+def test_many_buildings_keep_their_names_order_and_exact_coordinates(tmp_path):
+    """(benchmarks/mesh.py times a 1e6-line file; this checks what such a file must give.)"""
+    cases = [box(origin=(LARGE_ORIGIN[0] + 20.5 * i, LARGE_ORIGIN[1], 0.0)) for i in range(3000)]
     p = write(tmp_path, obj_text(cases, [f"b{i}" for i in range(len(cases))]), "big.obj")
-    t0 = time.perf_counter()
     bs = read_buildings(p)
-    elapsed = time.perf_counter() - t0
-    assert len(bs) == len(cases) and bs[-1].vertices[0, 0] == LARGE_ORIGIN[0] + 20.5 * 71499
-    assert elapsed < 10.0, f"1e6-line OBJ took {elapsed:.1f} s"
+    assert [b.name for b in bs] == [f"b{i}" for i in range(len(cases))]
+    assert bs[-1].vertices[0, 0] == LARGE_ORIGIN[0] + 20.5 * 2999
 
 
 # ----------------------------------------------------------------------------- trimesh formats

@@ -1,5 +1,5 @@
 """load_scene / make_scene: matching, validation, local origin, lazy images (scene-format.md)."""
-import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -274,17 +274,21 @@ def test_make_scene_rejects_duplicate_ids():
     assert "duplicate" in error_of(make_scene, [_square()], [("p", SMALL_CAL, _eo(), img), ("p", SMALL_CAL, _eo(), img)])
 
 
-# ---------------------------------------------------------------------------------- speed
+# ---------------------------------------------------------------------------------- laziness
+# (the speed itself is measured by benchmarks/info.py, not asserted here)
 
 
-def test_loading_a_thousand_photos_takes_well_under_a_second(tmp_path):
+def test_loading_a_thousand_photos_decodes_none_of_them(tmp_path, monkeypatch):
     write_scene(tmp_path, 1000)
-    load_scene(tmp_path)                      # warm the page cache and imports
-    t = time.perf_counter()
+    import fxtex.scene as scene_module
+
+    def no_decode(*a, **k):
+        raise AssertionError("load_scene decoded a photo")
+
+    monkeypatch.setattr(scene_module, "decode_image", no_decode)
     scene = load_scene(tmp_path)
-    elapsed = time.perf_counter() - t
     assert len(scene.photos) == 1000
-    assert elapsed < 0.5, f"load_scene took {elapsed:.3f} s for 1000 photos"
+    assert all(isinstance(p.image, Path) for p in scene.photos)
 
 
 def _png_header_only(path, width, height):
