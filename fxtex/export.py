@@ -83,13 +83,13 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
     tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
     try:
         if tmp.exists() or tmp.is_symlink():   # left by an earlier process with our pid
-            _remove(tmp)
+            remove_path(tmp)
         tmp.mkdir()
         _write_all(result, tmp, write_facade_pngs)
         qa.write_qa_report(tmp)
         _commit(tmp, out, overwrite)
     except BaseException as exc:
-        _remove(tmp, missing_ok=True)
+        remove_path(tmp, missing_ok=True)
         if isinstance(exc, OSError) and not isinstance(exc, OutputError):
             raise OutputError(f"{out}: cannot write the output folder: {exc}") from exc
         raise
@@ -140,7 +140,7 @@ def _commit(tmp: Path, out: Path, overwrite: bool) -> None:
         raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
     aside = out.parent / f".{out.name}.old-{os.getpid()}"
     if aside.exists() or aside.is_symlink():
-        _remove(aside)
+        remove_path(aside)
     os.rename(out, aside)
     try:
         os.rename(tmp, out)
@@ -148,12 +148,13 @@ def _commit(tmp: Path, out: Path, overwrite: bool) -> None:
         os.rename(aside, out)   # put the old output back
         raise
     try:
-        _remove(aside)
+        remove_path(aside)
     except OSError as exc:
         log.warning("%s: could not delete the replaced output: %s", aside, exc)
 
 
-def _remove(path: Path, missing_ok: bool = False) -> None:
+def remove_path(path: Path, missing_ok: bool = False) -> None:
+    """Delete a file or a folder tree (a symlink itself, never its target)."""
     if path.is_dir() and not path.is_symlink():
         shutil.rmtree(path, ignore_errors=missing_ok)
     elif path.exists() or path.is_symlink():

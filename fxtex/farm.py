@@ -32,7 +32,6 @@ import hashlib
 import json
 import logging
 import os
-import shutil
 import socket
 import time
 from dataclasses import dataclass, field
@@ -43,6 +42,7 @@ import numpy as np
 
 from .atlas import AtlasLayout, build_pages, pack_charts
 from .errors import FxtexError, OutputError, SceneError
+from .export import remove_path
 from .facades import Facade, extract_facades
 from .scene import SCENE_FILE, Scene, load_scene
 from .settings import BakeSettings
@@ -364,7 +364,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
     t0 = time.perf_counter()
     folder.mkdir(parents=True, exist_ok=True)
     for stale in folder.glob(f".{chunk.name}.*"):    # left by a process killed while writing this chunk
-        _remove(stale)
+        remove_path(stale)
     photos = plan.chunk_photos[k - 1]
     if chunk.facades:
         result = bake(plan.scene, plan.settings, facade_ids=list(chunk.facades), photo_ids=photos,
@@ -399,7 +399,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
         (tmp / CHUNK_FILE).write_text(json.dumps(info, indent=1, allow_nan=False) + "\n", encoding="utf-8")
         _swap_in(tmp, final)
     except BaseException as exc:
-        _remove(tmp, missing_ok=True)
+        remove_path(tmp, missing_ok=True)
         if isinstance(exc, OSError):
             raise OutputError(f"{final}: cannot write the chunk: {exc}") from exc
         raise
@@ -412,18 +412,9 @@ def _swap_in(tmp: Path, final: Path) -> None:
         aside = final.parent / f".{final.name}.old-{socket.gethostname()}-{os.getpid()}"
         os.rename(final, aside)
         os.rename(tmp, final)
-        _remove(aside, missing_ok=True)
+        remove_path(aside, missing_ok=True)
     else:
         os.rename(tmp, final)
-
-
-def _remove(path: Path, missing_ok: bool = False) -> None:
-    if path.is_dir() and not path.is_symlink():
-        shutil.rmtree(path, ignore_errors=missing_ok)
-    elif path.exists() or path.is_symlink():
-        path.unlink()
-    elif not missing_ok:
-        raise FileNotFoundError(path)
 
 
 # --------------------------------------------------------------------------- city-wide colour gains
@@ -614,14 +605,14 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
         raise OutputError(f"{out}: was split into {manifest.get('chunks')} chunks, not {n}; pass --overwrite "
                           "to start again with the new split")
     if state == "replace" and not same_scene:
-        _remove(out)        # another scene's or a foreign OUT: give --overwrite to one task only
+        remove_path(out)        # another scene's or a foreign OUT: give --overwrite to one task only
     plan = plan_bake(scene_path, settings, n, facade_ids=facade_ids, photo_ids=photo_ids, scene=scene,
                      load_skipped=load_skipped)
     update_manifest(out, _init_manifest(plan, facade_pngs))
     if same_scene and manifest.get("chunks") != n:
         for old in (out / CHUNK_DIR).glob("*-of-*"):
             if not old.name.endswith(f"-of-{n}"):
-                _remove(old, missing_ok=True)
+                remove_path(old, missing_ok=True)
     summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
     cache = PhotoCache(photo_cache_bytes)
     if plan.needs_gains:
@@ -682,7 +673,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     work = out
     if state == "replace":
         work = out.parent / f".{out.name}.tmp-{os.getpid()}"
-        _remove(work, missing_ok=True)
+        remove_path(work, missing_ok=True)
     if chunks is None and state == "resume":
         chunks = manifest.get("chunks")
     client = cluster = None
@@ -699,7 +690,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         update_manifest(work, _init_manifest(plan, facade_pngs))
         for old in (work / CHUNK_DIR).glob("*") if (work / CHUNK_DIR).is_dir() else ():
             if not old.name.endswith(f"-of-{n}") or old.name.startswith("."):
-                _remove(old, missing_ok=True)       # another split's chunks, or left by a killed run
+                remove_path(old, missing_ok=True)       # another split's chunks, or left by a killed run
         summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
         if plan.needs_gains:        # phase 1: every chunk's colour statistics, then the city's gains
             todo = [c.k for c in plan.chunks if not stats_are_current(plan, c.k, work)]
@@ -709,7 +700,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
                                               photo_cache_bytes, summary, progress, say, phase="stats")
             if summary.failed:
                 if work != out:
-                    _remove(work, missing_ok=True)
+                    remove_path(work, missing_ok=True)
                 summary.seconds = time.perf_counter() - t0
                 return summary
             solve_city_gains(plan, work)
@@ -727,7 +718,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
                                           summary, progress, say, phase="bake")
         if summary.failed:      # not merged; the finished chunks stay for a rerun (unless OUT was to be replaced)
             if work != out:
-                _remove(work, missing_ok=True)
+                remove_path(work, missing_ok=True)
             summary.seconds = time.perf_counter() - t0
             return summary
         totals = merge(work, plan=plan, say=say)
@@ -739,7 +730,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
             _replace(work, out)
     except BaseException:
         if work != out:
-            _remove(work, missing_ok=True)
+            remove_path(work, missing_ok=True)
         raise
     finally:
         if client is not None:
@@ -762,14 +753,14 @@ def _run_chunks(plan, todo, work, workers, scheduler, client, cluster, cache_byt
 
 def _replace(work: Path, out: Path) -> None:
     aside = out.parent / f".{out.name}.old-{os.getpid()}"
-    _remove(aside, missing_ok=True)
+    remove_path(aside, missing_ok=True)
     os.rename(out, aside)
     try:
         os.rename(work, out)
     except BaseException:
         os.rename(aside, out)
         raise
-    _remove(aside, missing_ok=True)
+    remove_path(aside, missing_ok=True)
 
 
 def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
@@ -989,7 +980,7 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
     npz = [np.load(out / CHUNK_DIR / c.name / TEXTURES_FILE) for c in plan.chunks]
     try:
         tmp = out / f".merge.tmp-{socket.gethostname()}-{os.getpid()}"
-        _remove(tmp, missing_ok=True)
+        remove_path(tmp, missing_ok=True)
         tmp.mkdir()
         try:
             lay = plan.layout
@@ -1027,14 +1018,14 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
                 if old.stem.split("_")[-1].isdigit() and int(old.stem.split("_")[-1]) >= n_pages:
                     old.unlink()
             for folder in ("facades", qa.QA_FOLDER):
-                _remove(out / folder, missing_ok=True)
+                remove_path(out / folder, missing_ok=True)
                 if (tmp / folder).exists():
                     os.rename(tmp / folder, out / folder)
             for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, qa.REPORT_HTML]:
                 os.replace(tmp / name, out / name)
             os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
         finally:
-            _remove(tmp, missing_ok=True)
+            remove_path(tmp, missing_ok=True)
     finally:
         for z in npz:
             z.close()

@@ -27,13 +27,13 @@ from __future__ import annotations
 import logging
 from dataclasses import replace
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Mapping
 
 import numpy as np
 
 from .errors import FxtexError, OutputError
 from .gl.context import GLContext
-from .mosaic import NO_PHOTO, FacadeSample, mosaic_facade, photo_score
+from .mosaic import NO_PHOTO, mosaic_facade, photo_score
 from .resample import STATUS_NONE, STATUS_OUTSIDE, STATUS_TRIMMED, STATUS_USABLE
 
 log = logging.getLogger(__name__)

@@ -1570,7 +1570,6 @@ class Truth:
         """{camera label: share of the face's interior samples it sees at an incidence below
         COVERAGE_MAX_INCIDENCE_DEG}, for the cameras seeing any."""
         f = self.faces[face]
-        lo, hi = f.polygon_2d.min(axis=0), f.polygon_2d.max(axis=0)
         area = 0.5 * abs(np.sum(f.polygon_2d[:, 0] * np.roll(f.polygon_2d[:, 1], -1) - np.roll(f.polygon_2d[:, 0], -1) * f.polygon_2d[:, 1]))
         spacing = max(math.sqrt(area / COVERAGE_SAMPLES), 0.05)
         pts = self.interior_points(face, spacing, inset_m=min(0.2, 0.25 * spacing))
