@@ -211,15 +211,12 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                     resampler.upload_photo(image)
                     tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
                 with timer.stage("imaging geometry"):
-                    for fid, rgba in tex.items():
-                        s = _sample(photo_index[photo.id], rgba, masks[fid],
-                                    centres[fid], local[fid], cam, scene.origin)
-                        if s is not None:
-                            if prune:
-                                _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
-                            else:
-                                _keep_best(samples[fid], s, settings)
-                            rep.facades_served += 1
+                    for fid, s in _samples(photo_index[photo.id], tex, masks, centres, local, cam, scene.origin):
+                        if prune:
+                            _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
+                        else:
+                            _keep_best(samples[fid], s, settings)
+                        rep.facades_served += 1
             rep.seconds = time.perf_counter() - t_photo
             reports.append(rep)
             progress("photos", k + 1, len(photos), photo.id)
@@ -305,22 +302,37 @@ def _keep_sample(kept: list[FacadeSample], sample: FacadeSample, mask: np.ndarra
     kept[:] = keep
 
 
-def _sample(photo_index: int, rgba: np.ndarray, mask: np.ndarray, centres_local: np.ndarray, facade: Facade,
-            camera, origin: np.ndarray) -> FacadeSample | None:
-    """Statistics of one photo's texture of one facade; None when it supplies no polygon texel."""
-    usable = (rgba[..., 3] == STATUS_USABLE) & mask
-    n_mask = int(mask.sum())
-    n = int(usable.sum())
-    if n == 0 or n_mask == 0:
-        return None
-    # Means over at most STATS_TEXELS usable texels (evenly strided): the score needs means, not
-    # every texel, and this keeps the per-photo cost independent of facade size.
-    idx = np.flatnonzero(usable.ravel())
-    idx = idx[:: max(1, len(idx) // STATS_TEXELS)]
-    pts = centres_local[idx] + origin
-    inc = incidence_angle(pts, facade.normal, camera.exterior.position)
-    gsd = ground_sampling_distance(pts, camera, normals=facade.normal)
-    return FacadeSample(photo_index, rgba, n / n_mask, float(inc.mean()), float(np.nanmean(gsd)))
+def _samples(photo_index: int, textures: dict[int, np.ndarray], masks: list, centres: list, facades: list,
+             camera, origin: np.ndarray):
+    """(facade id, FacadeSample) for every resampled facade of one photo that supplies a polygon
+    texel, with its coverage and mean incidence / ground sampling distance.
+
+    The means are taken over at most STATS_TEXELS usable texels per facade (evenly strided): the
+    score needs means, not every texel. All facades' points go through the camera model at once."""
+    picked, order = [], []
+    for fid, rgba in textures.items():
+        usable = (rgba[..., 3] == STATUS_USABLE) & masks[fid]
+        n, n_mask = int(usable.sum()), int(masks[fid].sum())
+        if n == 0 or n_mask == 0:
+            continue
+        idx = np.flatnonzero(usable.ravel())
+        idx = idx[:: max(1, len(idx) // STATS_TEXELS)]
+        picked.append(centres[fid][idx])
+        order.append((fid, rgba, n / n_mask, len(idx)))
+    if not order:
+        return []
+    pts = np.concatenate(picked) + origin
+    normals = np.concatenate([np.broadcast_to(facades[fid].normal, (k, 3)) for fid, _, _, k in order])
+    inc = incidence_angle(pts, normals, camera.exterior.position)
+    gsd = ground_sampling_distance(pts, camera, normals=normals)
+    starts = np.cumsum([0] + [k for *_, k in order])[:-1]
+    counts = np.array([k for *_, k in order], np.float64)
+    mean_inc = np.add.reduceat(inc, starts) / counts
+    ok = np.isfinite(gsd)
+    mean_gsd = np.add.reduceat(np.where(ok, gsd, 0.0), starts) / np.maximum(np.add.reduceat(ok.astype(np.float64), starts), 1)
+    mean_gsd[np.add.reduceat(ok.astype(np.float64), starts) == 0] = np.nan
+    return [(fid, FacadeSample(photo_index, rgba, cov, float(mi), float(mg)))
+            for (fid, rgba, cov, _), mi, mg in zip(order, mean_inc, mean_gsd)]
 
 
 def register_cli(sub) -> None:
