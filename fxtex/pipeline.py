@@ -2,12 +2,15 @@
 
     facades      planar facades, outward normals, texture frames            (facades.py)
     layout       charts packed on atlas pages                               (atlas.py)
-    per photo:   visibility + imaging geometry (paper 2.2, 2.3)             (visibility.py)
+    resample_photos, per photo:                                             (resample_photos below)
+                 visibility + imaging geometry (paper 2.2, 2.3)             (visibility.py)
                  depth + facade-ID z-buffer (replaces the vector test 2.4)  (render.py)
                  texture-space resampling with occlusion marking            (resample.py)
-    mosaic       master photo per facade, filled from the others (2.5)      (mosaic.py)
-    atlas        pages with dilated gutters                                 (atlas.py)
-    export       OBJ/MTL, GLB, PNG pages, report.json                       (export.py)
+    post_passes  NCC border trimming (2.5)                                  (trim.py)
+                 colour balancing over the scene                            (balance.py)
+                 consensus of 3+ photos against unmodelled occluders        (consensus.py)
+    mosaic       master + fill in score order, IDW-blended seams (2.6)      (blend.py, mosaic.py)
+    export       atlas pages, OBJ/MTL, GLB, report.json, report.html        (atlas.py, export.py, qa.py)
 """
 from __future__ import annotations
 
@@ -157,7 +160,6 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         # local, dense numbering for the GPU passes: chart i = targets[i]
         local = [replace(f, id=i) for i, f in enumerate(targets)]
         photos = _select(scene.photos, photo_ids, lambda p: p.id, "photo")
-        photo_index = {p.id: i for i, p in enumerate(scene.photos)}
     with timer.stage("layout"):
         sizes = np.array([f.size for f in local]).reshape(-1, 2)
         if layout is None:
@@ -170,20 +172,67 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         corners = np.stack([facade_corners(f) for f in local]) if local else np.zeros((0, 5, 3))
         centres = [f.texel_centres(scene.origin).reshape(-1, 3) for f in local]
 
+    gl = gl or GLContext.shared()
+    charts = _Charts(all_facades, targets, local, layout, masks, corners, centres)
+    prune = prune_samples and not keep_samples and not (settings.trim or settings.balance or settings.consensus
+                                                         or settings.blend)
+    samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
+                                                load=photo_cache.get if photo_cache is not None else Photo.load,
+                                                prune=prune)
+    samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer)
+    with timer.stage("mosaic"):
+        if settings.blend:
+            from .blend import blend_facade
+            textures = {f.id: blend_facade(gl, samples[f.id], masks[f.id], settings) for f in local}
+        else:
+            textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
+    timer.seconds["total"] = time.perf_counter() - t_all
+    result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
+                        [f.id for f in targets], reports, timer.seconds,
+                        {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None,
+                        {targets[i].id: {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[i]}
+                         for i in range(len(local))},
+                        [f"{s['file']}: {s['reason']}" for s in skipped], skipped)
+    if out is not None:
+        from .export import write_output
+
+        with timer.stage("export"):
+            write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
+        timer.seconds["total"] = time.perf_counter() - t_all
+    return result
+
+
+@dataclass(frozen=True)
+class _Charts:
+    """The facades being baked and their per-chart arrays (chart i = local[i] = targets[i])."""
+
+    all_facades: list[Facade]       # every facade of the scene (all of them occlude)
+    targets: list[Facade]           # the baked ones, scene ids
+    local: list[Facade]             # the same, renumbered 0..n-1 for the GPU passes
+    layout: AtlasLayout
+    masks: list[np.ndarray]         # (h, w) bool polygon texels
+    corners: np.ndarray             # (n, 5, 3) float64 world: texture-rectangle corners and centre
+    centres: list[np.ndarray]       # (h*w, 3) float64 texel centres relative to the local origin
+
+
+def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts,
+                    timer: "_Timer", progress: Progress, *, load, prune: bool):
+    """Per photo (paper 2.2-2.4): visibility, depth + facade-ID z-buffer, texture-space resampling,
+    imaging geometry; decoding one photo ahead in a thread. Returns ({chart: [FacadeSample]},
+    [PhotoReport], [skipped photo])."""
+    local, masks, centres = charts.local, charts.masks, charts.centres
     samples: dict[int, list[FacadeSample]] = {f.id: [] for f in local}
     reports: list[PhotoReport] = []
     skipped: list[dict] = []
-    load = photo_cache.get if photo_cache is not None else Photo.load
-    prune = prune_samples and not keep_samples and not (settings.trim or settings.balance or settings.consensus
-                                                         or settings.blend)
-    gl = gl or GLContext.shared()
+    photo_index = {p.id: i for i, p in enumerate(scene.photos)}
     renderer = resampler = None
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-decode")
     try:
         with timer.stage("gl setup"):
             # every building occludes, whatever subset is being baked
-            renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, all_facades, scene.origin))
-            resampler = Resampler(gl, local, layout, scene.origin, depth_ids=np.array([f.id for f in targets]))
+            renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, charts.all_facades, scene.origin))
+            resampler = Resampler(gl, local, charts.layout, scene.origin,
+                                  depth_ids=np.array([f.id for f in charts.targets]))
         # decode one photo ahead while the GPU works on the current one
         pending = pool.submit(load, photos[0]) if photos else None
         for k, photo in enumerate(photos):
@@ -202,7 +251,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                 continue
             cam = photo.camera
             with timer.stage("visibility"):
-                vis = visible_facades(local, scene.buildings, cam, corners)
+                vis = visible_facades(local, scene.buildings, cam, charts.corners)
             rep.facades_visible = int(len(vis))
             if len(vis):
                 with timer.stage("depth + id"):
@@ -225,9 +274,14 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         for obj in (renderer, resampler):
             if obj is not None:
                 obj.release()
+    return samples, reports, skipped
 
-    # Passes over every photo's samples (issue 4), each switchable; all off = master + fill.
-    # Each takes and returns {facade: [FacadeSample]} (new arrays; STATUS_* alphas updated).
+
+def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],
+                settings: BakeSettings, n_photos: int, gains, timer: "_Timer") -> dict[int, list[FacadeSample]]:
+    """The passes over every photo's samples (issue 4), in order, each switchable; all off leaves
+    the samples as resampled (master + fill). Each takes and returns {facade: [FacadeSample]}
+    (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself."""
     if settings.trim:
         with timer.stage("trim"):
             from .trim import trim_samples
@@ -235,32 +289,13 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     if settings.balance:
         with timer.stage("balance"):
             from .balance import balance_samples
-            samples = balance_samples(gl, samples, masks, settings, n_photos=len(scene.photos),
+            samples = balance_samples(gl, samples, masks, settings, n_photos=n_photos,
                                       **({"gains": gains} if gains is not None else {}))
     if settings.consensus:
         with timer.stage("consensus"):
             from .consensus import consensus_samples
             samples = consensus_samples(gl, samples, masks, settings)
-    with timer.stage("mosaic"):
-        if settings.blend:
-            from .blend import blend_facade
-            textures = {f.id: blend_facade(gl, samples[f.id], masks[f.id], settings) for f in local}
-        else:
-            textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
-    timer.seconds["total"] = time.perf_counter() - t_all
-    result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
-                        [f.id for f in targets], reports, timer.seconds,
-                        {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None,
-                        {targets[i].id: {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[i]}
-                         for i in range(len(local))},
-                        [f"{s['file']}: {s['reason']}" for s in skipped], skipped)
-    if out is not None:
-        from .export import write_output
-
-        with timer.stage("export"):
-            write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
-        timer.seconds["total"] = time.perf_counter() - t_all
-    return result
+    return samples
 
 
 def _skipped(photo, exc: Exception) -> dict:
