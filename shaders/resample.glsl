@@ -37,6 +37,7 @@ layout(location = 0) out vec4 out_color;
 const float STATUS_OCCLUDED = 1.0;
 const float STATUS_OUTSIDE = 2.0;
 const float STATUS_GRAZING = 3.0;
+const float BIAS_MAX_INCIDENCE_DEG = 85.0;  // tan() of the bias is capped here (it grows without bound at 90)
 
 // The surface seen at photo pixel q does not hide the texel (distance dist from the camera).
 bool unoccluded(ivec2 q, float dist, float bias) {
@@ -71,7 +72,7 @@ void main() {
     // The depth along a pixel's footprint varies by about footprint * tan(incidence): grazing
     // views need the larger bias (capped at 85 degrees).
     float footprint = dist / cam_f;
-    float bias = depth_bias_m + depth_bias_px * footprint * tan(radians(min(inc, 85.0)));
+    float bias = depth_bias_m + depth_bias_px * footprint * tan(radians(min(inc, BIAS_MAX_INCIDENCE_DEG)));
     ivec2 q = ivec2(floor(p.xy));
     if (!unoccluded(q, dist, bias)) {
         out_color = vec4(filtered, STATUS_OCCLUDED / 255.0);
