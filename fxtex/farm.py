@@ -256,7 +256,7 @@ def plan_bake(scene_path: str | Path, settings: BakeSettings | None = None, n_ch
     chunk_photos: list[list[str]] = [[] for _ in chunks]
     occluders: list[set[int]] = [set() for _ in chunks]
     for p in photos:
-        seen = visible_facades(facades, scene.buildings, p.camera, corners)
+        seen = visible_facades(facades, p.camera, corners)
         hit = {chunk_of[facades[i].id] for i in seen.tolist() if facades[i].id in chunk_of}
         buildings = {facades[i].building for i in seen.tolist()}
         for j in sorted(hit):

@@ -251,7 +251,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                 continue
             cam = photo.camera
             with timer.stage("visibility"):
-                vis = visible_facades(local, scene.buildings, cam, charts.corners)
+                vis = visible_facades(local, cam, charts.corners)
             rep.facades_visible = int(len(vis))
             if len(vis):
                 with timer.stage("depth + id"):

@@ -10,7 +10,6 @@ import numpy as np
 
 from .camera import Camera, incidence_angle, project
 from .facades import Facade
-from .scene import Building
 
 
 def facade_corners(facade: Facade) -> np.ndarray:
@@ -21,8 +20,7 @@ def facade_corners(facade: Facade) -> np.ndarray:
     return facade.origin + uv[:, :1] * facade.u_axis + uv[:, 1:] * facade.v_axis
 
 
-def visible_facades(facades: list[Facade], buildings: list[Building], camera: Camera,
-                    corners: np.ndarray | None = None) -> np.ndarray:
+def visible_facades(facades: list[Facade], camera: Camera, corners: np.ndarray | None = None) -> np.ndarray:
     """Ids of the facades this camera may see: front-facing and not wholly off the frame.
 
     corners : optional (n, 5, 3) float64 from ``facade_corners`` for every facade (cache it across
@@ -38,10 +36,12 @@ def visible_facades(facades: list[Facade], buildings: list[Building], camera: Ca
     uv = project(corners[:, :4].reshape(-1, 3), camera).reshape(n, 4, 2)
     cal = camera.calibration
     behind = np.isnan(uv[..., 0])
+    # all four corners beyond one side of the frame; a NaN corner (behind the camera) compares
+    # False, so a facade partly behind the camera is never called off-frame
     with np.errstate(invalid="ignore"):
         off = (
             (uv[..., 0] < 0).all(axis=1) | (uv[..., 0] > cal.width).all(axis=1)
             | (uv[..., 1] < 0).all(axis=1) | (uv[..., 1] > cal.height).all(axis=1)
         )
-    keep = facing & ~behind.all(axis=1) & (~off | behind.any(axis=1))
+    keep = facing & ~behind.all(axis=1) & ~off
     return np.nonzero(keep)[0].astype(np.int64)
