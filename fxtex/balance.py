@@ -11,6 +11,8 @@ polygon texels usable in both samples (alpha STATUS_USABLE; in neither photo sat
 channel darker than DARK_LINEAR), the per-texel log ratio log(c_j / c_i) per channel; its robust
 location (median, then Tukey-biweight iterations, so that an occluder seen by one photo only, e.g.
 a tree, does not drag it) is the pair's ``log_ratio``; the number of such texels is its weight.
+The ratios are taken over an evenly strided subset of each facade's texels and located from
+histograms (no sort per pair): a location needs a few hundred texels, not every one.
 
 Solve (``solve_gains``). One weighted least-squares system per channel over the whole scene, in
 x_i = log g_i: for every (facade, pair) statistic ``x_i - x_j = log_ratio`` with weight = overlap
@@ -47,10 +49,13 @@ DARK_LINEAR = 0.004
 SATURATED_U8 = 250
 #: a (facade, pair) overlap with fewer usable texels than this gives no statistic
 MIN_OVERLAP_TEXELS = 32
-#: at most this many texels (evenly strided) enter one pair's robust location
-MAX_PAIR_TEXELS = 1024
-#: the log ratios are binned about their median for the robust location: bin width, log units, and
-#: the half-width of the window in bins (+-0.4: a texel whose ratio is 50 % off the median is an
+#: a facade's statistics are taken over an evenly strided subset of at most this many of its polygon
+#: texels (a pair's weight counts the texels the subset stands for); of a pair's overlap in it, at
+#: most MAX_PAIR_TEXELS (evenly strided) enter the pair's robust location
+MAX_FACADE_TEXELS = 4096
+MAX_PAIR_TEXELS = 512
+#: the log ratios are binned about their coarse median (COARSE_BIN) for the robust location: bin
+#: width, log units, and the half-width of the window in bins (+-0.4: a texel whose ratio is 50 % off the median is an
 #: outlier for any pair)
 LOG_RATIO_BIN = 0.002
 BIWEIGHT_WINDOW_BINS = 200
@@ -130,18 +135,38 @@ _LOG_LINEAR = np.log(np.maximum(srgb_to_linear(np.arange(256) / np.float32(255))
 #: the first 8-bit level whose linear value exceeds DARK_LINEAR
 _DARK_U8 = int(np.argmax(srgb_to_linear(np.arange(256) / np.float32(255)) > DARK_LINEAR))
 _N_BINS = 2 * BIWEIGHT_WINDOW_BINS + 1
+#: the log ratios are first counted on a coarse grid (bin width, log units, over +-COARSE_RANGE, which
+#: holds every ratio of two 8-bit levels above level 0); its median is where the fine histogram
+#: (LOG_RATIO_BIN, +-BIWEIGHT_WINDOW_BINS bins) is centred
+COARSE_BIN = 0.02
+COARSE_RANGE = 6.4
+_N_COARSE = int(round(2 * COARSE_RANGE / COARSE_BIN))
 #: histogram rows (pair x channel) per batch of the robust location (bounds memory)
 _BATCH_ROWS = 4096
+
+
+def histogram_median(hist: np.ndarray, edge0: float, width: float) -> np.ndarray:
+    """Per row of ``hist`` (r, k) counts, bin i = [edge0 + i width, edge0 + (i + 1) width): the value
+    below which half the row's counts lie, counts spread evenly over their bin. (r,) float64."""
+    hist = np.asarray(hist, np.float64)
+    cdf = np.cumsum(hist, axis=1)
+    half = cdf[:, -1] / 2
+    rows = np.arange(len(hist))
+    k = np.minimum((cdf < half[:, None]).sum(axis=1), hist.shape[1] - 1)  # the bin that reaches half
+    below = np.where(k > 0, cdf[rows, np.maximum(k - 1, 0)], 0.0)
+    frac = (half - below) / np.maximum(hist[rows, k], 1e-300)
+    return edge0 + width * (k + np.clip(frac, 0.0, 1.0))
 
 
 def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     """The Tukey-biweight location of each row of a histogram of log ratios, log units.
 
     hist : (r, 2 W + 1) float64 counts, bin k centred at start + (k - W) LOG_RATIO_BIN
-    (W = BIWEIGHT_WINDOW_BINS; values outside the window are not counted); start : (r,) float64, the
-    row's median. Scale: 1.4826 MAD (bisection on the interpolated CDF; counts outside the window
-    count as farther than it), floored at BIWEIGHT_MIN_SIGMA; then BIWEIGHT_ITERATIONS re-weightings
-    with weight 0 beyond BIWEIGHT_C sigmas. Returns (r,) float64."""
+    (W = BIWEIGHT_WINDOW_BINS; values outside the window are not counted); start : (r,) float64,
+    where the row's window is centred (near its median). From the counts: the median m
+    (``histogram_median``), the scale 1.4826 MAD about m (bisection on the interpolated CDF),
+    floored at BIWEIGHT_MIN_SIGMA; then BIWEIGHT_ITERATIONS re-weightings from m, weight 0 beyond
+    BIWEIGHT_C sigmas. Returns (r,) float64."""
     hist = np.asarray(hist, np.float64)
     r, nb = hist.shape
     W = (nb - 1) // 2
@@ -149,29 +174,81 @@ def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     cdf = np.concatenate([np.zeros((r, 1)), np.cumsum(hist, axis=1)], axis=1)
     total = hist.sum(axis=1)
     rows = np.arange(r)
+    median = histogram_median(hist, -LOG_RATIO_BIN * (W + 0.5), LOG_RATIO_BIN)
 
-    def mass_within(rad):  # counts within rad of the start, from the CDF interpolated over bins
-        def cdf_at(x):
-            t = np.clip(x / LOG_RATIO_BIN + W + 0.5, 0, nb)
-            k = np.minimum(t.astype(np.int64), nb - 1)
-            return cdf[rows, k] + (t - k) * hist[rows, k]
-        return cdf_at(rad) - cdf_at(-rad)
+    def cdf_at(x):  # counts below offset x, interpolated over bins
+        t = np.clip(x / LOG_RATIO_BIN + W + 0.5, 0, nb)
+        k = np.minimum(t.astype(np.int64), nb - 1)
+        return cdf[rows, k] + (t - k) * hist[rows, k]
 
     half = total / 2
-    lo, hi = np.zeros(r), np.full(r, LOG_RATIO_BIN * (W + 1))
+    lo, hi = np.zeros(r), np.full(r, 2 * LOG_RATIO_BIN * (W + 1))
     for _ in range(16):  # MAD about the median: the radius that holds half the counts
         mid = (lo + hi) / 2
-        inside = mass_within(mid) >= half
+        inside = cdf_at(median + mid) - cdf_at(median - mid) >= half
         hi = np.where(inside, mid, hi)
         lo = np.where(inside, lo, mid)
     sigma = np.maximum(1.4826 * hi, BIWEIGHT_MIN_SIGMA)
-    mu = np.zeros(r)
+    # the iterations over the filled bins only (a row holds at most MAX_PAIR_TEXELS counts)
+    filled = np.flatnonzero(hist)
+    row, x, count = filled // nb, offsets[filled % nb], hist.reshape(-1)[filled]
+    scale = 1.0 / (BIWEIGHT_C * sigma)
+    mu = median
     for _ in range(BIWEIGHT_ITERATIONS):
-        u = (offsets[None, :] - mu[:, None]) / (BIWEIGHT_C * sigma[:, None])
-        w = hist * np.square(np.maximum(1 - u * u, 0))
-        sw = w.sum(axis=1)
-        mu = np.where(sw > 0, (w @ offsets) / np.maximum(sw, 1e-300), mu)  # all rejected: keep the median
+        u = (x - mu[row]) * scale[row]
+        w = count * np.square(np.maximum(1 - u * u, 0))
+        sw = np.bincount(row, w, r)
+        mu = np.where(sw > 0, np.bincount(row, w * x, r) / np.maximum(sw, 1e-300), mu)  # all rejected: keep the median
     return np.asarray(start, np.float64) + mu
+
+
+def _locate(d: np.ndarray, row: np.ndarray, n_rows: int) -> np.ndarray:
+    """Robust location of each row's log ratios. d : (k, 3) float32 log ratios, row : (k,) int64 the
+    pair (0 .. n_rows / 3 - 1) of each; returns (n_rows,) float64, row = 3 pair + channel."""
+    rows = (3 * row[:, None] + np.arange(3)[None, :]).ravel()
+    v = d.ravel()
+    coarse = np.clip(((v + np.float32(COARSE_RANGE)) / np.float32(COARSE_BIN)).astype(np.int64), 0, _N_COARSE - 1)
+    hist = np.bincount(rows * _N_COARSE + coarse, minlength=n_rows * _N_COARSE).reshape(n_rows, _N_COARSE)
+    start = histogram_median(hist, -COARSE_RANGE, COARSE_BIN)
+    off = v - start.astype(np.float32)[rows]
+    keep = np.abs(off) < np.float32(LOG_RATIO_BIN * (BIWEIGHT_WINDOW_BINS + 0.5))
+    bins = np.rint(off[keep] / np.float32(LOG_RATIO_BIN)).astype(np.int64) + BIWEIGHT_WINDOW_BINS
+    fine = np.bincount(rows[keep] * _N_BINS + bins, minlength=n_rows * _N_BINS).reshape(n_rows, _N_BINS)
+    return robust_location(fine, start)
+
+
+def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
+    """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels, (k, 3) float32 log ratios of
+    the strided subsets, (k,) int64 pair of each), pairs of >= MIN_OVERLAP_TEXELS only."""
+    group = sorted(group, key=lambda s: s.photo)
+    for a, b in zip(group, group[1:]):
+        if a.photo == b.photo:
+            raise ValueError(f"facade {fid}: photo {a.photo} has two samples")
+    for s in group:
+        if s.rgba.shape[:2] != mask.shape:
+            raise ValueError(f"facade {fid}, photo {s.photo}: sample {s.rgba.shape[:2]} != mask {mask.shape}")
+    poly = np.flatnonzero(mask.reshape(-1))
+    stride = -(-len(poly) // MAX_FACADE_TEXELS)
+    poly = poly[::stride]  # the facade's evenly strided subset
+    rgba = np.stack([s.rgba.reshape(-1, 4)[poly] for s in group])  # (n, P, 4)
+    r, g, b = rgba[..., 0], rgba[..., 1], rgba[..., 2]
+    valid = ((rgba[..., 3] == STATUS_USABLE) & (np.minimum(np.minimum(r, g), b) >= _DARK_U8)
+             & (np.maximum(np.maximum(r, g), b) < SATURATED_U8))
+    ia, ib = np.triu_indices(len(group), 1)  # pairs in the order (0, 1), (0, 2), ..., (1, 2), ...
+    both = valid[ia] & valid[ib]
+    count = np.count_nonzero(both, axis=1)
+    texels = count * stride  # overlap texels the subset stands for
+    ok = texels >= MIN_OVERLAP_TEXELS
+    ia, ib, both, count, texels = ia[ok], ib[ok], both[ok], count[ok], texels[ok]
+    # every step-th texel of each pair's overlap in the subset, step = ceil(count / MAX_PAIR_TEXELS)
+    pair, texel = np.nonzero(both)  # by pair, then texel
+    first = np.concatenate([[0], np.cumsum(count)[:-1]])
+    step = -(-count // MAX_PAIR_TEXELS)
+    take = (np.arange(len(pair)) - first[pair]) % step[pair] == 0
+    pair, texel = pair[take], texel[take]
+    d = _LOG_LINEAR[rgba[ib[pair], texel, :3]] - _LOG_LINEAR[rgba[ia[pair], texel, :3]]
+    photos = np.array([s.photo for s in group], np.int64)
+    return np.stack([photos[ia], photos[ib]], axis=1), texels, d, pair
 
 
 def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
@@ -182,62 +259,39 @@ def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
     masks : masks[facade id] (h, w) bool, the facade's polygon texels.
     Overlap of a pair: polygon texels usable in both samples, neither saturated (SATURATED_U8) nor
     dark (DARK_LINEAR) in either; over an evenly strided subset of at most MAX_PAIR_TEXELS of them,
-    per channel, the median of the log ratios, then their ``robust_location`` (binned about it). Returns an OverlapStats
-    with one row per (facade, pair) of >= MIN_OVERLAP_TEXELS such texels, weight = their count."""
-    meta: list[tuple[int, int, int, int]] = []  # (photo i, photo j, facade, texels)
-    ratios: list[np.ndarray] = []
-    pending: list[np.ndarray] = []  # flat histogram indices (row * bins + bin) not yet located
-    starts: list[np.ndarray] = []    # (3,) medians of those rows
-    n_pending = 0
+    per channel, the ``robust_location`` of the log ratios (counted on a COARSE_BIN grid, then in
+    LOG_RATIO_BIN bins about its median). Returns an OverlapStats with one row per (facade, pair) of
+    >= MIN_OVERLAP_TEXELS such texels, weight = their count. Each row depends on its facade's
+    samples only (a chunk's rows equal the whole scene's)."""
+    pairs, counts, facades, located = [], [], [], []
+    batch_d, batch_pair, n_batch = [], [], 0
 
     def flush():
-        nonlocal pending, starts, n_pending
-        if n_pending:
-            first = sum(len(x) for x in ratios)  # rows located so far
-            idx = np.concatenate(pending) - first * _N_BINS
-            hist = np.bincount(idx, minlength=n_pending * _N_BINS).reshape(-1, _N_BINS)
-            ratios.append(robust_location(hist, np.concatenate(starts)))
-        pending, starts, n_pending = [], [], 0
+        nonlocal batch_d, batch_pair, n_batch
+        if n_batch:
+            located.append(_locate(np.concatenate(batch_d), np.concatenate(batch_pair), 3 * n_batch))
+        batch_d, batch_pair, n_batch = [], [], 0
 
     for fid in sorted(samples):
-        group = sorted(samples[fid], key=lambda s: s.photo)
-        if len(group) < 2:
+        if len(samples[fid]) < 2:
             continue
-        mask = np.asarray(masks[fid], bool)
-        rgbs, valid = [], []
-        for s in group:
-            if s.rgba.shape[:2] != mask.shape:
-                raise ValueError(f"facade {fid}, photo {s.photo}: sample {s.rgba.shape[:2]} != mask {mask.shape}")
-            r, g, b = (s.rgba[..., c].reshape(-1) for c in range(3))
-            lo, hi = np.minimum(np.minimum(r, g), b), np.maximum(np.maximum(r, g), b)
-            valid.append(((s.rgba[..., 3] == STATUS_USABLE) & mask).reshape(-1) & (lo >= _DARK_U8) & (hi < SATURATED_U8))
-            rgbs.append(s.rgba.reshape(-1, 4))
-        for a in range(len(group)):
-            for b in range(a + 1, len(group)):
-                if group[a].photo == group[b].photo:
-                    raise ValueError(f"facade {fid}: photo {group[a].photo} has two samples")
-                idx = np.flatnonzero(valid[a] & valid[b])
-                n = len(idx)
-                if n < MIN_OVERLAP_TEXELS:
-                    continue
-                idx = idx[:: -(-n // MAX_PAIR_TEXELS)]  # evenly strided subset
-                d = (_LOG_LINEAR[rgbs[b][idx, :3].T] - _LOG_LINEAR[rgbs[a][idx, :3].T])  # (3, k) float32
-                med = np.median(d, axis=1).astype(np.float64)
-                bins = np.rint((d - med[:, None].astype(np.float32)) / np.float32(LOG_RATIO_BIN)).astype(np.int64)
-                bins += BIWEIGHT_WINDOW_BINS + (3 * len(meta) + np.arange(3)[:, None]) * _N_BINS
-                keep = np.abs(d - med[:, None].astype(np.float32)) < np.float32(LOG_RATIO_BIN * (BIWEIGHT_WINDOW_BINS + 0.5))
-                pending.append(bins[keep])
-                starts.append(med)
-                meta.append((group[a].photo, group[b].photo, fid, n))
-                n_pending += 3
-                if n_pending >= _BATCH_ROWS:
-                    flush()
+        p, count, d, pair = _facade_log_ratios(fid, samples[fid], np.asarray(masks[fid], bool))
+        if not len(p):
+            continue
+        pairs.append(p)
+        counts.append(count)
+        facades.append(np.full(len(p), fid, np.int64))
+        batch_d.append(d)
+        batch_pair.append(pair + n_batch)
+        n_batch += len(p)
+        if 3 * n_batch >= _BATCH_ROWS:
+            flush()
     flush()
-    if not meta:
+    if not pairs:
         return OverlapStats.empty()
-    m = np.array(meta, np.int64)
-    return OverlapStats(m[:, :2].copy(), np.concatenate(ratios).reshape(-1, 3),
-                        np.repeat(m[:, 3:4].astype(np.float64), 3, axis=1), m[:, 2].copy())
+    weight = np.repeat(np.concatenate(counts).astype(np.float64)[:, None], 3, axis=1)
+    return OverlapStats(np.concatenate(pairs), np.concatenate(located).reshape(-1, 3), weight,
+                        np.concatenate(facades))
 
 
 # --------------------------------------------------------------------------------------------
