@@ -3,9 +3,12 @@
 ``distance_to_area(gl, area, cap)`` gives, for every texel of a (h, w) grid, the Euclidean distance
 in texels (centre to centre) to the nearest texel of ``area`` — 0 inside it — capped at ``cap``:
 texels farther away, and every texel when the area is empty, get ``cap``. The paper indexes these
-distances by repeated morphological erosion; here the GPU computes them by jump flooding
-(shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over int32 SSBOs, ping-pong), which is
-exact except in rare configurations (see ``JFA_TOLERANCE``).
+distances by repeated morphological erosion; here the GPU computes them, for the small caps the
+passes use (cap <= ``EXACT_MAX_CAP``), exactly in two separable passes (shaders/distance_exact.glsl:
+per column the nearest area texel within the cap, then per row the nearest of those columns' —
+O(cap) per texel at worst, O(1) inside and next to the area, where most texels of a crop lie), and
+for larger caps by jump flooding (shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over
+int32 SSBOs, ping-pong), which is exact except in rare configurations (see ``JFA_TOLERANCE``).
 
 ``distance_to_areas(gl, areas, cap)`` does many masks in one set of dispatches: they are packed on
 shelves of a canvas, each texel labelled with its mask, and seeds are accepted only from the same
@@ -22,7 +25,7 @@ import numpy as np
 
 from .gl.context import GLContext
 
-#: compute work group (shaders/distance_jfa.glsl: local_size 8 x 8)
+#: compute work group (shaders/distance_jfa.glsl, distance_exact.glsl: local_size 8 x 8)
 _GROUP = 8
 #: width of the packing canvas, texels (a mask wider than this gets a canvas of its own width)
 CANVAS_WIDTH = 2048
@@ -30,7 +33,11 @@ CANVAS_WIDTH = 2048
 MAX_CANVAS_TEXELS = 1 << 22
 #: largest side of a canvas, texels (seeds are packed as 16-bit x and y)
 MAX_SIDE = 1 << 15
-#: Stated accuracy of the GPU result against the exact reference, on random blobs: the share of
+#: caps up to this many texels get the exact separable passes (work per texel grows with the cap;
+#: jump flooding's with its log); reach = ceil(cap) - 1 must stay below 255 (a byte)
+EXACT_MAX_CAP = 32.0
+#: Stated accuracy of the jump flooding (caps above EXACT_MAX_CAP; below, the result is exact) against
+#: the exact reference, on random blobs: the share of
 #: texels that are exact (|error| <= 1e-4 texel), and of those within 1 texel. JFA with the two
 #: extra passes (steps 2, 1: "JFA+2") is exact almost everywhere; its rare misses are a seed
 #: slightly nearer than the one found, hidden behind a Voronoi cell that was cut off.
@@ -186,9 +193,59 @@ def _check_area(area, name: str) -> np.ndarray:
 
 
 def flood_canvas(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer=None):
-    """Jump flooding over one canvas: area, labels : (H, W) bool / int32 (tile per texel, -1 =
-    none). Returns a moderngl Buffer of H * W float32 capped distances (texels, row-major), which
-    the caller releases. ``labels_buffer`` : the labels already on the GPU (else uploaded here)."""
+    """Distances over one canvas: area, labels : (H, W) bool / int32 (tile per texel, -1 = none;
+    below 2 ** 23). Returns a moderngl Buffer of H * W float32 capped distances (texels,
+    row-major), which the caller releases. ``labels_buffer`` : the labels already on the GPU (else
+    uploaded here). Exact (two separable passes) for cap <= EXACT_MAX_CAP, jump flooding above."""
+    if labels.size and int(labels.max()) >= 1 << 23:  # the exact passes pack the label with a byte
+        raise ValueError(f"{int(labels.max()) + 1} tiles on a canvas: at most {1 << 23}")
+    if cap <= EXACT_MAX_CAP:
+        return _flood_exact(gl, area, labels, cap, labels_buffer)
+    return _flood_jfa(gl, area, labels, cap, labels_buffer)
+
+
+def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
+    """shaders/distance_exact.glsl: a column pass, then a row pass over |dx|, |dy| <= ceil(cap) - 1."""
+    H, W = area.shape
+    bits = np.packbits(area.ravel(), bitorder="little")  # bit i & 31 of uint32 word i >> 5: texel i
+    bits = np.pad(bits, (0, -bits.size % 4))
+    ctx = gl.ctx
+    columns = gl.program("distance_exact", PASS=0)
+    rows = gl.program("distance_exact", PASS=1)
+    groups = ((W + _GROUP - 1) // _GROUP, (H + _GROUP - 1) // _GROUP, 1)
+    reach = max(int(np.ceil(cap)) - 1, 0)
+    bufs = []
+    out = None
+    try:
+        a = ctx.buffer(bits.tobytes() if bits.size else b"\0" * 4); bufs.append(a)
+        if labels_buffer is None:
+            labels_buffer = ctx.buffer(np.ascontiguousarray(labels, np.int32).tobytes()); bufs.append(labels_buffer)
+        col = ctx.buffer(reserve=H * W * 4); bufs.append(col)
+        out = ctx.buffer(reserve=H * W * 4)
+        a.bind_to_storage_buffer(0)
+        labels_buffer.bind_to_storage_buffer(1)
+        col.bind_to_storage_buffer(2)
+        out.bind_to_storage_buffer(3)
+        for prog in (columns, rows):
+            prog["size"].value = (W, H)
+            prog["reach"].value = reach
+        rows["cap"].value = float(cap)
+        columns.run(*groups)
+        ctx.memory_barrier()
+        rows.run(*groups)
+        ctx.memory_barrier()
+        gl.check("distance_exact")
+        result, out = out, None
+        return result
+    finally:
+        for buf in bufs:
+            buf.release()
+        if out is not None:
+            out.release()
+
+
+def _flood_jfa(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
+    """shaders/distance_jfa.glsl: jump flooding, log2(cap) + 2 passes (JFA_TOLERANCE)."""
     H, W = area.shape
     yy, xx = np.mgrid[:H, :W].astype(np.int32)
     seeds = np.where(area & (labels >= 0), (yy << 16) | xx, -1).astype(np.int32)  # (y << 16) | x

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from fxtex.distance import (JFA_TOLERANCE, distance_to_area, distance_to_area_reference, distance_to_areas,
-                            jfa_steps)
+from fxtex.distance import (EXACT_MAX_CAP, JFA_TOLERANCE, distance_to_area, distance_to_area_reference,
+                            distance_to_areas, jfa_steps)
 
 
 def random_blobs(rng, h, w, n):
@@ -36,7 +36,7 @@ def test_reference_equals_brute_force_over_all_pairs():
         np.testing.assert_allclose(ref, np.minimum(brute, cap), atol=1e-5)
 
 
-@pytest.mark.parametrize("cap", [10.0, 25.5])
+@pytest.mark.parametrize("cap", [10.0, 25.5, 40.0])
 def test_gpu_distance_matches_the_exact_reference(gl_clean, blobs, cap):
     """Stated tolerance (JFA_TOLERANCE): exact (1e-4 texel) on >= 99 % of texels, within 1 texel
     on >= 99.9 %, never more than max_abs_texels off."""
@@ -48,11 +48,21 @@ def test_gpu_distance_matches_the_exact_reference(gl_clean, blobs, cap):
     assert err.max() <= JFA_TOLERANCE["max_abs_texels"] or (err > 1.0).mean() < 1e-4
 
 
-def test_packed_masks_do_not_see_each_other(gl_clean, blobs):
+@pytest.mark.parametrize("cap", [0.5, 1.0, 1.5, 12.0, 25.5, EXACT_MAX_CAP])
+def test_small_caps_are_exact(gl_clean, blobs, cap):
+    """Up to EXACT_MAX_CAP the separable passes give the reference's value on every texel (also
+    on a mask without an area texel, one that is all area, and a single texel)."""
+    areas = blobs + [np.zeros((5, 7), bool), np.ones((9, 4), bool), np.ones((1, 1), bool)]
+    for g, a in zip(distance_to_areas(gl_clean, areas, cap), areas):
+        np.testing.assert_allclose(g, distance_to_area_reference(a, cap), rtol=0, atol=1e-5)
+
+
+@pytest.mark.parametrize("cap", [10.0, 40.0])
+def test_packed_masks_do_not_see_each_other(gl_clean, blobs, cap):
     """The batched entry point gives each mask exactly what it gets alone."""
-    together = distance_to_areas(gl_clean, blobs[:12], 10.0)
+    together = distance_to_areas(gl_clean, blobs[:12], cap)
     for a, t in zip(blobs[:12], together):
-        np.testing.assert_array_equal(t, distance_to_area(gl_clean, a, 10.0))
+        np.testing.assert_array_equal(t, distance_to_area(gl_clean, a, cap))
 
 
 def test_zero_on_the_area_and_cap_where_there_is_none(gl_clean):
