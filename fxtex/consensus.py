@@ -21,7 +21,13 @@ majority is what makes the median right: an occluder that hides a texel from mos
 that see it wins the vote and is kept.
 
 GPU pass: shaders/consensus_median.glsl (steps 1-3) and shaders/consensus_reject.glsl (4-5), one
-dispatch each per facade over SSBOs of the facade's stacked samples; numpy twin
+dispatch each per batch of facades: the samples of many facades (facades with the same sample count
+rounded up to _SAMPLES_STEP, up to MAX_DISPATCH_SAMPLE_TEXELS sample texels; a larger facade in row
+bands) are packed in one SSBO with per-facade offsets, one work group per 8 x 8 tile of a facade.
+A texel's result depends on its own facade's samples only, so batching changes no result. The
+median pass decodes sRGB through a 256-entry table, sorts by a sorting network
+(``sorting_network``) and skips texels with fewer than min_photos usable samples; the reject pass
+skips texels where no distance exceeds the threshold and writes its decisions as bits. numpy twin
 ``consensus_reference``; the twin test states the tolerance (``GPU_TOLERANCE_DELTA_E``).
 
 ``occluder_leak`` is the issue's measure on a synthetic scene with trees and cars (fxtex.synth)."""
@@ -30,7 +36,7 @@ from __future__ import annotations
 import logging
 import warnings
 from dataclasses import dataclass, replace
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -46,12 +52,13 @@ NEIGHBOURHOOD_RADIUS = 1
 #: of the distances and of their 3 x 3 means, CIE76 units; the decisions agree at every texel where
 #: no sample's distance or mean lies within this of the threshold
 GPU_TOLERANCE_DELTA_E = 2e-3
-#: at most this many sample texels (K x rows x width) per dispatch, i.e. 64 MiB per SSBO; a larger
-#: facade goes in bands of rows (with a halo of NEIGHBOURHOOD_RADIUS rows for the 3 x 3 means)
+#: at most this many sample texels (K x rows x width, summed over the facades of a batch) per
+#: dispatch, i.e. 64 MiB per SSBO; a larger facade goes in bands of rows (with a halo of
+#: NEIGHBOURHOOD_RADIUS rows for the 3 x 3 means)
 MAX_DISPATCH_SAMPLE_TEXELS = 1 << 24
 #: compute work group (both shaders: local_size 8 x 8)
 _GROUP = 8
-#: the shaders are compiled for a sample count rounded up to a multiple of this (few variants)
+#: the median shader is compiled for a sample count rounded up to a multiple of this (few variants)
 _SAMPLES_STEP = 8
 
 #: CIELAB white point (D65, 2 degrees) and the sRGB -> XYZ matrix (IEC 61966-2-1)
@@ -102,6 +109,17 @@ def _check_stack(rgba: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.nda
     return rgba, mask
 
 
+def _check_group(group: Sequence[FacadeSample], mask) -> np.ndarray:
+    """A facade's samples must share one (h, w, 4) uint8 shape, the mask's (h, w); returns the mask."""
+    mask = np.asarray(mask, bool)
+    for s in group:
+        if s.rgba.ndim != 3 or s.rgba.shape[-1] != 4 or s.rgba.dtype != np.uint8:
+            raise ValueError(f"photo {s.photo}: rgba must be (h, w, 4) uint8, got {s.rgba.shape} {s.rgba.dtype}")
+        if s.rgba.shape[:2] != mask.shape:
+            raise ValueError(f"photo {s.photo}: rgba {s.rgba.shape[:2]} does not match the mask's {mask.shape}")
+    return mask
+
+
 def _box_mean(values: np.ndarray, valid: np.ndarray, radius: int) -> np.ndarray:
     """(K, h, w): mean of ``values`` over the valid texels of each (2 radius + 1)^2 square, clipped
     at the borders; NaN where the square holds none."""
@@ -143,31 +161,55 @@ def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max
     return Consensus(median, count, delta_e, smoothed, reject)
 
 
+def srgb8_linear_table() -> np.ndarray:
+    """(256,) float32: linear RGB of each 8-bit sRGB value, decoded in float64 as ``srgb_to_lab``
+    (the GPU looks it up instead of computing a pow per channel and sample)."""
+    c = np.arange(256) / 255.0
+    return np.where(c > 0.04045, ((c + 0.055) / 1.055) ** 2.4, c / 12.92).astype(np.float32)
+
+
+def sorting_network(n: int) -> list[tuple[int, int]]:
+    """Compare-exchanges (i < j: the smaller value to i) that sort n slots: Batcher's odd-even merge
+    sort for the power of two >= n, less its comparators that touch a slot >= n. Those slots hold
+    BIG (above every value) from the start, and a compare-exchange with them never moves anything,
+    so they keep it and may be dropped (19 comparators for 8 slots, 191 for 32)."""
+    size = 1
+    while size < n:
+        size *= 2
+    pairs = []
+    p = 1
+    while p < size:
+        k = p
+        while k >= 1:
+            for j in range(k % p, size - k, 2 * k):
+                for i in range(min(k, size - j - k)):
+                    if (i + j) // (2 * p) == (i + j + k) // (2 * p) and i + j + k < n:
+                        pairs.append((i + j, i + j + k))
+            k //= 2
+        p *= 2
+    return pairs
+
+
 class _Buffers:
-    """SSBOs for the two passes, grown to the largest dispatch asked for; ``release()`` frees them."""
+    """SSBOs by role, each grown to the largest batch asked for; ``release()`` frees them."""
 
     def __init__(self, gl: GLContext):
         self.gl = gl
-        self.samples_texels = 0
-        self.texels = 0
-        self.rgba = self.median = self.delta_e = self.smoothed = self.reject = None
+        self.bufs: dict[str, object] = {}
 
-    def ensure(self, samples_texels: int, texels: int) -> None:
-        """Room for ``samples_texels`` (K x texels) sample texels and ``texels`` texels."""
-        if samples_texels > self.samples_texels or texels > self.texels:
-            self.release()
-            self.samples_texels = max(samples_texels, self.samples_texels)
-            self.texels = max(texels, self.texels)
-            ctx = self.gl.ctx
-            st = 4 * self.samples_texels
-            self.rgba, self.delta_e, self.smoothed, self.reject = (ctx.buffer(reserve=st) for _ in range(4))
-            self.median = ctx.buffer(reserve=16 * self.texels)
-
-    def release(self) -> None:
-        for b in (self.rgba, self.median, self.delta_e, self.smoothed, self.reject):
+    def get(self, role: str, nbytes: int):
+        b = self.bufs.get(role)
+        if b is None or b.size < nbytes:
             if b is not None:
                 b.release()
-        self.rgba = self.median = self.delta_e = self.smoothed = self.reject = None
+                del self.bufs[role]
+            b = self.bufs[role] = self.gl.ctx.buffer(reserve=max(nbytes, 16))
+        return b
+
+    def release(self) -> None:
+        for b in self.bufs.values():
+            b.release()
+        self.bufs.clear()
 
 
 def _bands(k: int, h: int, w: int, radius: int) -> list[tuple[int, int, int, int]]:
@@ -176,75 +218,180 @@ def _bands(k: int, h: int, w: int, radius: int) -> list[tuple[int, int, int, int
     return [(y0, min(y0 + rows, h), max(y0 - radius, 0), min(y0 + rows + radius, h)) for y0 in range(0, h, rows)]
 
 
-def _consensus_facade(gl: GLContext, buffers: _Buffers, rgba: np.ndarray, mask: np.ndarray, min_photos: int,
-                      max_delta_e: float, radius: int, diagnostics: bool):
-    """``_run_gpu`` over the facade's row bands, results put together."""
-    k, h, w = rgba.shape[:3]
+@dataclass
+class _Piece:
+    """A facade, or one row band of it with its halo (rows a0:a1 of the facade, of which y0:y1 are
+    kept), as the GPU passes see it: k samples, w texels wide, ``whole`` when it is the facade."""
+
+    key: int
+    k: int
+    w: int
+    y0: int
+    y1: int
+    a0: int
+    a1: int
+    whole: bool
+
+    @property
+    def texels(self) -> int:
+        return (self.a1 - self.a0) * self.w
+
+    @property
+    def variant(self) -> int:
+        """MAX_SAMPLES of the shader that takes it: the sample count rounded up (few variants)."""
+        return -(-self.k // _SAMPLES_STEP) * _SAMPLES_STEP
+
+
+def _facade_pieces(key: int, k: int, h: int, w: int, radius: int) -> list[_Piece]:
     bands = _bands(k, h, w, radius)
-    if len(bands) == 1:
-        return _run_gpu(gl, buffers, rgba, mask, min_photos, max_delta_e, radius, diagnostics)
-    parts = []
-    for y0, y1, a0, a1 in bands:
-        part = _run_gpu(gl, buffers, rgba[:, a0:a1], mask[a0:a1], min_photos, max_delta_e, radius, diagnostics)
-        keep = slice(y0 - a0, y1 - a0)
-        parts.append(Consensus(part.median_lab[keep], part.count[keep], part.delta_e[:, keep], part.smoothed[:, keep],
-                               part.reject[:, keep]) if diagnostics else part[:, keep])
-    if not diagnostics:
-        return np.concatenate(parts, axis=1)
-    return Consensus(np.concatenate([p.median_lab for p in parts]), np.concatenate([p.count for p in parts]),
-                     *(np.concatenate([getattr(p, f) for p in parts], axis=1) for f in ("delta_e", "smoothed", "reject")))
+    return [_Piece(key, k, w, y0, y1, a0, a1, len(bands) == 1) for y0, y1, a0, a1 in bands]
 
 
-def _run_gpu(gl: GLContext, buffers: _Buffers, rgba: np.ndarray, mask: np.ndarray, min_photos: int,
-             max_delta_e: float, radius: int, diagnostics: bool) -> Consensus | np.ndarray:
-    """Both passes over one facade's stack; the whole Consensus if ``diagnostics``, else only the
-    (K, h, w) bool rejections (the one buffer the bake needs back)."""
-    k, h, w = rgba.shape[:3]
-    texels = h * w
-    buffers.ensure(k * texels, texels)
-    packed = np.array(rgba, copy=True, order="C")
-    packed[:, ~mask, 3] = 0  # outside the polygon: not usable
-    n_max = -(-k // _SAMPLES_STEP) * _SAMPLES_STEP
-    median_prog = gl.program("consensus_median", MAX_SAMPLES=n_max)
-    reject_prog = gl.program("consensus_reject")
-    groups = (-(-w // _GROUP), -(-h // _GROUP))
-    b = buffers
-    b.rgba.write(packed.view(np.uint32).tobytes())
-    b.rgba.bind_to_storage_buffer(0)
-    b.median.bind_to_storage_buffer(1)
-    b.delta_e.bind_to_storage_buffer(2)
-    median_prog["size"].value = (w, h)
-    median_prog["n_samples"].value = k
+def _batches(pieces: list[_Piece]) -> list[list[_Piece]]:
+    """Pieces grouped by shader variant (in the order given within one), at most
+    MAX_DISPATCH_SAMPLE_TEXELS sample texels per group (a piece larger than that alone)."""
+    out: list[list[_Piece]] = []
+    for variant in sorted({p.variant for p in pieces}):
+        group, size = [], 0
+        for p in (p for p in pieces if p.variant == variant):
+            n = p.k * p.texels
+            if group and size + n > MAX_DISPATCH_SAMPLE_TEXELS:
+                out.append(group)
+                group, size = [], 0
+            group.append(p)
+            size += n
+        if group:
+            out.append(group)
+    return out
+
+
+#: stack_into(piece, dst): write the piece's samples, (k, a1 - a0, w, 4) uint8, into dst
+StackInto = Callable[[_Piece, np.ndarray], None]
+
+
+def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_into: StackInto,
+               masks: Mapping[int, np.ndarray], min_photos: int, max_delta_e: float, radius: int,
+               diagnostics: bool) -> list[Consensus | np.ndarray]:
+    """Both passes over a batch of pieces of one shader variant, two dispatches in all; per piece
+    the whole Consensus if ``diagnostics``, else only the (k, h, w) bool rejections (the one result
+    the bake needs, read back as bits). The samples are stacked straight into the upload array."""
+    ks = [p.k for p in pieces]
+    texels = [p.texels for p in pieces]
+    s_off = np.concatenate([[0], np.cumsum([k * n for k, n in zip(ks, texels)])]).astype(np.int64)
+    t_off = np.concatenate([[0], np.cumsum(texels)]).astype(np.int64)
+    r_off = np.concatenate([[0], np.cumsum([-(-k // 32) * n for k, n in zip(ks, texels)])]).astype(np.int64)
+    n_st, n_t, n_words = int(s_off[-1]), int(t_off[-1]), int(r_off[-1])
+    if n_st >= 1 << 31:
+        raise ValueError(f"{n_st} sample texels in one dispatch: more than int32 indexes")
+    data = np.empty((n_st, 4), np.uint8)
+    inside = np.zeros(-(-n_t // 4) * 4, np.uint8)  # polygon texels, one byte each
+    table = np.zeros((len(pieces), 2, 4), np.int32)
+    tiles = []
+    for i, p in enumerate(pieces):
+        h = p.a1 - p.a0
+        stack_into(p, data[s_off[i]:s_off[i + 1]].reshape(p.k, h, p.w, 4))
+        inside[t_off[i]:t_off[i + 1]] = masks[p.key][p.a0:p.a1].ravel()
+        table[i] = [[s_off[i], t_off[i], p.w, h], [p.k, r_off[i], 0, 0]]
+        ty, tx = np.mgrid[0:-(-h // _GROUP), 0:-(-p.w // _GROUP)]
+        tiles.append(np.stack([np.full(tx.size, i), tx.ravel() * _GROUP, ty.ravel() * _GROUP, np.zeros(tx.size, int)], 1))
+    tiles = np.concatenate(tiles).astype(np.int32)
+    n_tiles = len(tiles)
+    gx = min(n_tiles, 1 << 15)
+    groups = (gx, -(-n_tiles // gx))
+    # one buffer for the samples in and the distances out (pass 1 overwrites each texel's samples
+    # after reading them): half the memory, and a large buffer costs its page faults
+    b_data = buffers.get("data", data.nbytes)
+    b_inside = buffers.get("inside", inside.nbytes)
+    b_rej = buffers.get("reject", 4 * n_words)   # pass 1 puts its per-texel "over" flags here
+    b_pieces = buffers.get("pieces", table.nbytes)
+    b_tiles = buffers.get("tiles", tiles.nbytes)
+    b_data.write(data)
+    b_inside.write(inside)
+    b_pieces.write(table)
+    b_tiles.write(tiles)
+    defines = {"DIAGNOSTICS": 1} if diagnostics else {}
+    median_prog = gl.program("consensus_median", MAX_SAMPLES=pieces[0].variant,
+                             SORT_NETWORK=" ".join(f"CE({i},{j})" for i, j in sorting_network(pieces[0].variant)),
+                             **defines)
+    reject_prog = gl.program("consensus_reject", **defines)
+    for k, b in enumerate((b_data, b_inside, b_rej, b_pieces, b_tiles)):
+        b.bind_to_storage_buffer(k)
+    if diagnostics:
+        b_med = buffers.get("median", 16 * n_t)
+        b_sm = buffers.get("smoothed", 4 * n_st)
+        b_med.bind_to_storage_buffer(5)
+        b_sm.bind_to_storage_buffer(6)
+    median_prog["n_tiles"].value = n_tiles
     median_prog["min_photos"].value = int(min_photos)
+    median_prog["max_delta_e"].value = float(max_delta_e)
+    median_prog["srgb_linear"].write(srgb8_linear_table().tobytes())
     median_prog.run(*groups)
     gl.ctx.memory_barrier()
-    b.delta_e.bind_to_storage_buffer(0)
-    b.smoothed.bind_to_storage_buffer(1)
-    b.reject.bind_to_storage_buffer(2)
-    reject_prog["size"].value = (w, h)
-    reject_prog["n_samples"].value = k
+    reject_prog["n_tiles"].value = n_tiles
     reject_prog["max_delta_e"].value = float(max_delta_e)
     reject_prog["radius"].value = int(radius)
     reject_prog.run(*groups)
     gl.ctx.memory_barrier()
-    rej = np.frombuffer(b.reject.read(size=4 * k * texels), np.uint32).reshape(k, h, w) != 0
-    if not diagnostics:
-        return rej
-    med = np.frombuffer(b.median.read(size=16 * texels), np.float32).reshape(h, w, 4)
-    de = np.frombuffer(b.delta_e.read(size=4 * k * texels), np.float32).reshape(k, h, w).astype(np.float64)
-    sm = np.frombuffer(b.smoothed.read(size=4 * k * texels), np.float32).reshape(k, h, w).astype(np.float64)
-    count = med[..., 3].astype(np.int64)
-    median = np.where((count > 0)[..., None], med[..., :3].astype(np.float64), np.nan)
-    return Consensus(median, count, np.where(de >= 0, de, np.nan), np.where(sm >= 0, sm, np.nan), rej)
+    bits = np.frombuffer(b_rej.read(size=4 * n_words), np.uint32)
+    if diagnostics:
+        med_all = np.frombuffer(b_med.read(size=16 * n_t), np.float32).reshape(-1, 4)
+        de_all = np.frombuffer(b_data.read(size=4 * n_st), np.float32)
+        sm_all = np.frombuffer(b_sm.read(size=4 * n_st), np.float32)
+    out = []
+    for i, p in enumerate(pieces):
+        k, h, w = p.k, p.a1 - p.a0, p.w
+        kk = np.arange(k)
+        wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, h, w)
+        rej = ((wd[kk // 32] >> (kk % 32).astype(np.uint32)[:, None, None]) & 1) != 0
+        if not diagnostics:
+            out.append(rej)
+            continue
+        med = med_all[t_off[i]:t_off[i + 1]].reshape(h, w, 4)
+        de = de_all[s_off[i]:s_off[i + 1]].reshape(k, h, w).astype(np.float64)
+        sm = sm_all[s_off[i]:s_off[i + 1]].reshape(k, h, w).astype(np.float64)
+        count = med[..., 3].astype(np.int64)
+        median = np.where((count > 0)[..., None], med[..., :3].astype(np.float64), np.nan)
+        out.append(Consensus(median, count, np.where(de >= 0, de, np.nan), np.where(sm >= 0, sm, np.nan), rej))
+    return out
+
+
+def _run_pieces(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_into: StackInto,
+                masks: Mapping[int, np.ndarray], min_photos: int, max_delta_e: float, radius: int,
+                diagnostics: bool) -> dict:
+    """Every piece through the GPU passes in batches; {key: result} with each facade's bands put
+    back together (only their kept rows)."""
+    parts: dict = {}
+    for batch in _batches(pieces):
+        got = _run_batch(gl, buffers, batch, stack_into, masks, min_photos, max_delta_e, radius, diagnostics)
+        for p, res in zip(batch, got):
+            parts.setdefault(p.key, []).append((p, res))
+    out = {}
+    for key, got in parts.items():
+        got.sort(key=lambda pr: pr[0].y0)
+        keeps = [slice(p.y0 - p.a0, p.y1 - p.a0) for p, _ in got]
+        if not diagnostics:
+            out[key] = got[0][1] if len(got) == 1 else np.concatenate([r[:, s] for (_, r), s in zip(got, keeps)], axis=1)
+            continue
+        out[key] = Consensus(np.concatenate([r.median_lab[s] for (_, r), s in zip(got, keeps)]),
+                             np.concatenate([r.count[s] for (_, r), s in zip(got, keeps)]),
+                             *(np.concatenate([getattr(r, f)[:, s] for (_, r), s in zip(got, keeps)], axis=1)
+                               for f in ("delta_e", "smoothed", "reject")))
+    return out
 
 
 def consensus_gpu(gl: GLContext, rgba: np.ndarray, mask: np.ndarray, min_photos: int, max_delta_e: float,
                   radius: int = NEIGHBOURHOOD_RADIUS) -> Consensus:
     """``consensus_reference`` on the GPU (float32; see GPU_TOLERANCE_DELTA_E). Same arguments."""
     rgba, mask = _check_stack(rgba, mask)
+    k, h, w = rgba.shape[:3]
+
+    def stack_into(p: _Piece, dst: np.ndarray) -> None:
+        dst[...] = rgba[:, p.a0:p.a1]
+
     buffers = _Buffers(gl)
     try:
-        out = _consensus_facade(gl, buffers, rgba, mask, min_photos, max_delta_e, radius, diagnostics=True)
+        out = _run_pieces(gl, buffers, _facade_pieces(0, k, h, w, radius), stack_into, {0: mask}, min_photos,
+                          max_delta_e, radius, diagnostics=True)[0]
         gl.check("consensus")
         return out
     finally:
@@ -266,36 +413,49 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
     if not max_de > 0:
         raise ValueError(f"consensus_max_delta_e = {max_de}: must be positive")
     out: dict[int, list[FacadeSample]] = {}
+    fmasks: dict[int, np.ndarray] = {}
+    pieces: list[_Piece] = []
+    for fid in sorted(samples):
+        group = samples[fid]
+        if len(group) < min_photos:
+            out[fid] = [replace(s, rgba=s.rgba.copy()) for s in group]
+            continue
+        h, w = fmasks.setdefault(fid, _check_group(group, masks[fid])).shape
+        pieces += _facade_pieces(fid, len(group), h, w, NEIGHBOURHOOD_RADIUS)
+    stacks: dict[int, np.ndarray] = {}
+
+    def stack_into(p: _Piece, dst: np.ndarray) -> None:
+        """A whole facade is stacked in its batch's upload array, which then holds the new samples
+        (one copy of the input in all); a banded one gets a stack of its own."""
+        group = samples[p.key]
+        if p.whole:
+            stacks[p.key] = np.stack([s.rgba for s in group], out=dst)
+            return
+        if p.key not in stacks:
+            stacks[p.key] = np.stack([s.rgba for s in group])
+        dst[...] = stacks[p.key][:, p.a0:p.a1]
+
     buffers = _Buffers(gl)
-    rejected = considered = 0
     try:
-        # one allocation for the largest dispatch
-        sizes = [(len(g), *g[0].rgba.shape[:2]) for g in samples.values() if len(g) >= min_photos]
-        if sizes:
-            buffers.ensure(max(min(k * h * w, MAX_DISPATCH_SAMPLE_TEXELS) for k, h, w in sizes), max(h * w for _, h, w in sizes))
-        for fid in sorted(samples):
-            group = samples[fid]
-            mask = np.asarray(masks[fid], bool)
-            if len(group) < min_photos:
-                out[fid] = [replace(s, rgba=s.rgba.copy()) for s in group]
-                continue
-            stack, mask = _check_stack(np.stack([s.rgba for s in group]), mask)
-            reject = _consensus_facade(gl, buffers, stack, mask, min_photos, max_de, NEIGHBOURHOOD_RADIUS,
-                                       diagnostics=False)
-            stack[..., 3][reject] = STATUS_REJECTED
-            n_mask = int(mask.sum())
-            new = []
-            for s, rgba in zip(group, stack):
-                usable = int(((rgba[..., 3] == STATUS_USABLE) & mask).sum())
-                new.append(replace(s, rgba=rgba, coverage=usable / n_mask if n_mask else 0.0))
-            out[fid] = new
-            rejected += int(reject.sum())
-            considered += int(reject.size)
+        # every facade in few batches: two dispatches per batch, not per facade
+        rejects = _run_pieces(gl, buffers, pieces, stack_into, fmasks, min_photos, max_de, NEIGHBOURHOOD_RADIUS,
+                              diagnostics=False)
         gl.check("consensus")
     finally:
         buffers.release()
+    rejected = considered = 0
+    for fid, stack in stacks.items():
+        reject, mask = rejects[fid], fmasks[fid]
+        alpha = stack[..., 3]
+        alpha[reject] = STATUS_REJECTED
+        n_mask = int(mask.sum())
+        usable = ((alpha == STATUS_USABLE) & mask).sum(axis=(1, 2))
+        out[fid] = [replace(s, rgba=rgba, coverage=int(u) / n_mask if n_mask else 0.0)
+                    for s, rgba, u in zip(samples[fid], stack, usable)]
+        rejected += int(reject.sum())
+        considered += int(reject.size)
     log.info("consensus: %d of %d sample texels rejected", rejected, considered)
-    return out
+    return {fid: out[fid] for fid in sorted(out)}
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,74 +1,116 @@
 // Consensus of the photos (fxtex/consensus.py), pass 1 of 2: per texel, the median in CIELAB over the
 // photos' usable samples, and every sample's CIE76 distance to it.
-// In:  rgba  : n_samples x (h x w) RGBA8 packed one per uint (r in the low byte), sample-major;
-//              alpha 255 = usable (texels outside the facade polygon arrive with alpha 0).
-// Out: median: h x w vec4 (L*, a*, b*, number of usable samples); the Lab part is 0 where none.
-//      delta_e: n_samples x (h x w) CIE76 distance of each usable sample to the median, or -1 where
-//               the sample is not usable or fewer than min_photos samples are (no consensus there).
-// The median of each channel separately (marginal median); an even count takes the mean of the
-// two middle values, like numpy.median. Selection by rank (for each value, how many are smaller
-// and how many not larger), O(n^2) comparisons with no writes to the per-texel arrays, which
-// suits both GPUs and llvmpipe for the n <= MAX_SAMPLES (~32) photos of a facade.
+// Many facades (or row bands of one, "pieces") per dispatch: each work group does one 8 x 8 tile,
+// tiles[tile] = (piece, x0, y0, -), pieces[2 p] = (sample offset, texel offset, w, h),
+// pieces[2 p + 1] = (n_samples, reject offset, -, -); offsets index the buffers below. A texel's result depends
+// on its piece's data only (not on the other pieces, their order or the dispatch).
+// In:  data   : per piece n_samples x (h x w) RGBA8 packed one per uint (r in the low byte),
+//               sample-major; alpha 255 = usable.
+//      inside : one byte per texel (per piece h x w, at its texel offset), 1 = in the facade polygon
+//               (only there is a sample usable).
+// Out: data   : the same slots, overwritten with the float bits of each sample's CIE76 distance to
+//               the median, or -1 where the sample is not usable or fewer than min_photos samples are
+//               (no consensus there). An invocation reads all its texel's samples before it writes,
+//               and touches no other texel's slots, so in and out can share one buffer.
+//      reject : word 0 of each texel (pass 2's output buffer, at the piece's reject offset): 1 where
+//               a sample's distance exceeds max_delta_e (the only texels where pass 2 has anything
+//               to decide), else 0.
+//      median : (DIAGNOSTICS only) per piece h x w vec4 (L*, a*, b*, number of usable samples); the
+//               Lab part is 0 where none. Without DIAGNOSTICS a texel with fewer than min_photos
+//               usable samples stops after counting them (no colour work; nothing reads its median).
+// The median of each channel separately (marginal median); an even count takes the mean of the two
+// middle values, like numpy.median. The samples are sorted by a fixed sorting network on vec3
+// (componentwise min / max sorts the three channels at once), SORT_NETWORK from consensus.py, over
+// MAX_SAMPLES slots: unusable samples and the slots past n_samples hold BIG, so they sort last and
+// the middle ranks of the n usable ones are at (n - 1) / 2 and n / 2. Every array index is a
+// constant after unrolling, so the per-texel arrays stay in registers on llvmpipe.
+// sRGB decoding: the 8-bit table srgb_linear (float64 IEC 61966-2-1 decoding, rounded to float32).
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 8, local_size_y = 8) in;
 
 #include "consensus_lab.glsl"
 
 #ifndef MAX_SAMPLES
-#define MAX_SAMPLES 32
+#define MAX_SAMPLES 8
 #endif
 
-layout(std430, binding = 0) readonly buffer Rgba { uint rgba[]; };
-layout(std430, binding = 1) writeonly buffer Median { vec4 median[]; };
-layout(std430, binding = 2) writeonly buffer DeltaE { float delta_e[]; };
-uniform ivec2 size;        // (w, h) texels
-uniform int n_samples;     // <= MAX_SAMPLES
+layout(std430, binding = 0) buffer Data { uint data[]; };
+layout(std430, binding = 1) readonly buffer Inside { uint inside[]; };
+layout(std430, binding = 2) writeonly buffer Reject { uint reject[]; };
+layout(std430, binding = 3) readonly buffer Pieces { ivec4 pieces[]; };
+layout(std430, binding = 4) readonly buffer Tiles { ivec4 tiles[]; };
+#ifdef DIAGNOSTICS
+layout(std430, binding = 5) writeonly buffer Median { vec4 median[]; };
+#endif
+uniform int n_tiles;
 uniform int min_photos;
+uniform float max_delta_e;
+uniform float srgb_linear[256];
 
 const uint USABLE = 255u;
+const float BIG = 1.0e30;   // above any L*a*b* value
 
-bvec3 both(bvec3 a, bvec3 b) { return bvec3(a.x && b.x, a.y && b.y, a.z && b.z); }
+// compare-exchange of slots i < j: the smaller in i (per channel)
+#define CE(i, j) { vec3 a_ = s[i]; s[i] = min(a_, s[j]); s[j] = max(a_, s[j]); }
+
+vec3 srgb8_to_lab_table(uint p) {
+    vec3 lin = vec3(srgb_linear[p & 0xFFu], srgb_linear[(p >> 8u) & 0xFFu], srgb_linear[(p >> 16u) & 0xFFu]);
+    vec3 f = lab_f(SRGB_TO_XYZ * lin / LAB_WHITE_D65);
+    return vec3(116.0 * f.y - 16.0, 500.0 * (f.x - f.y), 200.0 * (f.y - f.z));
+}
 
 void main() {
-    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    int tile = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
+    if (tile >= n_tiles) return;
+    ivec4 tl = tiles[tile];
+    ivec4 pa = pieces[2 * tl.x];
+    ivec4 pb = pieces[2 * tl.x + 1];
+    int n_samples = pb.x;
+    ivec2 size = pa.zw;
+    ivec2 q = tl.yz + ivec2(gl_LocalInvocationID.xy);
     if (q.x >= size.x || q.y >= size.y) return;
     int texels = size.x * size.y;
-    int t = q.y * size.x + q.x;
+    int local = q.y * size.x + q.x;
+    int t = pa.x + local;   // sample 0's slot; sample k at t + k * texels
+    int ti = pa.y + local;  // the texel's byte in inside
+    bool in_polygon = ((inside[ti >> 2] >> (8 * (ti & 3))) & 0xFFu) != 0u;
 
-    vec3 lab[MAX_SAMPLES];   // the usable samples' colours, in sample order
+    uint p[MAX_SAMPLES];
     int n = 0;
-    for (int k = 0; k < n_samples; ++k) {
-        uint p = rgba[k * texels + t];
-        if ((p >> 24u) == USABLE) lab[n++] = srgb8_to_lab(uvec3(p, p >> 8u, p >> 16u) & 0xFFu);
+    for (int k = 0; k < MAX_SAMPLES; ++k) {
+        p[k] = k < n_samples && in_polygon ? data[t + k * texels] : 0u;   // alpha 0: not usable
+        n += int((p[k] >> 24u) == USABLE);
     }
-    // the values of rank lo = (n - 1) / 2 and hi = n / 2 (equal for odd n), per channel
+    bool decided = n >= min_photos;
+#ifndef DIAGNOSTICS
+    if (!decided) {
+        for (int k = 0; k < n_samples; ++k) data[t + k * texels] = floatBitsToUint(-1.0);
+        reject[pb.y + local] = 0u;
+        return;
+    }
+#endif
+    vec3 lab[MAX_SAMPLES];
+    for (int k = 0; k < MAX_SAMPLES; ++k)
+        lab[k] = (p[k] >> 24u) == USABLE ? srgb8_to_lab_table(p[k]) : vec3(BIG);
+    vec3 s[MAX_SAMPLES] = lab;
+    SORT_NETWORK
     int lo = (n - 1) / 2, hi = n / 2;
     vec3 at_lo = vec3(0.0), at_hi = vec3(0.0);
-    for (int i = 0; i < n; ++i) {
-        vec3 v = lab[i];
-        ivec3 below = ivec3(0), not_above = ivec3(0);
-        for (int j = 0; j < n; ++j) {
-            below += ivec3(lessThan(lab[j], v));
-            not_above += ivec3(lessThanEqual(lab[j], v));
-        }
-        // v holds ranks below .. not_above - 1 (ties share theirs)
-        bvec3 has_lo = both(lessThanEqual(below, ivec3(lo)), greaterThan(not_above, ivec3(lo)));
-        bvec3 has_hi = both(lessThanEqual(below, ivec3(hi)), greaterThan(not_above, ivec3(hi)));
-        at_lo = mix(at_lo, v, has_lo);
-        at_hi = mix(at_hi, v, has_hi);
+    for (int k = 0; k < MAX_SAMPLES; ++k) {
+        if (k == lo) at_lo = s[k];
+        if (k == hi) at_hi = s[k];
     }
-    vec3 med = 0.5 * (at_lo + at_hi);
-    median[t] = vec4(med, float(n));
-    bool decided = n >= min_photos;
-    int u = 0;
-    for (int k = 0; k < n_samples; ++k) {
-        uint p = rgba[k * texels + t];
-        float d = -1.0;
-        if ((p >> 24u) == USABLE) {
-            if (decided) d = distance(lab[u], med);
-            ++u;
+    vec3 med = n > 0 ? 0.5 * (at_lo + at_hi) : vec3(0.0);
+#ifdef DIAGNOSTICS
+    median[pa.y + local] = vec4(med, float(n));
+#endif
+    bool any_over = false;
+    for (int k = 0; k < MAX_SAMPLES; ++k)
+        if (k < n_samples) {
+            float d = decided && (p[k] >> 24u) == USABLE ? distance(lab[k], med) : -1.0;
+            any_over = any_over || d > max_delta_e;
+            data[t + k * texels] = floatBitsToUint(d);
         }
-        delta_e[k * texels + t] = d;
-    }
+    reject[pb.y + local] = uint(any_over);
 }
 #endif

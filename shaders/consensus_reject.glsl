@@ -4,35 +4,57 @@
 // flicker from single noisy texels, no growth past an occluder's outline. Where every decided
 // sample of a texel would be rejected there is no consensus, and none is (the paper's rule,
 // master + fill, decides there).
-// In:  delta_e : n_samples x (h x w) float, -1 = not decided (pass 1).
-// Out: smoothed: n_samples x (h x w) float, the 3 x 3 mean where the distance exceeds max_delta_e
-//                (the only place it decides anything), -1 elsewhere.
-//      reject  : n_samples x (h x w) uint, 1 = rejected.
+// Tiles and pieces as in consensus_median.glsl; pieces[2 p + 1] = (n_samples, reject offset, -, -).
+// In:  delta_e : per piece n_samples x (h x w) float, -1 = not decided (pass 1, in the buffer that
+//                brought the samples).
+//      reject  : word 0 of each texel, pass 1's flag: 0 where no distance exceeds max_delta_e;
+//                nothing is rejected there, and the texel is done without reading its distances.
+// Out: reject  : per piece ceil(n_samples / 32) x (h x w) uint, bit k % 32 of word k / 32 set =
+//                sample k rejected (one word per texel for up to 32 photos, not a flag per sample).
+//      smoothed: (DIAGNOSTICS only) per piece n_samples x (h x w) float, the 3 x 3 mean where the
+//                distance exceeds max_delta_e (the only place it decides anything), -1 elsewhere.
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer DeltaE { float delta_e[]; };
-layout(std430, binding = 1) writeonly buffer Smoothed { float smoothed[]; };
 layout(std430, binding = 2) buffer Reject { uint reject[]; };
-uniform ivec2 size;        // (w, h) texels
-uniform int n_samples;
+layout(std430, binding = 3) readonly buffer Pieces { ivec4 pieces[]; };
+layout(std430, binding = 4) readonly buffer Tiles { ivec4 tiles[]; };
+#ifdef DIAGNOSTICS
+layout(std430, binding = 6) writeonly buffer Smoothed { float smoothed[]; };
+#endif
+uniform int n_tiles;
 uniform float max_delta_e;
 uniform int radius;        // 1: 3 x 3
 
 void main() {
-    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    int tile = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
+    if (tile >= n_tiles) return;
+    ivec4 tl = tiles[tile];
+    ivec4 pa = pieces[2 * tl.x];
+    ivec4 pb = pieces[2 * tl.x + 1];
+    int n_samples = pb.x;
+    ivec2 size = pa.zw;
+    ivec2 q = tl.yz + ivec2(gl_LocalInvocationID.xy);
     if (q.x >= size.x || q.y >= size.y) return;
     int texels = size.x * size.y;
     int t = q.y * size.x + q.x;
+    if (reject[pb.y + t] == 0u) {
+        for (int j = 0; j < (n_samples + 31) / 32; ++j) reject[pb.y + j * texels + t] = 0u;
+#ifdef DIAGNOSTICS
+        for (int k = 0; k < n_samples; ++k) smoothed[pa.x + k * texels + t] = -1.0;
+#endif
+        return;
+    }
     ivec2 lo = max(q - radius, ivec2(0));
     ivec2 hi = min(q + radius, size - 1);
     int decided = 0, rejected = 0;
+    uint word = 0u;
     for (int k = 0; k < n_samples; ++k) {
-        int base = k * texels;
-        float sm = -1.0;
-        uint r = 0u;
+        int base = pa.x + k * texels;
         float own = delta_e[base + t];
         if (own >= 0.0) ++decided;
+        float sm = -1.0;
         if (own > max_delta_e) {
             float sum = 0.0;
             int cnt = 0;
@@ -42,12 +64,17 @@ void main() {
                     if (d >= 0.0) { sum += d; ++cnt; }
                 }
             sm = sum / float(cnt);
-            if (sm > max_delta_e) { r = 1u; ++rejected; }
+            if (sm > max_delta_e) { word |= 1u << uint(k & 31); ++rejected; }
         }
+#ifdef DIAGNOSTICS
         smoothed[base + t] = sm;
-        reject[base + t] = r;
+#endif
+        if ((k & 31) == 31 || k == n_samples - 1) {
+            reject[pb.y + (k >> 5) * texels + t] = word;
+            word = 0u;
+        }
     }
     if (decided > 0 && rejected == decided)
-        for (int k = 0; k < n_samples; ++k) reject[k * texels + t] = 0u;
+        for (int j = 0; j < (n_samples + 31) / 32; ++j) reject[pb.y + j * texels + t] = 0u;
 }
 #endif

@@ -108,6 +108,40 @@ def test_a_facade_too_large_for_one_dispatch_goes_in_bands_with_the_same_result(
     assert whole.reject.sum() > 300
 
 
+def test_the_sorting_network_sorts():
+    """0-1 principle: a comparator network sorts every input iff it sorts every 0/1 input."""
+    from fxtex.consensus import sorting_network
+
+    for n in range(1, 13):
+        x = ((np.arange(2 ** n)[:, None] >> np.arange(n)) & 1).astype(np.int8)
+        for i, j in sorting_network(n):
+            x[:, i], x[:, j] = np.minimum(x[:, i], x[:, j]), np.maximum(x[:, i], x[:, j])
+        assert (np.diff(x, axis=1) >= 0).all(), n
+    x = np.random.default_rng(1).random((2000, 40))
+    for i, j in sorting_network(40):
+        x[:, i], x[:, j] = np.minimum(x[:, i], x[:, j]), np.maximum(x[:, i], x[:, j])
+    assert (np.diff(x, axis=1) >= 0).all()
+
+
+def test_a_facades_result_does_not_depend_on_the_facades_batched_with_it(gl_clean):
+    """consensus_samples batches many facades (and sample counts) per dispatch: each facade's
+    rejections equal those it gets alone, bit for bit."""
+    rng = np.random.default_rng(21)
+    stacks, masks = {}, {}
+    for fid, (k, h, w) in enumerate([(4, 23, 31), (9, 17, 40), (3, 35, 12), (6, 8, 9), (33, 12, 14)]):
+        stack = _photos(rng, _wall(rng, h, w), k, noise=6.0)
+        stack[0, _disc((h, w), (h // 2, w // 2), 4), :3] = (30, 80, 30)
+        stack[..., 3] = np.where(rng.random((k, h, w)) < 0.85, STATUS_USABLE, STATUS_OCCLUDED)
+        stacks[fid], masks[fid] = stack, rng.random((h, w)) < 0.9
+    together = consensus_samples(gl_clean, {f: _as_samples(s)[0] for f, s in stacks.items()}, masks, SETTINGS)
+    for fid, stack in stacks.items():
+        alone = consensus_samples(gl_clean, _as_samples(stack, fid), masks, SETTINGS)[fid]
+        for a, b in zip(alone, together[fid]):
+            np.testing.assert_array_equal(a.rgba, b.rgba)
+            assert a.coverage == b.coverage
+    assert any((s.rgba[..., 3] == STATUS_REJECTED).any() for g in together.values() for s in g)
+
+
 def test_a_blob_one_of_four_photos_paints_is_rejected_there_and_nowhere_else(gl_clean):
     rng = np.random.default_rng(1)
     wall = _wall(rng)
