@@ -51,9 +51,10 @@ Settings (fxtex.settings.BakeSettings, defaults):
 pass per row, over the examined texels only; every sample cropped to its occluded area's
 neighbourhood and packed with the others on a few canvases); ``trim_reference`` is the numpy twin
 (whole sample, exact distances). Stated agreement (``TWIN_TOLERANCE``): the same decision on
->= 99.5 % of the examined texels. A decision can differ only where float32 and float64 (or JFA
-and the exact distance) fall on two sides of a threshold, and then along the path outward from
-it; on the tests' crafted samples and on the 49 occluded samples of the test scene, none does."""
+>= 99.5 % of the examined texels. A decision can differ only where float32 and float64 fall on
+two sides of a threshold (the GPU distances are exact at this cap: distance.EXACT_MAX_CAP), and
+then along the path outward from it; on the tests' crafted samples and on the 49 occluded samples
+of the test scene, none does."""
 from __future__ import annotations
 
 import logging
@@ -248,6 +249,15 @@ def trim_reference(rgba: np.ndarray, mask: np.ndarray, settings, distance: np.nd
 def trim_masks(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray], settings) -> list[np.ndarray]:
     """The GPU pass over many samples at once: rgbas[i] (h_i, w_i, 4) uint8, masks[i] (h_i, w_i)
     bool -> list of (h_i, w_i) bool, the texels to remove (same rule as ``trim_reference``)."""
+    shapes = _check_inputs(rgbas, masks, settings)
+    out = [np.zeros(sh, bool) for sh in shapes]
+    for i, (y0, y1, x0, x1), part in _trim_crops(gl, rgbas, masks, settings):
+        out[i][y0:y1, x0:x1] = part
+    return out
+
+
+def _check_inputs(rgbas: list[np.ndarray], masks: list[np.ndarray], settings) -> list[tuple[int, int]]:
+    """Raise ValueError naming a bad setting or sample; the (h, w) of each sample."""
     check_settings(settings)
     if len(rgbas) != len(masks):
         raise ValueError(f"{len(rgbas)} samples but {len(masks)} masks")
@@ -258,37 +268,43 @@ def trim_masks(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray], 
         if m.shape != a.shape[:2] or m.dtype != bool:
             raise ValueError(f"masks[{i}]: expected {a.shape[:2]} bool, got {m.shape} {m.dtype}")
         shapes.append(m.shape)
-    out = [np.zeros(sh, bool) for sh in shapes]
+    return shapes
+
+
+def _trim_crops(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray], settings):
+    """The GPU pass on the checked inputs of ``trim_masks``: [(sample index, (y0, y1, x0, x1),
+    (y1 - y0, x1 - x0) bool removed texels)] for the samples that can lose texels."""
     # Only the neighbourhood of each occluded area can change: crop every sample to the bounding
     # box of its occluded polygon texels grown by CROP_MARGIN (which holds every occluded texel,
     # so distances stay exact, and every texel a decision reads: rows < B, their windows, their
     # profiles' taps); samples without an occluded or a usable texel are skipped.
-    crops, boxes = [], []
+    crops, boxes, c_occ, c_lum = [], [], [], []
     margin = crop_margin(settings)
     for i, (a, m) in enumerate(zip(rgbas, masks)):
         occ = (a[..., 3] == STATUS_OCCLUDED) & m
-        if not occ.any() or not ((a[..., 3] == STATUS_USABLE) & m).any():
+        if not occ.any():
             continue
         rows, cols = np.flatnonzero(occ.any(axis=1)), np.flatnonzero(occ.any(axis=0))
         y0, y1 = max(rows[0] - margin, 0), min(rows[-1] + margin + 1, a.shape[0])
         x0, x1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, a.shape[1])
+        # every usable polygon texel lies in the crop or farther than any decision looks
+        usable = (a[y0:y1, x0:x1, 3] == STATUS_USABLE) & m[y0:y1, x0:x1]
+        if not usable.any():
+            continue
+        # luminance of the usable texels only, -1 elsewhere: one buffer tells the shader both
+        lum = np.full(usable.shape, -1.0, np.float32)
+        lum[usable] = luminance(a[y0:y1, x0:x1][usable])
         crops.append(i)
         boxes.append((y0, y1, x0, x1))
-    if not crops:
-        return out
-    c_alpha = [rgbas[i][y0:y1, x0:x1, 3] for i, (y0, y1, x0, x1) in zip(crops, boxes)]
-    c_mask = [masks[i][y0:y1, x0:x1] for i, (y0, y1, x0, x1) in zip(crops, boxes)]
-    c_lum = [luminance(rgbas[i][y0:y1, x0:x1]).astype(np.float32) for i, (y0, y1, x0, x1) in zip(crops, boxes)]
-    c_shapes = [m.shape for m in c_mask]
+        c_occ.append(occ[y0:y1, x0:x1])
+        c_lum.append(lum)
+    out = []
+    c_shapes = [o.shape for o in c_occ]
     for canvas in pack_tiles(c_shapes):
-        alpha = canvas.place(c_alpha, 0, np.uint8)
-        mask = canvas.place(c_mask, False, bool)
-        lum = canvas.place(c_lum, 0.0, np.float32)
-        removed = _run_canvas(gl, canvas.labels(c_shapes), lum, alpha == STATUS_USABLE,
-                              (alpha == STATUS_OCCLUDED) & mask, mask, settings)
+        removed = _run_canvas(gl, canvas.labels(c_shapes), canvas.place(c_lum, -1.0, np.float32),
+                              canvas.place(c_occ, False, bool), settings)
         for t, part in canvas.cut(removed, c_shapes).items():
-            y0, y1, x0, x1 = boxes[t]
-            out[crops[t]][y0:y1, x0:x1] = part
+            out.append((crops[t], boxes[t], part))
     return out
 
 
@@ -299,34 +315,36 @@ def crop_margin(settings) -> int:
             + settings.trim_stable_rows + 2)
 
 
-def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, usable_status: np.ndarray,
-                occluded: np.ndarray, mask: np.ndarray, settings) -> np.ndarray:
-    """(H, W) bool removed texels of one packed canvas."""
+def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np.ndarray, settings) -> np.ndarray:
+    """(H, W) bool removed texels of one packed canvas. lum : (H, W) float32 luminance of the
+    usable polygon texels, -1 elsewhere; occluded : (H, W) bool occluded polygon texels."""
     H, W = labels.shape
     B, S = settings.trim_band_texels, settings.trim_stable_rows
+    if labels.max() >= 1 << 22:  # the shader's state packs the label with row and flags
+        raise ValueError(f"{int(labels.max()) + 1} samples on a canvas: at most {1 << 22}")
     ctx = gl.ctx
-    usable = usable_status & mask & (labels >= 0)
     bufs = []
     try:
         lab = ctx.buffer(labels.astype(np.int32).tobytes()); bufs.append(lab)
         dist = flood_canvas(gl, occluded, labels, B + DISTANCE_MARGIN, labels_buffer=lab); bufs.append(dist)
         # the examined texels, sorted by row: the passes run over them only (a few % of the canvas)
-        row = np.floor(np.frombuffer(dist.read(), np.float32).reshape(H, W) + np.float32(0.5)).astype(np.int32)
-        examined = np.flatnonzero(usable & (row >= 1) & (row <= B - 1))
+        row = np.floor(np.frombuffer(dist.read(), np.float32) + np.float32(0.5))
+        examined = np.flatnonzero((lum.ravel() >= 0) & (row >= 1) & (row <= B - 1))
         if examined.size == 0:
             return np.zeros((H, W), bool)
-        rows = row.ravel()[examined]
+        rows = row[examined].astype(np.uint8)  # B <= 64; a stable sort of bytes is a radix sort
         order = np.argsort(rows, kind="stable")
         texels = examined[order].astype(np.int32)
         starts = np.searchsorted(rows[order], np.arange(1, B + 1))  # row k: texels[starts[k-1]:starts[k]]
-        lum_b = ctx.buffer(lum.astype(np.float32).tobytes()); bufs.append(lum_b)
-        use_b = ctx.buffer(usable.astype(np.int32).tobytes()); bufs.append(use_b)
-        prof = ctx.buffer(reserve=H * W * 4 * (S + 1)); bufs.append(prof)  # float v_0 .. v_S
-        state = ctx.buffer(np.full(H * W, -1, np.int32).tobytes()); bufs.append(state)  # row | defined << 8, -1 = not examined
-        removed = ctx.buffer(reserve=H * W * 4); bufs.append(removed)  # int: 2 stable, 1 removed, 0 neither
-        removed.clear()
+        n = texels.size
+        lum_b = ctx.buffer(np.ascontiguousarray(lum, np.float32).tobytes()); bufs.append(lum_b)
+        index = ctx.buffer(reserve=H * W * 4); bufs.append(index)  # int t per examined texel
+        prof = ctx.buffer(reserve=n * 4 * (S + 1)); bufs.append(prof)  # float v_0 .. v_S per t
+        state = ctx.buffer(reserve=H * W * 4); bufs.append(state)  # int row | DEFINED | label << 9, 0 = not examined
+        state.clear()
+        removed = ctx.buffer(reserve=n * 4); bufs.append(removed)  # int per t: 2 stable, 1 removed, 0 neither
         list_b = ctx.buffer(texels.tobytes()); bufs.append(list_b)
-        for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (use_b, 3), (prof, 4), (state, 5), (removed, 6), (list_b, 7)):
+        for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6), (list_b, 7)):
             b.bind_to_storage_buffer(binding)
         common = {"size": (W, H), "band": B}
 
@@ -338,22 +356,23 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, usable_statu
 
         p0 = gl.program("trim_border", PASS=0, STABLE_ROWS=S)
         _set(p0, common)
-        run(p0, 0, texels.size)
+        run(p0, 0, n)
         p1 = gl.program("trim_border", PASS=1, STABLE_ROWS=S)
         _set(p1, dict(common, radius=settings.trim_window_texels // 2, min_ncc=float(settings.trim_min_ncc),
                       max_step=float(settings.trim_max_step), flat_var=float(settings.trim_flat_std) ** 2,
                       noise_var=NOISE_FLOOR ** 2, min_pairs=MIN_PAIRS))
-        run(p1, 0, texels.size)
+        run(p1, 0, n)
         p2 = gl.program("trim_border", PASS=2, STABLE_ROWS=S)
         _set(p2, common)
         for k in range(1, B):
-            n = int(starts[k] - starts[k - 1])
-            if n:
+            count = int(starts[k] - starts[k - 1])
+            if count:
                 p2["row"].value = k
-                run(p2, starts[k - 1], n)
-        result = np.frombuffer(removed.read(), np.int32).reshape(H, W) == 1
+                run(p2, starts[k - 1], count)
+        result = np.zeros(H * W, bool)
+        result[texels[np.frombuffer(removed.read(), np.int32) == 1]] = True
         gl.check("trim_border")
-        return result
+        return result.reshape(H, W)
     finally:
         for b in bufs:
             b.release()
@@ -376,16 +395,21 @@ def trim_samples(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: l
     incidence and GSD means are kept (means over a few texels fewer)."""
     keys = [(fid, j) for fid in sorted(samples) for j in range(len(samples[fid]))]
     rgbas = [samples[fid][j].rgba for fid, j in keys]
-    removed = trim_masks(gl, rgbas, [masks[fid] for fid, _ in keys], settings)
+    sample_masks = [masks[fid] for fid, _ in keys]
+    _check_inputs(rgbas, sample_masks, settings)
+    # only the crops can change: the rest of each new rgba is a plain copy
+    removed = {i: (box, part) for i, box, part in _trim_crops(gl, rgbas, sample_masks, settings)}
+    n_mask = {fid: int(np.count_nonzero(masks[fid])) for fid in samples}
     out: dict[int, list[FacadeSample]] = {fid: [] for fid in samples}
     n_removed = 0
-    for (fid, j), rem in zip(keys, removed):
+    for i, (fid, j) in enumerate(keys):
         s = samples[fid][j]
         rgba = s.rgba.copy()
-        rgba[rem, 3] = STATUS_TRIMMED
-        n_mask = int(masks[fid].sum())
-        usable = int(((rgba[..., 3] == STATUS_USABLE) & masks[fid]).sum())
-        out[fid].append(replace(s, rgba=rgba, coverage=usable / n_mask if n_mask else 0.0))
-        n_removed += int(rem.sum())
+        if i in removed:
+            (y0, y1, x0, x1), part = removed[i]
+            rgba[y0:y1, x0:x1, 3][part] = STATUS_TRIMMED
+            n_removed += int(np.count_nonzero(part))
+        usable = int(np.count_nonzero((rgba[..., 3] == STATUS_USABLE) & masks[fid]))
+        out[fid].append(replace(s, rgba=rgba, coverage=usable / n_mask[fid] if n_mask[fid] else 0.0))
     log.info("trim: %d texels removed from %d samples", n_removed, len(keys))
     return out
