@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from bake import scene_for  # noqa: E402  (benchmarks/bake.py: the same cached scenes)
 
 from fxtex.balance import balance_samples, overlap_statistics, solve_gains  # noqa: E402
-from fxtex.blend import blend_facade  # noqa: E402
+from fxtex.blend import blend_facades  # noqa: E402
 from fxtex.consensus import consensus_samples  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.mosaic import mosaic_facade  # noqa: E402
@@ -70,7 +70,7 @@ def main() -> None:
         t_solve, _ = best(lambda: solve_gains(stats, n), args.repeat)
         t_bal, balanced = best(lambda: balance_samples(gl, trimmed, masks, s, n_photos=n), args.repeat)
         t_cons, agreed = best(lambda: consensus_samples(gl, balanced, masks, s), args.repeat)
-        t_blend, _ = best(lambda: [blend_facade(gl, agreed[k], masks[k], s) for k in agreed], args.repeat)
+        t_blend, _ = best(lambda: blend_facades(gl, agreed, masks, s), args.repeat)  # as bake() calls it
         t_mosaic, _ = best(lambda: [mosaic_facade(agreed[k], masks[k], s.texel_size) for k in agreed], args.repeat)
         extra = t_trim + t_bal + t_cons + t_blend - t_mosaic
         cells = [name, sum(map(len, samples.values())), f"{plain:.2f}", f"{t_trim:.3f}", f"{t_stats:.3f}",

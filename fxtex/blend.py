@@ -22,7 +22,7 @@ Inside Z the colour is the inverse-distance weighted average of the current mosa
 averaged in linear RGB (sRGB decoded, mixed, encoded again). Next to F, a is near 1, next to K
 near 0; along a straight border with the slave usable throughout the band, d_K = B + 1 - d_F and a
 falls linearly from B / (B + 1) to 1 / (B + 1), so the colour is continuous across the seam: F
-(a = 1), Z, K (a = 0). Both distances are capped at B + 1 (distance.py: GPU jump flooding); a Z
+(a = 1), Z, K (a = 0). Both distances are capped at B + 1 (distance.py, on the GPU); a Z
 texel with no K texel within B + 1 keeps a >= 1/2. Blends accumulate: a texel can lie in the
 zones of several slaves, each step mixing into the result of the previous ones.
 
@@ -33,10 +33,12 @@ keep the earlier photo). With one photo, or B = 0, the result equals ``mosaic_fa
 
 Everything but the colours follows from the photos' usability masks (what is filled before a step
 is the union of the earlier photos' masks), so the distance maps of all steps are computed first
-(two batched jump-flooding passes, distance.distance_to_areas) and the GPU pass
-(shaders/blend_step.glsl) then runs every step of a facade in one dispatch, a loop per texel.
-``blend_facades`` does many facades at once; ``blend_reference`` is the numpy twin (float32, same
-formulas).
+(two batched passes, distance.distance_to_areas, on windows around each step's fill) and the GPU
+pass (shaders/blend_step.glsl) then runs every step of every facade of a group in one dispatch, a
+loop per texel, and hands back finished 8-bit texels. ``blend_facades`` does many facades at once
+(bake() passes all of its facades: two distance passes and a dispatch per MAX_BATCH_TEXEL_STEPS for
+the whole bake); a facade's texture does not depend on the facades batched with it.
+``blend_reference`` is the numpy twin (float32, same formulas).
 
 ``seam_pairs`` / ``seam_step`` measure the colour step across seams against a synthetic scene's
 truth (used by the tests and benchmarks/seam_quality.py)."""
@@ -61,7 +63,7 @@ _LUMA = np.array([0.2126, 0.7152, 0.0722])
 _GROUP = 256
 
 #: texel-steps (texels x photos) per group of facades sent to the GPU at once (bounds memory:
-#: 12 bytes each, plus 20 per texel)
+#: 4 bytes each, 8 per texel of a blending step's distance window, plus 9 per texel)
 MAX_BATCH_TEXEL_STEPS = 1 << 23
 
 #: distances(areas: list of (h, w) bool, cap) -> list of (h, w) float32 texels (distance.py)
@@ -71,13 +73,24 @@ DistancesFn = Callable[[list, float], list]
 @dataclass
 class _Step:
     """One photo's step on one facade. usable : (h, w) bool, slave usable in the polygon.
-    d_fill, d_keep : (h, w) float32 texels (capped at B + 1), None when the step blends nothing."""
+    Where the step blends: win, the window (row slice, column slice) of the facade in which its
+    distances were computed, and d_fill, d_keep : float32 texels (capped at cap = B + 1) on that
+    window; None when the step blends nothing. Outside the window both are cap (``distances``)."""
 
     photo: int
     rgba: np.ndarray
     usable: np.ndarray
+    cap: float = 0.0
+    win: tuple | None = None
     d_fill: np.ndarray | None = None
     d_keep: np.ndarray | None = None
+
+    def distances(self) -> tuple[np.ndarray, np.ndarray]:
+        """(d_fill, d_keep) over the whole facade, (h, w) float32."""
+        full = [np.full(self.usable.shape, self.cap, np.float32) for _ in range(2)]
+        full[0][self.win] = self.d_fill
+        full[1][self.win] = self.d_keep
+        return full[0], full[1]
 
 
 @dataclass
@@ -109,7 +122,7 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
     the earlier photos' masks), so the distance maps of every step of every facade are computed in
     two batched calls: first to each step's F, then to each step's K. Each on a window of F's
     bounding box grown by 2 B + 2 texels (exact: a Z texel is within B of F, and a K texel farther
-    than B + 1 from every Z texel only meets the cap)."""
+    than B + 1 from every Z texel only meets the cap); the maps are kept on that window only."""
     band = _band(settings)
     cap = float(band + 1)
     plans, jobs = [], []  # jobs: (step, window, fill, overlap, filled before)
@@ -126,17 +139,19 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
                 raise ValueError(f"photo {s.photo}: rgba must be ({h}, {w}, 4) uint8, got {s.rgba.shape} {s.rgba.dtype}")
             usable = (s.rgba[..., 3] == STATUS_USABLE) & mask
             fill = usable & ~filled
-            if not fill.any():
+            rows = np.flatnonzero(fill.any(axis=1))
+            if not rows.size:
                 continue  # fills nothing: no buffer zone either
-            step = _Step(s.photo, s.rgba, usable)
+            step = _Step(s.photo, s.rgba, usable, cap)
             plan.steps.append(step)
-            overlap = usable & filled
-            if band > 0 and overlap.any():
-                rows, cols = np.nonzero(fill)
-                g = 2 * band + 2
-                win = np.s_[max(rows.min() - g, 0):min(rows.max() + g + 1, h),
-                            max(cols.min() - g, 0):min(cols.max() + g + 1, w)]
-                jobs.append((step, win, fill[win], overlap[win], filled[win].copy()))
+            if band > 0 and filled.any():
+                overlap = usable & filled
+                if overlap.any():
+                    cols = np.flatnonzero(fill.any(axis=0))
+                    g = 2 * band + 2
+                    win = np.s_[max(rows[0] - g, 0):min(rows[-1] + g + 1, h),
+                                max(cols[0] - g, 0):min(cols[-1] + g + 1, w)]
+                    jobs.append((step, win, fill[win], overlap[win], filled[win].copy()))
             filled |= fill
         plans.append(plan)
     if jobs:
@@ -145,12 +160,8 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
         keep = [(k, before & ~z) for k, ((*_, before), z) in enumerate(zip(jobs, zones)) if z.any()]
         d_keep = distances([area for _, area in keep], cap)
         for (k, _), dk in zip(keep, d_keep):
-            step, win = jobs[k][0], jobs[k][1]
-            h, w = step.usable.shape
-            step.d_fill = np.full((h, w), cap, np.float32)
-            step.d_keep = np.full((h, w), cap, np.float32)
-            step.d_fill[win] = d_fill[k]
-            step.d_keep[win] = dk
+            step = jobs[k][0]
+            step.win, step.d_fill, step.d_keep = jobs[k][1], d_fill[k], dk
     return plans
 
 
@@ -161,8 +172,11 @@ def _texture(rgb: np.ndarray, source: np.ndarray, plan: _Plan) -> FacadeTexture:
     have = source != NO_PHOTO
     rgba[..., :3] = np.where(have[..., None], np.clip(np.floor(rgb + np.float32(0.5)), 0, 255), 0)
     rgba[..., 3] = np.where(have, 255, 0)
-    return FacadeTexture(rgba, source.astype(np.int32), plan.mask, [s.photo for s in plan.ranked],
-                         [s.score for s in plan.ranked])
+    return _facade_texture(rgba, source.astype(np.int32), plan)
+
+
+def _facade_texture(rgba: np.ndarray, source: np.ndarray, plan: _Plan) -> FacadeTexture:
+    return FacadeTexture(rgba, source, plan.mask, [s.photo for s in plan.ranked], [s.score for s in plan.ranked])
 
 
 def _gpu_distances(gl: GLContext) -> DistancesFn:
@@ -176,8 +190,9 @@ def _reference_distances(areas, cap):
 def blend_facades(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]],
                   masks: Mapping[int, np.ndarray] | Sequence[np.ndarray], settings) -> dict[int, FacadeTexture]:
     """``blend_facade`` of every facade of ``samples`` ({facade id: [FacadeSample]}; masks[facade id]
-    (h, w) bool), batched: two distance passes for the whole set and one dispatch per facade.
-    Returns {facade id: FacadeTexture}."""
+    (h, w) bool), batched: two distance passes for the whole set and one dispatch per group of
+    facades (MAX_BATCH_TEXEL_STEPS). A facade's texture does not depend on the facades batched
+    with it. Returns {facade id: FacadeTexture}."""
     ids = sorted(samples)
     plans = _plan([(samples[f], masks[f]) for f in ids], settings, _gpu_distances(gl))
     out: dict[int, FacadeTexture] = {}
@@ -196,68 +211,80 @@ def blend_facades(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]],
 
 
 def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[int, FacadeTexture]:
-    """One upload, a dispatch per facade (shaders/blend_step.glsl), one read-back."""
-    slaves, fills, keeps, steps, spans = [], [], [], [], []
-    n_texels = n_slave = n_dist = 0
-    for _, plan in group:
-        n = plan.mask.size
-        spans.append((n_texels, len(steps), len(plan.steps)))
+    """One upload, one dispatch for the whole group (shaders/blend_step.glsl: a work group is 256
+    texels of one facade), one read-back of the finished 8-bit texels and their sources."""
+    n_tex = [plan.mask.size for _, plan in group]
+    t_off = np.concatenate([[0], np.cumsum(n_tex)]).astype(np.int64)
+    n_texels = int(t_off[-1])
+    blank = {fid: _facade_texture(np.zeros(plan.mask.shape + (4,), np.uint8),
+                                  np.full(plan.mask.shape, NO_PHOTO, np.int32), plan) for fid, plan in group}
+    n_steps = sum(len(plan.steps) for _, plan in group)
+    if n_texels == 0 or n_steps == 0:
+        return blank
+    slaves = np.empty((sum(n * len(plan.steps) for n, (_, plan) in zip(n_tex, group)), 4), np.uint8)
+    inside = np.zeros(-(-n_texels // 4) * 4, np.uint8)  # polygon texels, one byte each
+    dists = [(st.d_fill, st.d_keep) for _, plan in group for st in plan.steps if st.d_fill is not None]
+    n_dist = sum(d.size for d, _ in dists)
+    d_fill = np.empty(n_dist, np.float32)
+    d_keep = np.empty(n_dist, np.float32)
+    steps = np.zeros((n_steps, 2, 4), np.int32)   # (photo, slave offset, distance offset, -), window
+    facades = np.zeros((len(group), 4), np.int32)  # (first step, steps, width, -)
+    n_slave = n_d = k = 0
+    for i, (_, plan) in enumerate(group):
+        h, w = plan.mask.shape
+        inside[t_off[i]:t_off[i + 1]] = plan.mask.ravel()
+        facades[i] = (k, len(plan.steps), w, 0)
         for st in plan.steps:
-            rgba = st.rgba.copy()
-            rgba[..., 3] = np.where(st.usable, 255, 0)
-            slaves.append(rgba.view(np.uint32).reshape(-1))
+            # the raw samples: the shader takes alpha STATUS_USABLE inside the polygon as usable
+            slaves[n_slave:n_slave + h * w] = st.rgba.reshape(-1, 4)
             dist = -1
+            win = (0, 0, 0, 0)
             if st.d_fill is not None:
-                fills.append(st.d_fill.reshape(-1))
-                keeps.append(st.d_keep.reshape(-1))
-                dist, n_dist = n_dist, n_dist + n
-            steps.append((st.photo, n_slave, dist, 0))
-            n_slave += n
-        n_texels += n
-    if n_texels == 0:
-        return {fid: _texture(np.zeros(plan.mask.shape + (3,), np.float32),
-                              np.full(plan.mask.shape, NO_PHOTO, np.int32), plan) for fid, plan in group}
+                wh, ww = st.d_fill.shape
+                d_fill[n_d:n_d + wh * ww] = st.d_fill.ravel()
+                d_keep[n_d:n_d + wh * ww] = st.d_keep.ravel()
+                dist, n_d = n_d, n_d + wh * ww
+                win = (st.win[1].start, st.win[0].start, ww, wh)
+            steps[k] = [(st.photo, n_slave, dist, 0), win]
+            n_slave += h * w
+            k += 1
+    # work groups: (first texel of the facade, first texel of the group in it, facade texels, facade)
+    wg = [np.stack([np.full(c, t_off[i]), np.arange(c) * _GROUP, np.full(c, n), np.full(c, i)], 1)
+          for i, n in enumerate(n_tex) if n for c in [-(-n // _GROUP)]]
+    wg = np.concatenate(wg).astype(np.int32)
+    gx = min(len(wg), 1 << 15)
     ctx = gl.ctx
     prog = gl.program("blend_step")
     bufs = []
 
-    def buf(data, reserve=0):
-        b = ctx.buffer(data) if data is not None else ctx.buffer(reserve=max(reserve, 16))
+    def buf(data=None, reserve=0):
+        b = ctx.buffer(data) if data is not None and data.nbytes else ctx.buffer(reserve=max(reserve, 16))
         bufs.append(b)
         return b
 
     try:
-        mosaic = buf(None, 16 * n_texels)                                    # binding 0
-        source = buf(None, 4 * n_texels)                                     # 1
-        buf(np.concatenate(slaves).tobytes() if slaves else None, 16)       # 2 slave
-        buf(np.concatenate(fills).tobytes() if fills else None, 16)         # 3 d_fill
-        buf(np.concatenate(keeps).tobytes() if keeps else None, 16)         # 4 d_keep
-        buf(np.array(steps, np.int32).tobytes() if steps else None, 16)     # 5 step descriptors
-        for k, b in enumerate(bufs):
+        texels = buf(reserve=4 * n_texels)
+        source = buf(reserve=4 * n_texels)
+        # bindings 0..8, in the order of blend_step.glsl
+        for k, b in enumerate([texels, source, buf(slaves), buf(d_fill), buf(d_keep), buf(steps), buf(inside),
+                               buf(facades), buf(wg)]):
             b.bind_to_storage_buffer(k)
         prog["band"].value = float(band)
         prog["tie"].value = SOURCE_TIE_MARGIN
-        for (_, plan), (base, first, count) in zip(group, spans):
-            n = plan.mask.size
-            if n == 0:
-                continue
-            prog["count"].value = n
-            prog["base"].value = base
-            prog["first_step"].value = first
-            prog["n_steps"].value = count
-            prog.run(-(-n // _GROUP))
+        prog["n_groups"].value = len(wg)
+        prog.run(gx, -(-len(wg) // gx))
         ctx.memory_barrier()
-        rgbw = np.frombuffer(mosaic.read(), np.float32).reshape(-1, 4)
+        rgba = np.frombuffer(texels.read(), np.uint8).reshape(-1, 4)
         src = np.frombuffer(source.read(), np.int32)
         gl.check("blend_step")
     finally:
         for b in bufs:
             b.release()
     out = {}
-    for (fid, plan), (base, _, _) in zip(group, spans):
+    for i, (fid, plan) in enumerate(group):
         h, w = plan.mask.shape
-        n = h * w
-        out[fid] = _texture(rgbw[base:base + n, :3].reshape(h, w, 3), src[base:base + n].reshape(h, w), plan)
+        out[fid] = _facade_texture(rgba[t_off[i]:t_off[i + 1]].reshape(h, w, 4).copy(),
+                                   src[t_off[i]:t_off[i + 1]].reshape(h, w).copy(), plan)
     return out
 
 
@@ -289,8 +316,9 @@ def blend_reference(samples: Sequence[FacadeSample], mask: np.ndarray, settings,
         srgb = st.rgba[..., :3].astype(np.float32)
         fill = st.usable & (source == NO_PHOTO)
         if st.d_fill is not None:
-            z = st.usable & (source != NO_PHOTO) & (st.d_fill <= band)
-            df, dk = st.d_fill[z], st.d_keep[z]
+            d_fill, d_keep = st.distances()
+            z = st.usable & (source != NO_PHOTO) & (d_fill <= band)
+            df, dk = d_fill[z], d_keep[z]
             a = (dk / (df + dk)).astype(np.float32)
             lin = (srgb_to_linear(rgb[z] / np.float32(255)) * (one - a)[:, None]
                    + srgb_to_linear(srgb[z] / np.float32(255)) * a[:, None])

@@ -182,8 +182,10 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer)
     with timer.stage("mosaic"):
         if settings.blend:
-            from .blend import blend_facade
-            textures = {f.id: blend_facade(gl, samples[f.id], masks[f.id], settings) for f in local}
+            from .blend import blend_facades
+            # all facades at once: two batched distance passes and one blend dispatch per group
+            # (a facade's texture does not depend on the others: chunked bakes stay identical)
+            textures = blend_facades(gl, {f.id: samples[f.id] for f in local}, masks, settings)
         else:
             textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
     timer.seconds["total"] = time.perf_counter() - t_all

@@ -1,41 +1,54 @@
-// Seamless mosaicking (fxtex/blend.py): every step of one facade, per texel, in one dispatch.
-// Steps (photos in score order) come as descriptors (photo, slave offset, distance offset or -1).
-// Per texel, for each step whose slave is usable there (alpha 255):
+// Seamless mosaicking (fxtex/blend.py): every step of every facade of a group, per texel, in one
+// dispatch. A work group is 256 texels of one facade: groups[g] = (facade's first texel, first
+// texel of the work group in the facade, the facade's texels, facade); facades[f] = (first step,
+// steps, width, -). Steps (photos in score order) come as descriptors: steps[2 k] = (photo, slave
+// offset, distance offset or -1, -), steps[2 k + 1] = (x0, y0, w, h) of the window the step's
+// distances cover (outside it both distances are the cap B + 1 > band: no blending there).
+// Per texel, for each step whose slave is usable there (alpha 255, inside the polygon):
 //   - nothing supplied yet: take the slave's colour, weight 1                    (direct fill)
 //   - supplied, the step blends (distance offset >= 0) and d_fill <= band:
 //       a = d_keep / (d_fill + d_keep)      (inverse-distance weight of the slave)
 //       colour = srgb(mix(linear(colour), linear(slave), a))
 //       w = w * (1 - a); the slave becomes the source if a > w + tie
 // The texels of a facade do not depend on each other here (the distances were computed
-// beforehand from the usability masks alone), so the steps run in a loop per texel.
-// Twin of blend.py _blend_reference; buffers hold one value per texel, row-major per facade.
+// beforehand from the usability masks alone), so the steps run in a loop per texel, and a texel's
+// result depends on its own facade only. Out: the finished texel as RGBA8 (floor(colour + 0.5),
+// alpha 255 where a photo supplied it, all 0 where none did) and its source photo (-1 = none).
+// Twin of blend.py blend_reference.
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 256) in;
 
 #include "balance_srgb.glsl"
 
-layout(std430, binding = 0) writeonly buffer Mosaic { vec4 mosaic[]; };   // rgb sRGB 0..255, a = source weight
+layout(std430, binding = 0) writeonly buffer Texels { uint texels[]; };   // RGBA8 packed, r in the low byte
 layout(std430, binding = 1) writeonly buffer Source { int source[]; };    // photo per texel, -1 = none
 layout(std430, binding = 2) readonly buffer Slave { uint slave[]; };      // RGBA8 packed, a = 255 usable
 layout(std430, binding = 3) readonly buffer DFill { float d_fill[]; };    // texels to the area the step fills
 layout(std430, binding = 4) readonly buffer DKeep { float d_keep[]; };    // texels to the kept area
-layout(std430, binding = 5) readonly buffer Steps { ivec4 steps[]; };     // photo, slave offset, distance offset, -
-uniform uint count;      // texels of the facade
-uniform uint base;       // its first texel in mosaic / source
-uniform int first_step;  // its first step in steps
-uniform int n_steps;
+layout(std430, binding = 5) readonly buffer Steps { ivec4 steps[]; };     // 2 per step, see above
+layout(std430, binding = 6) readonly buffer Inside { uint inside[]; };    // polygon, a byte per texel
+layout(std430, binding = 7) readonly buffer Facades { ivec4 facades[]; };
+layout(std430, binding = 8) readonly buffer Groups { ivec4 groups[]; };
+uniform int n_groups;
 uniform float band;      // buffer zone width, texels
 uniform float tie;       // margin by which the slave's weight must exceed the source's
 
 void main() {
-    uint i = gl_GlobalInvocationID.x;
-    if (i >= count) return;
+    int g = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
+    if (g >= n_groups) return;
+    ivec4 wg = groups[g];
+    int i = wg.y + int(gl_LocalInvocationID.x);   // texel in the facade
+    if (i >= wg.z) return;
+    ivec4 fa = facades[wg.w];
+    int t = wg.x + i;                             // texel in the group's buffers
+    ivec2 xy = ivec2(i % fa.z, i / fa.z);
+    bool in_polygon = ((inside[t >> 2] >> (8 * (t & 3))) & 0xFFu) != 0u;
     vec3 col = vec3(0.0);
     float w = 0.0;
     int src = -1;
-    for (int k = 0; k < n_steps; ++k) {
-        ivec4 st = steps[first_step + k];
-        uint p = slave[uint(st.y) + i];
+    for (int k = 0; in_polygon && k < fa.y; ++k) {
+        ivec4 st = steps[2 * (fa.x + k)];
+        uint p = slave[uint(st.y) + uint(i)];
         if ((p >> 24u) != 255u) continue;
         vec3 s = vec3(uvec3(p, p >> 8u, p >> 16u) & 0xFFu);
         if (src < 0) {
@@ -43,15 +56,24 @@ void main() {
             continue;
         }
         if (st.z < 0) continue;
-        float df = d_fill[uint(st.z) + i];
+        ivec4 win = steps[2 * (fa.x + k) + 1];
+        ivec2 r = xy - win.xy;
+        if (any(lessThan(r, ivec2(0))) || any(greaterThanEqual(r, win.zw))) continue;   // d_fill = cap
+        uint j = uint(st.z + r.y * win.z + r.x);
+        float df = d_fill[j];
         if (df > band) continue;
-        float dk = d_keep[uint(st.z) + i];
+        float dk = d_keep[j];
         float a = dk / (df + dk);
         col = 255.0 * linear_to_srgb(mix(srgb_to_linear(col / 255.0), srgb_to_linear(s / 255.0), a));
         w = w * (1.0 - a);
         if (a > w + tie) { w = a; src = st.x; }
     }
-    mosaic[base + i] = vec4(col, w);
-    source[base + i] = src;
+    uint rgba = 0u;
+    if (src >= 0) {
+        uvec3 c = uvec3(clamp(floor(col + 0.5), 0.0, 255.0));
+        rgba = c.r | (c.g << 8u) | (c.b << 16u) | (255u << 24u);
+    }
+    texels[t] = rgba;
+    source[t] = src;
 }
 #endif

@@ -73,6 +73,29 @@ def test_gpu_blend_with_jump_flooding_matches_the_exact_reference(gl_clean):
     assert d.max() <= 4
 
 
+def test_a_facades_texture_does_not_depend_on_the_facades_batched_with_it(gl_clean):
+    """blend_facades (as bake() calls it, every facade at once) gives each facade, bit for bit, the
+    texture blend_facade gives it alone; small batches (MAX_BATCH_TEXEL_STEPS) change nothing."""
+    import fxtex.blend as blend
+
+    facades = {f: _random_facade(10 + f, n_photos=2 + f, shape=(30 + 7 * f, 50 - 5 * f)) for f in range(5)}
+    facades[5] = (facades[0][0][:1], facades[0][1])  # one photo: nothing to blend
+    samples = {f: s for f, (s, _) in facades.items()}
+    masks = {f: m for f, (_, m) in facades.items()}
+    together = blend.blend_facades(gl_clean, samples, masks, SETTINGS)
+    old = blend.MAX_BATCH_TEXEL_STEPS
+    blend.MAX_BATCH_TEXEL_STEPS = 5000
+    try:
+        grouped = blend.blend_facades(gl_clean, samples, masks, SETTINGS)
+    finally:
+        blend.MAX_BATCH_TEXEL_STEPS = old
+    for f in facades:
+        alone = blend_facade(gl_clean, samples[f], masks[f], SETTINGS)
+        for got in (together[f], grouped[f]):
+            assert np.array_equal(got.rgba, alone.rgba) and np.array_equal(got.source, alone.source)
+            assert got.ranking == alone.ranking
+
+
 def test_supplies_the_same_texels_as_master_and_fill(gl_clean):
     samples, mask = _random_facade(4)
     got = blend_facade(gl_clean, samples, mask, SETTINGS)
