@@ -73,23 +73,24 @@ DistancesFn = Callable[[list, float], list]
 @dataclass
 class _Step:
     """One photo's step on one facade. usable : (h, w) bool, slave usable in the polygon.
-    Where the step blends: win, the window (row slice, column slice) of the facade in which its
-    distances were computed, and d_fill, d_keep : float32 texels (capped at cap = B + 1) on that
-    window; None when the step blends nothing. Outside the window both are cap (``distances``)."""
+    Where the step blends: d_fill, d_keep : float32 texels (capped at cap = B + 1) on the windows
+    win_fill, win_keep (row slice, column slice) of the facade in which they were computed; None
+    when the step blends nothing. Outside its window each is cap (``distances``)."""
 
     photo: int
     rgba: np.ndarray
     usable: np.ndarray
     cap: float = 0.0
-    win: tuple | None = None
+    win_fill: tuple | None = None
     d_fill: np.ndarray | None = None
+    win_keep: tuple | None = None
     d_keep: np.ndarray | None = None
 
     def distances(self) -> tuple[np.ndarray, np.ndarray]:
         """(d_fill, d_keep) over the whole facade, (h, w) float32."""
         full = [np.full(self.usable.shape, self.cap, np.float32) for _ in range(2)]
-        full[0][self.win] = self.d_fill
-        full[1][self.win] = self.d_keep
+        full[0][self.win_fill] = self.d_fill
+        full[1][self.win_keep] = self.d_keep
         return full[0], full[1]
 
 
@@ -120,12 +121,14 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
 
     All of it follows from the usability masks alone (what is filled before step k is the union of
     the earlier photos' masks), so the distance maps of every step of every facade are computed in
-    two batched calls: first to each step's F, then to each step's K. Each on a window of F's
-    bounding box grown by 2 B + 2 texels (exact: a Z texel is within B of F, and a K texel farther
-    than B + 1 from every Z texel only meets the cap); the maps are kept on that window only."""
+    two batched calls: first to each step's F, then to each step's K, each on a window: d_F on F's
+    bounding box grown by B (Z, the only place d_F is read, is within B of F, and all of F is in
+    the window), d_K on Z's bounding box grown by B + 1 (d_K is read in Z only, and a K texel
+    farther than that from Z only meets the cap). Small windows: the distance passes cost by area,
+    most per texel far from the area. The maps are kept on their windows only."""
     band = _band(settings)
     cap = float(band + 1)
-    plans, jobs = [], []  # jobs: (step, window, fill, overlap, filled before)
+    plans, jobs = [], []  # jobs: (step, window, fill, overlap, filled before (whole facade))
     for samples, mask in facades:
         mask = np.asarray(mask, bool)
         if mask.ndim != 2:
@@ -148,21 +151,34 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
                 overlap = usable & filled
                 if overlap.any():
                     cols = np.flatnonzero(fill.any(axis=0))
-                    g = 2 * band + 2
-                    win = np.s_[max(rows[0] - g, 0):min(rows[-1] + g + 1, h),
-                                max(cols[0] - g, 0):min(cols[-1] + g + 1, w)]
-                    jobs.append((step, win, fill[win], overlap[win], filled[win].copy()))
+                    win = _grown(rows[0], rows[-1], cols[0], cols[-1], band, h, w)
+                    jobs.append((step, win, fill[win], overlap[win], filled.copy()))
             filled |= fill
         plans.append(plan)
     if jobs:
         d_fill = distances([j[2] for j in jobs], cap)
-        zones = [overlap & (df <= band) for (_, _, _, overlap, _), df in zip(jobs, d_fill)]
-        keep = [(k, before & ~z) for k, ((*_, before), z) in enumerate(zip(jobs, zones)) if z.any()]
-        d_keep = distances([area for _, area in keep], cap)
-        for (k, _), dk in zip(keep, d_keep):
+        keep = []  # (job, window of d_K, K on it)
+        for k, ((step, win, _, overlap, before), df) in enumerate(zip(jobs, d_fill)):
+            z = overlap & (df <= band)
+            zr, zc = np.flatnonzero(z.any(axis=1)), np.flatnonzero(z.any(axis=0))
+            if not zr.size:
+                continue
+            r0, c0 = win[0].start, win[1].start
+            h, w = before.shape
+            wk = _grown(r0 + zr[0], r0 + zr[-1], c0 + zc[0], c0 + zc[-1], band + 1, h, w)
+            zone = np.zeros((h, w), bool)
+            zone[win] = z
+            keep.append((k, wk, before[wk] & ~zone[wk]))
+        d_keep = distances([area for *_, area in keep], cap)
+        for (k, wk, _), dk in zip(keep, d_keep):
             step = jobs[k][0]
-            step.win, step.d_fill, step.d_keep = jobs[k][1], d_fill[k], dk
+            step.win_fill, step.d_fill, step.win_keep, step.d_keep = jobs[k][1], d_fill[k], wk, dk
     return plans
+
+
+def _grown(r0: int, r1: int, c0: int, c1: int, g: int, h: int, w: int) -> tuple:
+    """The window (row slice, column slice) of rows r0..r1 and columns c0..c1 grown by g, clipped."""
+    return np.s_[max(r0 - g, 0):min(r1 + g + 1, h), max(c0 - g, 0):min(c1 + g + 1, w)]
 
 
 def _texture(rgb: np.ndarray, source: np.ndarray, plan: _Plan) -> FacadeTexture:
@@ -223,13 +239,13 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
         return blank
     slaves = np.empty((sum(n * len(plan.steps) for n, (_, plan) in zip(n_tex, group)), 4), np.uint8)
     inside = np.zeros(-(-n_texels // 4) * 4, np.uint8)  # polygon texels, one byte each
-    dists = [(st.d_fill, st.d_keep) for _, plan in group for st in plan.steps if st.d_fill is not None]
-    n_dist = sum(d.size for d, _ in dists)
-    d_fill = np.empty(n_dist, np.float32)
-    d_keep = np.empty(n_dist, np.float32)
-    steps = np.zeros((n_steps, 2, 4), np.int32)   # (photo, slave offset, distance offset, -), window
+    blending = [st for _, plan in group for st in plan.steps if st.d_fill is not None]
+    d_fill = np.empty(sum(st.d_fill.size for st in blending), np.float32)
+    d_keep = np.empty(sum(st.d_keep.size for st in blending), np.float32)
+    # (photo, slave offset, d_fill offset or -1, d_keep offset), d_fill's window, d_keep's (x, y, w, h)
+    steps = np.zeros((n_steps, 3, 4), np.int32)
     facades = np.zeros((len(group), 4), np.int32)  # (first step, steps, width, -)
-    n_slave = n_d = k = 0
+    n_slave = n_f = n_k = k = 0
     for i, (_, plan) in enumerate(group):
         h, w = plan.mask.shape
         inside[t_off[i]:t_off[i + 1]] = plan.mask.ravel()
@@ -237,15 +253,15 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
         for st in plan.steps:
             # the raw samples: the shader takes alpha STATUS_USABLE inside the polygon as usable
             slaves[n_slave:n_slave + h * w] = st.rgba.reshape(-1, 4)
-            dist = -1
-            win = (0, 0, 0, 0)
-            if st.d_fill is not None:
-                wh, ww = st.d_fill.shape
-                d_fill[n_d:n_d + wh * ww] = st.d_fill.ravel()
-                d_keep[n_d:n_d + wh * ww] = st.d_keep.ravel()
-                dist, n_d = n_d, n_d + wh * ww
-                win = (st.win[1].start, st.win[0].start, ww, wh)
-            steps[k] = [(st.photo, n_slave, dist, 0), win]
+            if st.d_fill is None:
+                steps[k, 0] = (st.photo, n_slave, -1, -1)
+            else:
+                (fh, fw), (kh, kw) = st.d_fill.shape, st.d_keep.shape
+                d_fill[n_f:n_f + fh * fw] = st.d_fill.ravel()
+                d_keep[n_k:n_k + kh * kw] = st.d_keep.ravel()
+                steps[k] = [(st.photo, n_slave, n_f, n_k), (st.win_fill[1].start, st.win_fill[0].start, fw, fh),
+                            (st.win_keep[1].start, st.win_keep[0].start, kw, kh)]
+                n_f, n_k = n_f + fh * fw, n_k + kh * kw
             n_slave += h * w
             k += 1
     # work groups: (first texel of the facade, first texel of the group in it, facade texels, facade)

@@ -1,9 +1,10 @@
 // Seamless mosaicking (fxtex/blend.py): every step of every facade of a group, per texel, in one
 // dispatch. A work group is 256 texels of one facade: groups[g] = (facade's first texel, first
 // texel of the work group in the facade, the facade's texels, facade); facades[f] = (first step,
-// steps, width, -). Steps (photos in score order) come as descriptors: steps[2 k] = (photo, slave
-// offset, distance offset or -1, -), steps[2 k + 1] = (x0, y0, w, h) of the window the step's
-// distances cover (outside it both distances are the cap B + 1 > band: no blending there).
+// steps, width, -). Steps (photos in score order) come as descriptors: steps[3 k] = (photo, slave
+// offset, d_fill offset or -1, d_keep offset), steps[3 k + 1], steps[3 k + 2] = (x0, y0, w, h) of
+// the windows d_fill and d_keep cover. Outside its window d_fill is the cap B + 1 > band: no
+// blending there; d_keep's window holds every texel where d_fill <= band.
 // Per texel, for each step whose slave is usable there (alpha 255, inside the polygon):
 //   - nothing supplied yet: take the slave's colour, weight 1                    (direct fill)
 //   - supplied, the step blends (distance offset >= 0) and d_fill <= band:
@@ -25,7 +26,7 @@ layout(std430, binding = 1) writeonly buffer Source { int source[]; };    // pho
 layout(std430, binding = 2) readonly buffer Slave { uint slave[]; };      // RGBA8 packed, a = 255 usable
 layout(std430, binding = 3) readonly buffer DFill { float d_fill[]; };    // texels to the area the step fills
 layout(std430, binding = 4) readonly buffer DKeep { float d_keep[]; };    // texels to the kept area
-layout(std430, binding = 5) readonly buffer Steps { ivec4 steps[]; };     // 2 per step, see above
+layout(std430, binding = 5) readonly buffer Steps { ivec4 steps[]; };     // 3 per step, see above
 layout(std430, binding = 6) readonly buffer Inside { uint inside[]; };    // polygon, a byte per texel
 layout(std430, binding = 7) readonly buffer Facades { ivec4 facades[]; };
 layout(std430, binding = 8) readonly buffer Groups { ivec4 groups[]; };
@@ -47,7 +48,7 @@ void main() {
     float w = 0.0;
     int src = -1;
     for (int k = 0; in_polygon && k < fa.y; ++k) {
-        ivec4 st = steps[2 * (fa.x + k)];
+        ivec4 st = steps[3 * (fa.x + k)];
         uint p = slave[uint(st.y) + uint(i)];
         if ((p >> 24u) != 255u) continue;
         vec3 s = vec3(uvec3(p, p >> 8u, p >> 16u) & 0xFFu);
@@ -56,13 +57,14 @@ void main() {
             continue;
         }
         if (st.z < 0) continue;
-        ivec4 win = steps[2 * (fa.x + k) + 1];
+        ivec4 win = steps[3 * (fa.x + k) + 1];
         ivec2 r = xy - win.xy;
         if (any(lessThan(r, ivec2(0))) || any(greaterThanEqual(r, win.zw))) continue;   // d_fill = cap
-        uint j = uint(st.z + r.y * win.z + r.x);
-        float df = d_fill[j];
+        float df = d_fill[st.z + r.y * win.z + r.x];
         if (df > band) continue;
-        float dk = d_keep[j];
+        win = steps[3 * (fa.x + k) + 2];
+        r = xy - win.xy;
+        float dk = d_keep[st.w + r.y * win.z + r.x];
         float a = dk / (df + dk);
         col = 255.0 * linear_to_srgb(mix(srgb_to_linear(col / 255.0), srgb_to_linear(s / 255.0), a));
         w = w * (1.0 - a);
