@@ -205,35 +205,52 @@ def flood_canvas(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
 
 
 def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
-    """shaders/distance_exact.glsl: a column pass, then a row pass over |dx|, |dy| <= ceil(cap) - 1."""
+    """shaders/distance_exact.glsl: a column pass, then a row pass over |dx|, |dy| <= ceil(cap) - 1,
+    both over the 8 x 8 blocks that are not all seeds (the others' distance is 0)."""
     H, W = area.shape
-    bits = np.packbits(area.ravel(), bitorder="little")  # bit i & 31 of uint32 word i >> 5: texel i
-    bits = np.pad(bits, (0, -bits.size % 4))
+    seeds = area & (labels >= 0)
+    # column-wise bits: 8 rows per byte down each column, then 4 bytes of a column per uint32
+    # word: bit b of word g * W + x is texel (x, 32 g + b) (a small array to transpose)
+    packed = np.packbits(seeds, axis=0, bitorder="little")
+    packed = np.pad(packed, ((0, -packed.shape[0] % 4), (0, -W % _GROUP)))
+    # a block is all seeds when its 8 bytes (8 columns of 8 rows) are 0xff (partial blocks at the
+    # bottom and right edges are padded with 0: never all seeds)
+    full = packed.view(np.uint64) == np.uint64(0xFFFFFFFFFFFFFFFF)  # (rows of blocks, blocks a row)
+    blocks_x = (W + _GROUP - 1) // _GROUP
+    blocks = np.flatnonzero(~full[:(H + _GROUP - 1) // _GROUP, :blocks_x]).astype(np.int32)
+    bits = np.ascontiguousarray(packed[:, :W].reshape(-1, 4, W).transpose(0, 2, 1))
     ctx = gl.ctx
     columns = gl.program("distance_exact", PASS=0)
     rows = gl.program("distance_exact", PASS=1)
-    groups = ((W + _GROUP - 1) // _GROUP, (H + _GROUP - 1) // _GROUP, 1)
+    gx = min(blocks.size, 1 << 12)
+    groups = (max(gx, 1), (blocks.size + gx - 1) // gx if gx else 0, 1)
     reach = max(int(np.ceil(cap)) - 1, 0)
     bufs = []
     out = None
     try:
-        a = ctx.buffer(bits.tobytes() if bits.size else b"\0" * 4); bufs.append(a)
+        a = ctx.buffer(bits.tobytes()); bufs.append(a)
         if labels_buffer is None:
             labels_buffer = ctx.buffer(np.ascontiguousarray(labels, np.int32).tobytes()); bufs.append(labels_buffer)
         col = ctx.buffer(reserve=H * W * 4); bufs.append(col)
+        col.clear()  # 0: a block of seeds (not listed)
         out = ctx.buffer(reserve=H * W * 4)
-        a.bind_to_storage_buffer(0)
-        labels_buffer.bind_to_storage_buffer(1)
-        col.bind_to_storage_buffer(2)
-        out.bind_to_storage_buffer(3)
-        for prog in (columns, rows):
-            prog["size"].value = (W, H)
-            prog["reach"].value = reach
-        rows["cap"].value = float(cap)
-        columns.run(*groups)
-        ctx.memory_barrier()
-        rows.run(*groups)
-        ctx.memory_barrier()
+        out.clear()  # float 0.0: the distance in a block of seeds
+        listed = ctx.buffer(blocks.tobytes() if blocks.size else b"\0" * 4); bufs.append(listed)
+        if blocks.size:
+            a.bind_to_storage_buffer(0)
+            labels_buffer.bind_to_storage_buffer(1)
+            col.bind_to_storage_buffer(2)
+            out.bind_to_storage_buffer(3)
+            listed.bind_to_storage_buffer(4)
+            for prog in (columns, rows):
+                prog["size"].value = (W, H)
+                prog["reach"].value = reach
+                prog["n_blocks"].value = int(blocks.size)
+            rows["cap"].value = float(cap)
+            columns.run(*groups)
+            ctx.memory_barrier()
+            rows.run(*groups)
+            ctx.memory_barrier()
         gl.check("distance_exact")
         result, out = out, None
         return result

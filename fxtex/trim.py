@@ -291,9 +291,15 @@ def _trim_crops(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray],
         usable = (a[y0:y1, x0:x1, 3] == STATUS_USABLE) & m[y0:y1, x0:x1]
         if not usable.any():
             continue
-        # luminance of the usable texels only, -1 elsewhere: one buffer tells the shader both
+        # luminance of the usable texels only, -1 elsewhere: one buffer tells the shader both.
+        # The texels are gathered as uint32 (one per texel: far cheaper than (n, 4) bytes) and
+        # split into the same float64 (n, 3) that luminance() would multiply: the same values.
+        px = np.ascontiguousarray(a).view("<u4")[y0:y1, x0:x1, 0][usable]
+        rgb = np.empty((px.size, 3), np.float64)
+        for c in range(3):
+            rgb[:, c] = (px >> np.uint32(8 * c)) & np.uint32(255)
         lum = np.full(usable.shape, -1.0, np.float32)
-        lum[usable] = luminance(a[y0:y1, x0:x1][usable])
+        lum[usable] = rgb @ LUMA / 255.0
         crops.append(i)
         boxes.append((y0, y1, x0, x1))
         c_occ.append(occ[y0:y1, x0:x1])

@@ -51,8 +51,11 @@ def test_gpu_distance_matches_the_exact_reference(gl_clean, blobs, cap):
 @pytest.mark.parametrize("cap", [0.5, 1.0, 1.5, 12.0, 25.5, EXACT_MAX_CAP])
 def test_small_caps_are_exact(gl_clean, blobs, cap):
     """Up to EXACT_MAX_CAP the separable passes give the reference's value on every texel (also
-    on a mask without an area texel, one that is all area, and a single texel)."""
-    areas = blobs + [np.zeros((5, 7), bool), np.ones((9, 4), bool), np.ones((1, 1), bool)]
+    on a mask without an area texel, one that is all area, a single texel, and masks that are
+    mostly area with a few holes: the blocks of seeds that the passes skip)."""
+    holes = np.random.default_rng(3).random((2, 70, 93)) > 0.004
+    areas = blobs + [np.zeros((5, 7), bool), np.ones((9, 4), bool), np.ones((1, 1), bool), holes[0], holes[1],
+                     np.ones((40, 41), bool)]
     for g, a in zip(distance_to_areas(gl_clean, areas, cap), areas):
         np.testing.assert_allclose(g, distance_to_area_reference(a, cap), rtol=0, atol=1e-5)
 
