@@ -345,8 +345,9 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         n = texels.size
         lum_b = ctx.buffer(np.ascontiguousarray(lum, np.float32).tobytes()); bufs.append(lum_b)
         index = ctx.buffer(reserve=H * W * 4); bufs.append(index)  # int t per examined texel
-        prof = ctx.buffer(reserve=n * 4 * (S + 1)); bufs.append(prof)  # float v_0 .. v_S per t
-        state = ctx.buffer(reserve=H * W * 4); bufs.append(state)  # int row | DEFINED | label << 9, 0 = not examined
+        prof = ctx.buffer(reserve=n * 4 * 8); bufs.append(prof)  # float v_0 .. v_S per t, padded to 2 vec4
+        # int row | DEFINED | label << 9, 0 = not examined; + 16 bytes: PASS 1 loads whole ivec4s
+        state = ctx.buffer(reserve=H * W * 4 + 16); bufs.append(state)
         state.clear()
         removed = ctx.buffer(reserve=n * 4); bufs.append(removed)  # int per t: 2 stable, 1 removed, 0 neither
         list_b = ctx.buffer(texels.tobytes()); bufs.append(list_b)

@@ -1,8 +1,9 @@
 // NCC border trimming (trim.py; the module docstring defines every quantity) on a canvas of
 // packed samples; a texel only looks at texels of its own tile (label). One invocation per
 // examined texel (usable, row 1 .. B-1): `texels` lists them sorted by row (trim.py), a dispatch
-// handles texels[first .. first + count). Per-texel buffers span the canvas; prof and removed are
-// per list entry t (compact: a canvas is mostly not examined), index maps a texel to its t.
+// handles texels[first .. first + count). Per-texel buffers span the canvas; prof (8 floats: two
+// vec4 loads) and removed are per list entry t (compact: a canvas is mostly not examined), index
+// maps a texel to its t.
 //   PASS 0  row, outward direction and profiles v_0 .. v_S       -> prof, state, index
 //   PASS 1  window statistics of the row pairs -> stable or not  -> removed (2 = stable, 0 = not)
 //   PASS 2  (once per row k = 1 .. B-1, over that row's texels) unstable texels next to the
@@ -19,8 +20,10 @@ layout(std430, binding = 0) readonly buffer Labels { int labels[]; };   // tile 
 layout(std430, binding = 1) readonly buffer Dist { float dist[]; };     // texels to the occluded area
 layout(std430, binding = 2) readonly buffer Lum { float lum[]; };       // luminance 0 .. 1 of usable polygon texels, -1 elsewhere
 layout(std430, binding = 3) buffer Index { int index[]; };              // per texel: its t (examined texels only)
-layout(std430, binding = 4) buffer Prof { float prof[]; };              // v_0 .. v_S per t
+layout(std430, binding = 4) buffer Prof { float prof[]; };              // v_0 .. v_S per t (8 floats a t)
+layout(std430, binding = 4) readonly buffer Prof4 { vec4 prof4[]; };    // the same, 2 loads a t
 layout(std430, binding = 5) buffer State { int state[]; };              // per texel, see above
+layout(std430, binding = 5) readonly buffer State4 { ivec4 state4[]; };  // the same, 4 texels a load
 layout(std430, binding = 6) buffer Removed { int removed[]; };          // per t: 2 stable, 1 removed, 0 neither
 layout(std430, binding = 7) readonly buffer Texels { int texels[]; };   // examined texels y * width + x
 
@@ -90,13 +93,14 @@ void main() {
     vec2 g = vec2(derivative(p, ivec2(1, 0), label, d), derivative(p, ivec2(0, 1), label, d));  // (x, y)
     float norm = length(g);
     bool defined = norm > 0.0;
-    prof[t * NV] = here;
+    prof[t * 8] = here;
     if (defined) g /= norm;
     for (int j = 1; j <= STABLE_ROWS; ++j) {
         float value = 0.0;
         defined = defined && bilinear(vec2(p) + float(j) * g, label, value);
-        prof[t * NV + j] = value;
+        prof[t * 8 + j] = value;
     }
+    for (int j = NV; j < 8; ++j) prof[t * 8 + j] = 0.0;   // unused slots of the second vec4
     index[i] = t;
     state[i] = row | (defined ? DEFINED : 0) | (label << LABEL_SHIFT);
 #elif PASS == 1
@@ -104,43 +108,57 @@ void main() {
     removed[t] = 0;
     if (s == 0) return;
     // the window: texels of row k with defined profiles, |q - p|_inf <= radius, i.e. those whose
-    // state is exactly `want` (same tile, row, DEFINED); two passes (means, then centred sums) keep
-    // float32 variances accurate. The first notes the hits of each window row (bit dx + radius),
-    // so the second visits only them, in the same order (the same float sums).
+    // state is exactly `want` (same tile, row, DEFINED), tested 4 texels a load; two passes (means,
+    // then centred sums) keep float32 variances accurate. The hits of each window row are noted
+    // (bit dx + radius), so both sums visit only them, row by row and left to right; the profiles
+    // are summed as two vec4 (v_0 .. v_3, v_4 .. v_7): the same float operations per v_j.
     int want = s | DEFINED;
     int y0 = max(-radius, -p.y), y1 = min(radius, size.y - 1 - p.y);
     int x0 = max(-radius, -p.x), x1 = min(radius, size.x - 1 - p.x);
     uint hits[2 * MAX_RADIUS + 1];
     int n = 0;
-    float mean[NV];
-    for (int j = 0; j < NV; ++j) mean[j] = 0.0;
+    vec4 mean_a = vec4(0.0), mean_b = vec4(0.0);   // v_0 .. v_3, v_4 .. v_7
     for (int dy = y0; dy <= y1; ++dy) {
         uint bits = 0u;
         int jrow = i + dy * size.x;
-        for (int dx = x0; dx <= x1; ++dx) {
-            if (state[jrow + dx] != want) continue;
-            bits |= 1u << uint(dx + radius);
-            n += 1;
-            int tq = index[jrow + dx] * NV;
-            for (int j = 0; j < NV; ++j) mean[j] += prof[tq + j];
+        int lo = jrow + x0, hi = jrow + x1;
+        for (int k = lo >> 2; k <= hi >> 2; ++k) {
+            bvec4 eq = equal(state4[k], ivec4(want));
+            for (int c = 0; c < 4; ++c) {
+                int idx = 4 * k + c;
+                if (eq[c] && idx >= lo && idx <= hi) bits |= 1u << uint(idx - jrow + radius);
+            }
         }
         hits[dy + radius] = bits;
+        n += bitCount(bits);
+        while (bits != 0u) {
+            int b = findLSB(bits);
+            bits &= bits - 1u;
+            int tq = index[jrow + b - radius] * 2;
+            mean_a += prof4[tq];
+            if (NV > 4) mean_b += prof4[tq + 1];
+        }
     }
     if (n < min_pairs) return;
-    for (int j = 0; j < NV; ++j) mean[j] /= float(n);
-    float var[NV], cov[NV];   // cov[j]: of v_j and v_j+1
-    for (int j = 0; j < NV; ++j) { var[j] = 0.0; cov[j] = 0.0; }
+    mean_a /= float(n);
+    mean_b /= float(n);
+    vec4 var_a = vec4(0.0), var_b = vec4(0.0), cov_a = vec4(0.0), cov_b = vec4(0.0);   // cov_j: of v_j and v_j+1
     for (int dy = y0; dy <= y1; ++dy) {
         uint bits = hits[dy + radius];
         while (bits != 0u) {
             int b = findLSB(bits);
             bits &= bits - 1u;
-            int tq = index[i + dy * size.x + b - radius] * NV;
-            float e[NV];
-            for (int j = 0; j < NV; ++j) { e[j] = prof[tq + j] - mean[j]; var[j] += e[j] * e[j]; }
-            for (int j = 0; j < STABLE_ROWS; ++j) cov[j] += e[j] * e[j + 1];
+            int tq = index[i + dy * size.x + b - radius] * 2;
+            vec4 ea = prof4[tq] - mean_a, eb = NV > 4 ? prof4[tq + 1] - mean_b : vec4(0.0);
+            var_a += ea * ea;
+            var_b += eb * eb;
+            cov_a += ea * vec4(ea.yzw, eb.x);
+            cov_b += eb * vec4(eb.yzw, 0.0);
         }
     }
+    float mean[8] = float[8](mean_a.x, mean_a.y, mean_a.z, mean_a.w, mean_b.x, mean_b.y, mean_b.z, mean_b.w);
+    float var[8] = float[8](var_a.x, var_a.y, var_a.z, var_a.w, var_b.x, var_b.y, var_b.z, var_b.w);
+    float cov[8] = float[8](cov_a.x, cov_a.y, cov_a.z, cov_a.w, cov_b.x, cov_b.y, cov_b.z, cov_b.w);
     bool stable = true;
     for (int j = 0; j < STABLE_ROWS; ++j) {
         float va = var[j] / float(n), vb = var[j + 1] / float(n), c = cov[j] / float(n);
