@@ -5,10 +5,11 @@ in texels (centre to centre) to the nearest texel of ``area`` — 0 inside it �
 texels farther away, and every texel when the area is empty, get ``cap``. The paper indexes these
 distances by repeated morphological erosion; here the GPU computes them, for the small caps the
 passes use (cap <= ``EXACT_MAX_CAP``), exactly in two separable passes (shaders/distance_exact.glsl:
-per column the nearest area texel within the cap, then per row the nearest of those columns' —
-O(cap) per texel at worst, O(1) inside and next to the area, where most texels of a crop lie), and
-for larger caps by jump flooding (shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over
-int32 SSBOs, ping-pong), which is exact except in rare configurations (see ``JFA_TOLERANCE``).
+per column the nearest area texel within the cap, by bit scans, then per row the nearest of those
+columns' — O(cap) per texel at worst, O(1) next to the area; 8 x 8 blocks that lie wholly in the
+area, most of a trim crop, are not visited at all), and for larger caps by jump flooding
+(shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over int32 SSBOs, ping-pong), which is
+exact except in rare configurations (see ``JFA_TOLERANCE``).
 
 ``distance_to_areas(gl, areas, cap)`` does many masks in one set of dispatches: they are packed on
 shelves of a canvas, each texel labelled with its mask, and seeds are accepted only from the same
@@ -194,11 +195,10 @@ def _check_area(area, name: str) -> np.ndarray:
 
 def flood_canvas(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer=None):
     """Distances over one canvas: area, labels : (H, W) bool / int32 (tile per texel, -1 = none;
-    below 2 ** 23). Returns a moderngl Buffer of H * W float32 capped distances (texels,
-    row-major), which the caller releases. ``labels_buffer`` : the labels already on the GPU (else
-    uploaded here). Exact (two separable passes) for cap <= EXACT_MAX_CAP, jump flooding above."""
-    if labels.size and int(labels.max()) >= 1 << 23:  # the exact passes pack the label with a byte
-        raise ValueError(f"{int(labels.max()) + 1} tiles on a canvas: at most {1 << 23}")
+    below 2 ** 23 - 1 for the exact passes). Returns a moderngl Buffer of H * W float32 capped
+    distances (texels, row-major), which the caller releases. ``labels_buffer`` : the labels
+    already on the GPU (else uploaded here). Exact (two separable passes) for cap <=
+    EXACT_MAX_CAP, jump flooding above."""
     if cap <= EXACT_MAX_CAP:
         return _flood_exact(gl, area, labels, cap, labels_buffer)
     return _flood_jfa(gl, area, labels, cap, labels_buffer)
@@ -208,6 +208,8 @@ def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
     """shaders/distance_exact.glsl: a column pass, then a row pass over |dx|, |dy| <= ceil(cap) - 1,
     both over the 8 x 8 blocks that are not all seeds (the others' distance is 0)."""
     H, W = area.shape
+    if labels.size and int(labels.max()) + 1 >= 1 << 23:  # col packs label + 1 with a byte
+        raise ValueError(f"{int(labels.max()) + 1} tiles on a canvas: at most {(1 << 23) - 1}")
     seeds = area & (labels >= 0)
     # column-wise bits: 8 rows per byte down each column, then 4 bytes of a column per uint32
     # word: bit b of word g * W + x is texel (x, 32 g + b) (a small array to transpose)

@@ -18,7 +18,7 @@ layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Labels { int labels[]; };   // tile per texel, -1 = none
 layout(std430, binding = 1) readonly buffer Dist { float dist[]; };     // texels to the occluded area
-layout(std430, binding = 2) readonly buffer Lum { float lum[]; };       // luminance 0 .. 1 of usable polygon texels, -1 elsewhere
+layout(std430, binding = 2) readonly buffer Lum { float lum[]; };       // usable polygon texels: luminance 0 .. 1; -1 elsewhere
 layout(std430, binding = 3) buffer Index { int index[]; };              // per texel: its t (examined texels only)
 layout(std430, binding = 4) buffer Prof { float prof[]; };              // v_0 .. v_S per t (8 floats a t)
 layout(std430, binding = 4) readonly buffer Prof4 { vec4 prof4[]; };    // the same, 2 loads a t
@@ -60,7 +60,8 @@ float tap(ivec2 q, int label) { return in_tile(q, label) ? lum[q.y * size.x + q.
 bool bilinear(vec2 pos, int label, out float value) {
     ivec2 q = ivec2(floor(pos));
     vec2 f = pos - vec2(q);
-    float a = tap(q, label), b = tap(q + ivec2(1, 0), label), c = tap(q + ivec2(0, 1), label), d = tap(q + ivec2(1, 1), label);
+    float a = tap(q, label), b = tap(q + ivec2(1, 0), label);
+    float c = tap(q + ivec2(0, 1), label), d = tap(q + ivec2(1, 1), label);
     if (a < 0.0 || b < 0.0 || c < 0.0 || d < 0.0) { value = 0.0; return false; }
     value = a * (1.0 - f.y) * (1.0 - f.x) + c * f.y * (1.0 - f.x) + b * (1.0 - f.y) * f.x + d * f.y * f.x;
     return true;
