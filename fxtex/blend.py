@@ -128,7 +128,7 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
     most per texel far from the area. The maps are kept on their windows only."""
     band = _band(settings)
     cap = float(band + 1)
-    plans, jobs = [], []  # jobs: (step, window, fill, overlap, filled before (whole facade))
+    plans, jobs = [], []  # jobs: (step, window, fill, overlap, outer window, filled before on it)
     for samples, mask in facades:
         mask = np.asarray(mask, bool)
         if mask.ndim != 2:
@@ -152,23 +152,27 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
                 if overlap.any():
                     cols = np.flatnonzero(fill.any(axis=0))
                     win = _grown(rows[0], rows[-1], cols[0], cols[-1], band, h, w)
-                    jobs.append((step, win, fill[win], overlap[win], filled.copy()))
+                    # what was filled before, on the window that holds any d_K window (Z's box + B + 1)
+                    outer = _grown(rows[0], rows[-1], cols[0], cols[-1], 2 * band + 1, h, w)
+                    jobs.append((step, win, fill[win], overlap[win], outer, filled[outer].copy()))
             filled |= fill
         plans.append(plan)
     if jobs:
         d_fill = distances([j[2] for j in jobs], cap)
         keep = []  # (job, window of d_K, K on it)
-        for k, ((step, win, _, overlap, before), df) in enumerate(zip(jobs, d_fill)):
+        for k, ((step, win, _, overlap, outer, before), df) in enumerate(zip(jobs, d_fill)):
             z = overlap & (df <= band)
             zr, zc = np.flatnonzero(z.any(axis=1)), np.flatnonzero(z.any(axis=0))
             if not zr.size:
                 continue
             r0, c0 = win[0].start, win[1].start
-            h, w = before.shape
-            wk = _grown(r0 + zr[0], r0 + zr[-1], c0 + zc[0], c0 + zc[-1], band + 1, h, w)
-            zone = np.zeros((h, w), bool)
-            zone[win] = z
-            keep.append((k, wk, before[wk] & ~zone[wk]))
+            wk = _grown(r0 + zr[0], r0 + zr[-1], c0 + zc[0], c0 + zc[-1], band + 1, *step.usable.shape)
+            # Z and K on the outer window (coordinates relative to it)
+            o0, p0 = outer[0].start, outer[1].start
+            zone = np.zeros(before.shape, bool)
+            zone[r0 - o0:win[0].stop - o0, c0 - p0:win[1].stop - p0] = z
+            rk = np.s_[wk[0].start - o0:wk[0].stop - o0, wk[1].start - p0:wk[1].stop - p0]
+            keep.append((k, wk, before[rk] & ~zone[rk]))
         d_keep = distances([area for *_, area in keep], cap)
         for (k, wk, _), dk in zip(keep, d_keep):
             step = jobs[k][0]
@@ -237,7 +241,8 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
     n_steps = sum(len(plan.steps) for _, plan in group)
     if n_texels == 0 or n_steps == 0:
         return blank
-    slaves = np.empty((sum(n * len(plan.steps) for n, (_, plan) in zip(n_tex, group)), 4), np.uint8)
+    n_slaves = sum(n * len(plan.steps) for n, (_, plan) in zip(n_tex, group))
+    slaves = []  # (texel offset, rgba): written straight into the GPU buffer (no staging copy)
     inside = np.zeros(-(-n_texels // 4) * 4, np.uint8)  # polygon texels, one byte each
     blending = [st for _, plan in group for st in plan.steps if st.d_fill is not None]
     d_fill = np.empty(sum(st.d_fill.size for st in blending), np.float32)
@@ -252,7 +257,7 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
         facades[i] = (k, len(plan.steps), w, 0)
         for st in plan.steps:
             # the raw samples: the shader takes alpha STATUS_USABLE inside the polygon as usable
-            slaves[n_slave:n_slave + h * w] = st.rgba.reshape(-1, 4)
+            slaves.append((n_slave, st.rgba))
             if st.d_fill is None:
                 steps[k, 0] = (st.photo, n_slave, -1, -1)
             else:
@@ -281,8 +286,11 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
     try:
         texels = buf(reserve=4 * n_texels)
         source = buf(reserve=4 * n_texels)
+        slave = buf(reserve=4 * n_slaves)
+        for off, rgba in slaves:
+            slave.write(np.ascontiguousarray(rgba), offset=4 * off)
         # bindings 0..8, in the order of blend_step.glsl
-        for k, b in enumerate([texels, source, buf(slaves), buf(d_fill), buf(d_keep), buf(steps), buf(inside),
+        for k, b in enumerate([texels, source, slave, buf(d_fill), buf(d_keep), buf(steps), buf(inside),
                                buf(facades), buf(wg)]):
             b.bind_to_storage_buffer(k)
         prog["band"].value = float(band)

@@ -384,6 +384,9 @@ def consensus_gpu(gl: GLContext, rgba: np.ndarray, mask: np.ndarray, min_photos:
     """``consensus_reference`` on the GPU (float32; see GPU_TOLERANCE_DELTA_E). Same arguments."""
     rgba, mask = _check_stack(rgba, mask)
     k, h, w = rgba.shape[:3]
+    if h * w == 0:
+        empty = np.zeros((k, h, w))
+        return Consensus(np.zeros((h, w, 3)), np.zeros((h, w), np.int64), empty, empty.copy(), empty.astype(bool))
 
     def stack_into(p: _Piece, dst: np.ndarray) -> None:
         dst[...] = rgba[:, p.a0:p.a1]
@@ -421,6 +424,9 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
             out[fid] = [replace(s, rgba=s.rgba.copy()) for s in group]
             continue
         h, w = fmasks.setdefault(fid, _check_group(group, masks[fid])).shape
+        if h * w == 0:  # no texels: nothing to decide
+            out[fid] = [replace(s, rgba=s.rgba.copy(), coverage=0.0) for s in group]
+            continue
         pieces += _facade_pieces(fid, len(group), h, w, NEIGHBOURHOOD_RADIUS)
     stacks: dict[int, np.ndarray] = {}
 
