@@ -19,7 +19,8 @@ Inside Z the colour is the inverse-distance weighted average of the current mosa
 
     a = (1 / d_F) / (1 / d_F + 1 / d_K) = d_K / (d_F + d_K),
 
-averaged in linear RGB (sRGB decoded, mixed, encoded again). Next to F, a is near 1, next to K
+averaged in linear RGB (8-bit sRGB decoded through ``srgb8_linear_table``, mixed; a blended texel
+stays linear through later steps and is encoded once at the end). Next to F, a is near 1, next to K
 near 0; along a straight border with the slave usable throughout the band, d_K = B + 1 - d_F and a
 falls linearly from B / (B + 1) to 1 / (B + 1), so the colour is continuous across the seam: F
 (a = 1), Z, K (a = 0). Both distances are capped at B + 1 (distance.py, on the GPU); a Z
@@ -180,6 +181,12 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
     return plans
 
 
+def srgb8_linear_table() -> np.ndarray:
+    """(256,) float32: balance.srgb_to_linear of every 8-bit value / 255. Both executors decode the
+    photos' 8-bit colours through it (the GPU: a lookup, not a pow per channel)."""
+    return srgb_to_linear(np.arange(256, dtype=np.float32) / np.float32(255))
+
+
 def _grown(r0: int, r1: int, c0: int, c1: int, g: int, h: int, w: int) -> tuple:
     """The window (row slice, column slice) of rows r0..r1 and columns c0..c1 grown by g, clipped."""
     return np.s_[max(r0 - g, 0):min(r1 + g + 1, h), max(c0 - g, 0):min(c1 + g + 1, w)]
@@ -293,6 +300,7 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
         for k, b in enumerate([texels, source, slave, buf(d_fill), buf(d_keep), buf(steps), buf(inside),
                                buf(facades), buf(wg)]):
             b.bind_to_storage_buffer(k)
+        prog["srgb_linear"].write(srgb8_linear_table().tobytes())
         prog["band"].value = float(band)
         prog["tie"].value = SOURCE_TIE_MARGIN
         prog["n_groups"].value = len(wg)
@@ -332,28 +340,32 @@ def blend_reference(samples: Sequence[FacadeSample], mask: np.ndarray, settings,
     plan = _plan([(samples, mask)], settings, distances)[0]
     band = np.float32(_band(settings))
     h, w = plan.mask.shape
-    rgb = np.zeros((h, w, 3), np.float32)
+    rgb = np.zeros((h, w, 3), np.float32)     # sRGB 0..255 where not blended (a photo's 8-bit colour)
+    lin = np.zeros((h, w, 3), np.float32)     # linear RGB where blended
+    blended = np.zeros((h, w), bool)
     weight = np.zeros((h, w), np.float32)
     source = np.full((h, w), NO_PHOTO, np.int32)
     one = np.float32(1)
+    table = srgb8_linear_table()
     for st in plan.steps:
-        srgb = st.rgba[..., :3].astype(np.float32)
+        s8 = st.rgba[..., :3]
         fill = st.usable & (source == NO_PHOTO)
         if st.d_fill is not None:
             d_fill, d_keep = st.distances()
             z = st.usable & (source != NO_PHOTO) & (d_fill <= band)
             df, dk = d_fill[z], d_keep[z]
             a = (dk / (df + dk)).astype(np.float32)
-            lin = (srgb_to_linear(rgb[z] / np.float32(255)) * (one - a)[:, None]
-                   + srgb_to_linear(srgb[z] / np.float32(255)) * a[:, None])
-            rgb[z] = np.float32(255) * linear_to_srgb(lin)
+            cur = np.where(blended[z][:, None], lin[z], table[rgb[z].astype(np.intp)])
+            lin[z] = cur * (one - a)[:, None] + table[s8[z]] * a[:, None]
+            blended[z] = True
             wz = weight[z] * (one - a)
             take = a > wz + np.float32(SOURCE_TIE_MARGIN)
             weight[z] = np.where(take, a, wz)
             source[z] = np.where(take, st.photo, source[z])
-        rgb[fill] = srgb[fill]
+        rgb[fill] = s8[fill]
         weight[fill] = 1
         source[fill] = st.photo
+    rgb[blended] = np.float32(255) * linear_to_srgb(lin[blended])
     return _texture(rgb, source, plan)
 
 

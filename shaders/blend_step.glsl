@@ -9,7 +9,8 @@
 //   - nothing supplied yet: take the slave's colour, weight 1                    (direct fill)
 //   - supplied, the step blends (distance offset >= 0) and d_fill <= band:
 //       a = d_keep / (d_fill + d_keep)      (inverse-distance weight of the slave)
-//       colour = srgb(mix(linear(colour), linear(slave), a))
+//       lin = lin (1 - a) + linear(slave) a   (lin: the colour in linear RGB; linear() of an
+//       8-bit colour from the table srgb_linear, the twin's; encoded to sRGB once, at the end)
 //       w = w * (1 - a); the slave becomes the source if a > w + tie
 // The texels of a facade do not depend on each other here (the distances were computed
 // beforehand from the usability masks alone), so the steps run in a loop per texel, and a texel's
@@ -31,8 +32,13 @@ layout(std430, binding = 6) readonly buffer Inside { uint inside[]; };    // pol
 layout(std430, binding = 7) readonly buffer Facades { ivec4 facades[]; };
 layout(std430, binding = 8) readonly buffer Groups { ivec4 groups[]; };
 uniform int n_groups;
+uniform float srgb_linear[256];   // blend.py srgb8_linear_table
 uniform float band;      // buffer zone width, texels
 uniform float tie;       // margin by which the slave's weight must exceed the source's
+
+vec3 linear8(uint p) {
+    return vec3(srgb_linear[p & 0xFFu], srgb_linear[(p >> 8u) & 0xFFu], srgb_linear[(p >> 16u) & 0xFFu]);
+}
 
 void main() {
     int g = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
@@ -44,16 +50,17 @@ void main() {
     int t = wg.x + i;                             // texel in the group's buffers
     ivec2 xy = ivec2(i % fa.z, i / fa.z);
     bool in_polygon = ((inside[t >> 2] >> (8 * (t & 3))) & 0xFFu) != 0u;
-    vec3 col = vec3(0.0);
+    uint c8 = 0u;            // the colour while not blended: a photo's RGBA8
+    vec3 lin = vec3(0.0);    // the colour once blended, linear RGB
+    bool blended = false;
     float w = 0.0;
     int src = -1;
     for (int k = 0; in_polygon && k < fa.y; ++k) {
         ivec4 st = steps[3 * (fa.x + k)];
         uint p = slave[uint(st.y) + uint(i)];
         if ((p >> 24u) != 255u) continue;
-        vec3 s = vec3(uvec3(p, p >> 8u, p >> 16u) & 0xFFu);
         if (src < 0) {
-            col = s; w = 1.0; src = st.x;
+            c8 = p; w = 1.0; src = st.x;
             continue;
         }
         if (st.z < 0) continue;
@@ -66,10 +73,12 @@ void main() {
         r = xy - win.xy;
         float dk = d_keep[st.w + r.y * win.z + r.x];
         float a = dk / (df + dk);
-        col = 255.0 * linear_to_srgb(mix(srgb_to_linear(col / 255.0), srgb_to_linear(s / 255.0), a));
+        lin = (blended ? lin : linear8(c8)) * (1.0 - a) + linear8(p) * a;
+        blended = true;
         w = w * (1.0 - a);
         if (a > w + tie) { w = a; src = st.x; }
     }
+    vec3 col = blended ? 255.0 * linear_to_srgb(lin) : vec3(uvec3(c8, c8 >> 8u, c8 >> 16u) & 0xFFu);
     uint rgba = 0u;
     if (src >= 0) {
         uvec3 c = uvec3(clamp(floor(col + 0.5), 0.0, 255.0));
