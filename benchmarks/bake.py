@@ -1,7 +1,7 @@
 """Bake benchmark: synthetic scenes at several sizes, per-stage times, texels per second, and the
 ratio of the whole bake's wall time to the time it takes only to decode every photo once.
 
-    .venv/bin/python benchmarks/bake.py [--sizes S,M,L,XL] [--cache DIR]
+    .venv/bin/python benchmarks/bake.py [--sizes S,M,L,XL] [--repeat 3] [--cache DIR]
 
 Scenes are generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
 from __future__ import annotations
@@ -44,6 +44,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="S,M,L,XL")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
+    ap.add_argument("--repeat", type=int, default=3, help="bakes of each kind, the fastest counts")
     args = ap.parse_args()
     cache = Path(args.cache)
     gl = GLContext.shared()
@@ -60,9 +61,16 @@ def main() -> None:
             decode = min(decode, time.perf_counter() - t)
         plain = replace(scene.settings, trim=False, balance=False, consensus=False, blend=False)
         bake(scene, gl=gl, photo_ids=[p.id for p in scene.photos[:3]])  # warm-up: shader compiles, first allocations
-        result = bake(scene, plain, gl=gl)
+        # plain and full bakes alternate, best of --repeat each: this shared machine's speed drifts
+        result, full = None, None
+        for _ in range(args.repeat):
+            r = bake(scene, plain, gl=gl)
+            if result is None or r.timings["total"] < result.timings["total"]:
+                result = r
+            f = bake(scene, gl=gl).timings
+            if full is None or f["total"] < full["total"]:
+                full = f
         tm = result.timings
-        full = bake(scene, gl=gl).timings
         texels = sum(int(t.mask.sum()) for t in result.textures.values())
         pairs = sum(p.facades_visible for p in result.photos)
         rows.append((name, len(scene.buildings), len(scene.photos), len(result.textures), pairs, texels, decode, tm, full))

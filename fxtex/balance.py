@@ -52,10 +52,10 @@ MIN_OVERLAP_TEXELS = 32
 #: a facade's statistics are taken over an evenly strided subset of at most this many of its polygon
 #: texels (a pair's weight counts the texels the subset stands for); of a pair's overlap in it, at
 #: most MAX_PAIR_TEXELS (evenly strided) enter the pair's robust location
-MAX_FACADE_TEXELS = 4096
-MAX_PAIR_TEXELS = 512
-#: the log ratios are binned about their coarse median (COARSE_BIN) for the robust location: bin
-#: width, log units, and the half-width of the window in bins (+-0.4: a texel whose ratio is 50 % off the median is an
+MAX_FACADE_TEXELS = 2048
+MAX_PAIR_TEXELS = 256
+#: the log ratios are binned about a start near their median (START_VALUES) for the robust
+#: location: bin width, log units, and the half-width of the window in bins (+-0.4: a texel whose ratio is 50 % off the median is an
 #: outlier for any pair)
 LOG_RATIO_BIN = 0.002
 BIWEIGHT_WINDOW_BINS = 200
@@ -135,53 +135,39 @@ _LOG_LINEAR = np.log(np.maximum(srgb_to_linear(np.arange(256) / np.float32(255))
 #: the first 8-bit level whose linear value exceeds DARK_LINEAR
 _DARK_U8 = int(np.argmax(srgb_to_linear(np.arange(256) / np.float32(255)) > DARK_LINEAR))
 _N_BINS = 2 * BIWEIGHT_WINDOW_BINS + 1
-#: the log ratios are first counted on a coarse grid (bin width, log units, over +-COARSE_RANGE, which
-#: holds every ratio of two 8-bit levels above level 0); its median is where the fine histogram
-#: (LOG_RATIO_BIN, +-BIWEIGHT_WINDOW_BINS bins) is centred
-COARSE_BIN = 0.02
-COARSE_RANGE = 6.4
-_N_COARSE = int(round(2 * COARSE_RANGE / COARSE_BIN))
+#: where a row's fine histogram is centred: the median of at most this many of its log ratios,
+#: evenly spaced (a start within a fraction of the spread of the true median is all it needs)
+START_VALUES = 63
 #: histogram rows (pair x channel) per batch of the robust location (bounds memory)
 _BATCH_ROWS = 4096
-
-
-def histogram_median(hist: np.ndarray, edge0: float, width: float) -> np.ndarray:
-    """Per row of ``hist`` (r, k) counts, bin i = [edge0 + i width, edge0 + (i + 1) width): the value
-    below which half the row's counts lie, counts spread evenly over their bin. (r,) float64."""
-    hist = np.asarray(hist, np.float64)
-    cdf = np.cumsum(hist, axis=1)
-    half = cdf[:, -1] / 2
-    rows = np.arange(len(hist))
-    k = np.minimum((cdf < half[:, None]).sum(axis=1), hist.shape[1] - 1)  # the bin that reaches half
-    below = np.where(k > 0, cdf[rows, np.maximum(k - 1, 0)], 0.0)
-    frac = (half - below) / np.maximum(hist[rows, k], 1e-300)
-    return edge0 + width * (k + np.clip(frac, 0.0, 1.0))
 
 
 def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     """The Tukey-biweight location of each row of a histogram of log ratios, log units.
 
-    hist : (r, 2 W + 1) float64 counts, bin k centred at start + (k - W) LOG_RATIO_BIN
-    (W = BIWEIGHT_WINDOW_BINS; values outside the window are not counted); start : (r,) float64,
-    where the row's window is centred (near its median). From the counts: the median m
-    (``histogram_median``), the scale 1.4826 MAD about m (bisection on the interpolated CDF),
-    floored at BIWEIGHT_MIN_SIGMA; then BIWEIGHT_ITERATIONS re-weightings from m, weight 0 beyond
-    BIWEIGHT_C sigmas. Returns (r,) float64."""
+    hist : (r, 2 W + 1) counts, bin k centred at start + (k - W) LOG_RATIO_BIN (W =
+    BIWEIGHT_WINDOW_BINS; values outside the window are not counted); start : (r,) float64, where
+    the row's window is centred (near its median). From the counts, the CDF interpolated linearly
+    inside each bin gives the median m and the scale 1.4826 MAD about m (bisection), floored at
+    BIWEIGHT_MIN_SIGMA; then BIWEIGHT_ITERATIONS re-weightings from m, weight 0 beyond BIWEIGHT_C
+    sigmas. Returns (r,) float64."""
     hist = np.asarray(hist, np.float64)
     r, nb = hist.shape
     W = (nb - 1) // 2
     offsets = LOG_RATIO_BIN * (np.arange(nb) - W)
-    cdf = np.concatenate([np.zeros((r, 1)), np.cumsum(hist, axis=1)], axis=1)
-    total = hist.sum(axis=1)
+    cdf = np.cumsum(hist, axis=1)
+    total = cdf[:, -1]
     rows = np.arange(r)
-    median = histogram_median(hist, -LOG_RATIO_BIN * (W + 0.5), LOG_RATIO_BIN)
 
-    def cdf_at(x):  # counts below offset x, interpolated over bins
+    def cdf_at(x):  # counts below offset x
         t = np.clip(x / LOG_RATIO_BIN + W + 0.5, 0, nb)
         k = np.minimum(t.astype(np.int64), nb - 1)
-        return cdf[rows, k] + (t - k) * hist[rows, k]
+        return cdf[rows, k] - (1 - (t - k)) * hist[rows, k]
 
     half = total / 2
+    k = np.minimum((cdf < half[:, None]).sum(axis=1), nb - 1)  # the bin that reaches half the counts
+    below = cdf[rows, k] - hist[rows, k]
+    median = LOG_RATIO_BIN * (k - W - 0.5 + np.clip((half - below) / np.maximum(hist[rows, k], 1e-300), 0, 1))
     lo, hi = np.zeros(r), np.full(r, 2 * LOG_RATIO_BIN * (W + 1))
     for _ in range(16):  # MAD about the median: the radius that holds half the counts
         mid = (lo + hi) / 2
@@ -202,19 +188,33 @@ def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     return np.asarray(start, np.float64) + mu
 
 
-def _locate(d: np.ndarray, row: np.ndarray, n_rows: int) -> np.ndarray:
-    """Robust location of each row's log ratios. d : (k, 3) float32 log ratios, row : (k,) int64 the
-    pair (0 .. n_rows / 3 - 1) of each; returns (n_rows,) float64, row = 3 pair + channel."""
-    rows = (3 * row[:, None] + np.arange(3)[None, :]).ravel()
-    v = d.ravel()
-    coarse = np.clip(((v + np.float32(COARSE_RANGE)) / np.float32(COARSE_BIN)).astype(np.int64), 0, _N_COARSE - 1)
-    hist = np.bincount(rows * _N_COARSE + coarse, minlength=n_rows * _N_COARSE).reshape(n_rows, _N_COARSE)
-    start = histogram_median(hist, -COARSE_RANGE, COARSE_BIN)
-    off = v - start.astype(np.float32)[rows]
+def _start_values(d: np.ndarray, pair: np.ndarray, n_pairs: int) -> np.ndarray:
+    """(n_pairs, 3) float32: per pair and channel, the median of at most START_VALUES of its log
+    ratios, evenly spaced over them. d : (k, 3) float32, pair : (k,) int64 ascending."""
+    count = np.bincount(pair, minlength=n_pairs)
+    first = np.concatenate([[0], np.cumsum(count)[:-1]])
+    n = np.minimum(count, START_VALUES)
+    j = np.arange(START_VALUES)
+    pos = first[:, None] + (((2 * j[None, :] + 1) * count[:, None]) // np.maximum(2 * n[:, None], 1))
+    taken = j[None, :] < n[:, None]
+    v = np.where(taken[:, :, None], d[np.where(taken, pos, 0)], np.float32(np.inf))  # (pairs, S, 3)
+    v.sort(axis=1)
+    lo, hi = np.maximum(n - 1, 0) // 2, n // 2
+    idx = np.arange(n_pairs)
+    return ((v[idx, lo] + v[idx, np.minimum(hi, START_VALUES - 1)]) / np.float32(2)).astype(np.float32)
+
+
+def _locate(d: np.ndarray, pair: np.ndarray, n_pairs: int) -> np.ndarray:
+    """Robust location of each pair's log ratios per channel. d : (k, 3) float32 log ratios, pair :
+    (k,) int64 the pair (0 .. n_pairs - 1, ascending) of each; returns (3 n_pairs,) float64, row =
+    3 pair + channel."""
+    start = _start_values(d, pair, n_pairs)
+    off = (d - start[pair]).ravel()
+    rows = (3 * pair[:, None] + np.arange(3)[None, :]).ravel()
     keep = np.abs(off) < np.float32(LOG_RATIO_BIN * (BIWEIGHT_WINDOW_BINS + 0.5))
     bins = np.rint(off[keep] / np.float32(LOG_RATIO_BIN)).astype(np.int64) + BIWEIGHT_WINDOW_BINS
-    fine = np.bincount(rows[keep] * _N_BINS + bins, minlength=n_rows * _N_BINS).reshape(n_rows, _N_BINS)
-    return robust_location(fine, start)
+    fine = np.bincount(rows[keep] * _N_BINS + bins, minlength=3 * n_pairs * _N_BINS).reshape(3 * n_pairs, _N_BINS)
+    return robust_location(fine, start.reshape(-1).astype(np.float64))
 
 
 def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
@@ -240,13 +240,20 @@ def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray
     texels = count * stride  # overlap texels the subset stands for
     ok = texels >= MIN_OVERLAP_TEXELS
     ia, ib, both, count, texels = ia[ok], ib[ok], both[ok], count[ok], texels[ok]
-    # every step-th texel of each pair's overlap in the subset, step = ceil(count / MAX_PAIR_TEXELS)
-    pair, texel = np.nonzero(both)  # by pair, then texel
-    first = np.concatenate([[0], np.cumsum(count)[:-1]])
+    # about MAX_PAIR_TEXELS of each pair's overlap: the overlap texels among every step-th texel of
+    # the subset, step = ceil(overlap / MAX_PAIR_TEXELS) (pairs grouped by step: a strided view each)
     step = -(-count // MAX_PAIR_TEXELS)
-    take = (np.arange(len(pair)) - first[pair]) % step[pair] == 0
-    pair, texel = pair[take], texel[take]
-    d = _LOG_LINEAR[rgba[ib[pair], texel, :3]] - _LOG_LINEAR[rgba[ia[pair], texel, :3]]
+    parts = []
+    for st in np.unique(step):
+        rows = np.flatnonzero(step == st)
+        p, t = np.nonzero(both[rows, ::st])
+        parts.append((rows[p], t * st))
+    pair = np.concatenate([p for p, _ in parts]) if parts else np.zeros(0, np.int64)
+    texel = np.concatenate([t for _, t in parts]) if parts else np.zeros(0, np.int64)
+    order = np.argsort(pair, kind="stable")  # by pair, then texel
+    pair, texel = pair[order], texel[order]
+    log_rgb = _LOG_LINEAR[rgba[..., :3]]  # (n, P, 3) float32
+    d = log_rgb[ib[pair], texel] - log_rgb[ia[pair], texel]
     photos = np.array([s.photo for s in group], np.int64)
     return np.stack([photos[ia], photos[ib]], axis=1), texels, d, pair
 
@@ -259,8 +266,8 @@ def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
     masks : masks[facade id] (h, w) bool, the facade's polygon texels.
     Overlap of a pair: polygon texels usable in both samples, neither saturated (SATURATED_U8) nor
     dark (DARK_LINEAR) in either; over an evenly strided subset of at most MAX_PAIR_TEXELS of them,
-    per channel, the ``robust_location`` of the log ratios (counted on a COARSE_BIN grid, then in
-    LOG_RATIO_BIN bins about its median). Returns an OverlapStats with one row per (facade, pair) of
+    per channel, the ``robust_location`` of the log ratios (in LOG_RATIO_BIN bins about the median of
+    START_VALUES of them). Returns an OverlapStats with one row per (facade, pair) of
     >= MIN_OVERLAP_TEXELS such texels, weight = their count. Each row depends on its facade's
     samples only (a chunk's rows equal the whole scene's)."""
     pairs, counts, facades, located = [], [], [], []
@@ -269,7 +276,7 @@ def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
     def flush():
         nonlocal batch_d, batch_pair, n_batch
         if n_batch:
-            located.append(_locate(np.concatenate(batch_d), np.concatenate(batch_pair), 3 * n_batch))
+            located.append(_locate(np.concatenate(batch_d), np.concatenate(batch_pair), n_batch))
         batch_d, batch_pair, n_batch = [], [], 0
 
     for fid in sorted(samples):
