@@ -71,8 +71,9 @@ HUBER_K = 1.345
 HUBER_MIN_SIGMA = 0.01
 #: conjugate gradients stop at this residual relative to the right-hand side
 CG_TOLERANCE = 1e-12
-#: texels per compute dispatch of the apply pass (4 bytes each in, 4 out)
+#: texels per compute dispatch of the apply pass (4 bytes each, processed in place)
 MAX_DISPATCH_TEXELS = 1 << 22
+#: texels per work group of the apply pass (shaders/balance_apply.glsl: 64 invocations x 4)
 _GROUP = 256
 
 
@@ -444,62 +445,68 @@ def apply_gains_reference(samples: Mapping[int, Sequence[FacadeSample]], gains: 
 def apply_gains(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]], gains: np.ndarray
                 ) -> dict[int, list[FacadeSample]]:
     """Each sample's colours times its photo's gain in linear RGB, on the GPU (balance_apply.glsl,
-    driven by the photo's ``transfer_tables``).
+    driven by the photos' ``transfer_tables``).
 
     samples : {facade id: [FacadeSample]}; gains : (n_photos, 3) float64, linear RGB.
     Returns new samples (new rgba arrays; alpha, the STATUS_* codes, unchanged; other fields copied).
-    The samples of one photo are concatenated and processed in dispatches of at most
-    MAX_DISPATCH_TEXELS texels."""
+    The samples of all photos go through in batches of at most MAX_DISPATCH_TEXELS texels (a larger
+    sample in slices), one dispatch each: every piece starts on a work group, which looks its
+    photo's tables up (all photos' tables are in one buffer)."""
     g = _check_gains(gains, samples)
-    by_photo: dict[int, list[tuple[int, int]]] = {}
-    for fid, group in samples.items():
-        for k, s in enumerate(group):
-            by_photo.setdefault(s.photo, []).append((fid, k))
     out = {fid: list(group) for fid, group in samples.items()}
-    if not by_photo:
+    members = [(fid, k) for fid, group in samples.items() for k in range(len(group))]
+    if not members:
         return out
     tables = transfer_tables(g).astype(np.uint32)
+    flat = [np.ascontiguousarray(samples[fid][k].rgba).view(np.uint32).reshape(-1) for fid, k in members]
+    results = [np.empty_like(f) for f in flat]
+    # pieces (sample, first texel, end), each padded to whole work groups in the buffer
+    jobs = [(m, a, min(a + MAX_DISPATCH_TEXELS, len(f))) for m, f in enumerate(flat)
+            for a in range(0, len(f), MAX_DISPATCH_TEXELS)]
+    padded = [-(-(b - a) // _GROUP) * _GROUP for _, a, b in jobs]
+    batches, batch, total = [], [], 0  # [[(piece, offset in the buffer)]], whole pieces
+    for job, n in zip(jobs, padded):
+        if batch and total + n > MAX_DISPATCH_TEXELS:
+            batches.append((batch, total))
+            batch, total = [], 0
+        batch.append((job, total))
+        total += n
+    if batch:
+        batches.append((batch, total))
+    largest = max((t for _, t in batches), default=0)
+    if largest == 0:  # no texels at all
+        batches = []
     prog = gl.program("balance_apply")
     ctx = gl.ctx
     bufs = []
     try:
-        largest = max(sum(samples[f][k].rgba[..., 0].size for f, k in m) for m in by_photo.values())
-        size = 4 * max(1, min(MAX_DISPATCH_TEXELS, largest))  # one photo's run
-        src = ctx.buffer(reserve=size); bufs.append(src)
-        dst = ctx.buffer(reserve=size); bufs.append(dst)
-        lut = ctx.buffer(reserve=3 * 256 * 4); bufs.append(lut)
-        src.bind_to_storage_buffer(0)
-        dst.bind_to_storage_buffer(1)
+        # one buffer, processed in place and reused by every batch: a fresh large buffer costs
+        # its page faults
+        texels = ctx.buffer(reserve=4 * max(largest, _GROUP)); bufs.append(texels)
+        lut = ctx.buffer(tables.tobytes()); bufs.append(lut)
+        groups = ctx.buffer(reserve=4 * max(largest // _GROUP, 1)); bufs.append(groups)
+        texels.bind_to_storage_buffer(0)
         lut.bind_to_storage_buffer(2)
-        for photo in sorted(by_photo):
-            lut.write(tables[photo].tobytes())
-            members = by_photo[photo]
-            # runs of whole samples up to MAX_DISPATCH_TEXELS (a larger sample goes in slices)
-            flat = [np.ascontiguousarray(samples[fid][k].rgba).view(np.uint32).reshape(-1) for fid, k in members]
-            results = [np.empty_like(f) for f in flat]
-            jobs = [(m, a, min(a + MAX_DISPATCH_TEXELS, len(f))) for m, f in enumerate(flat)
-                    for a in range(0, len(f), MAX_DISPATCH_TEXELS)]
-            while jobs:
-                batch, total = [], 0
-                while jobs and total + (jobs[0][2] - jobs[0][1]) <= MAX_DISPATCH_TEXELS:
-                    batch.append(jobs.pop(0))
-                    total += batch[-1][2] - batch[-1][1]
-                src.write(np.concatenate([flat[m][a:b] for m, a, b in batch]).tobytes())
-                prog["count"].value = total
-                prog.run(-(-total // _GROUP))
-                ctx.memory_barrier()
-                res = np.frombuffer(dst.read(size=4 * total), np.uint32)
-                o = 0
-                for m, a, b in batch:
-                    results[m][a:b] = res[o:o + b - a]
-                    o += b - a
-            for (fid, k), f in zip(members, results):
-                s = samples[fid][k]
-                out[fid][k] = replace(s, rgba=f.view(np.uint8).reshape(s.rgba.shape))
+        groups.bind_to_storage_buffer(3)
+        for batch, total in batches:
+            # the photo of every work group (its pieces start on work groups)
+            photo_of_group = np.empty(total // _GROUP, np.uint32)
+            for (m, a, b), off in batch:
+                texels.write(flat[m][a:b], offset=4 * off)
+                photo_of_group[off // _GROUP:-(-(off + b - a) // _GROUP)] = samples[members[m][0]][members[m][1]].photo
+            groups.write(photo_of_group)
+            prog["count"].value = total
+            prog.run(total // _GROUP)  # 4 texels an invocation, 64 a group
+            ctx.memory_barrier()
+            for (m, a, b), off in batch:
+                texels.read_into(results[m][a:b], size=4 * (b - a), offset=4 * off)
         gl.check("balance_apply")
     finally:
         for buf in bufs:
             buf.release()
+    for (fid, k), f in zip(members, results):
+        s = samples[fid][k]
+        out[fid][k] = replace(s, rgba=f.view(np.uint8).reshape(s.rgba.shape))
     return out
 
 

@@ -397,25 +397,34 @@ def trim_samples(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: l
     """The pipeline stage: every sample of every facade trimmed on the GPU, in one batch.
 
     samples : {facade id (local, = index into masks): [FacadeSample]}; masks : (h, w) bool polygon
-    texels per facade. Returns new FacadeSample objects with new rgba arrays (removed texels get
-    alpha STATUS_TRIMMED) and coverage = usable polygon texels / polygon texels recomputed; the
-    incidence and GSD means are kept (means over a few texels fewer)."""
+    texels per facade. Returns new FacadeSample objects. A sample that loses texels gets a new rgba
+    array (removed texels get alpha STATUS_TRIMMED) and coverage = usable polygon texels / polygon
+    texels recomputed; one that loses none keeps its coverage and gets a read-only view of its
+    input rgba (no copy: the later passes only read it). The incidence and GSD means are kept
+    (means over a few texels fewer)."""
     keys = [(fid, j) for fid in sorted(samples) for j in range(len(samples[fid]))]
     rgbas = [samples[fid][j].rgba for fid, j in keys]
     sample_masks = [masks[fid] for fid, _ in keys]
     _check_inputs(rgbas, sample_masks, settings)
-    # only the crops can change: the rest of each new rgba is a plain copy
+    # only the crops can change
     removed = {i: (box, part) for i, box, part in _trim_crops(gl, rgbas, sample_masks, settings)}
     n_mask = {fid: int(np.count_nonzero(masks[fid])) for fid in samples}
     out: dict[int, list[FacadeSample]] = {fid: [] for fid in samples}
     n_removed = 0
     for i, (fid, j) in enumerate(keys):
         s = samples[fid][j]
+        (y0, y1, x0, x1), part = removed.get(i, ((0, 0, 0, 0), None))
+        n = int(np.count_nonzero(part)) if part is not None else 0
+        if n == 0:
+            # nothing removed: the same texels, so the same coverage; a read-only view, so that no
+            # later writer can change the caller's array through it
+            rgba = s.rgba.view()
+            rgba.flags.writeable = False
+            out[fid].append(replace(s, rgba=rgba))
+            continue
         rgba = s.rgba.copy()
-        if i in removed:
-            (y0, y1, x0, x1), part = removed[i]
-            rgba[y0:y1, x0:x1, 3][part] = STATUS_TRIMMED
-            n_removed += int(np.count_nonzero(part))
+        rgba[y0:y1, x0:x1, 3][part] = STATUS_TRIMMED
+        n_removed += n
         usable = int(np.count_nonzero((rgba[..., 3] == STATUS_USABLE) & masks[fid]))
         out[fid].append(replace(s, rgba=rgba, coverage=usable / n_mask[fid] if n_mask[fid] else 0.0))
     log.info("trim: %d texels removed from %d samples", n_removed, len(keys))
