@@ -62,7 +62,8 @@ def main() -> None:
     gl = GLContext.shared()
     print(f"renderer: {gl.renderer}; {os.cpu_count()} CPUs")
     head = ["seed", "photos", "behind", "seen by 3+", "leak plain", "leak consensus", "cut",
-            "model 3+", "leak plain", "leak consensus", "cut", "coverage plain", "coverage consensus",
+            "model 3+", "leak plain", "leak consensus", "cut", "of model 3+: seen by none",
+            "their share of its plain leaks", "coverage plain", "coverage consensus",
             "PSNR plain", "PSNR consensus", "rejected samples", "consensus (s)", "total plain (s)",
             "total consensus (s)", "x plain"]
     rows = []
@@ -83,10 +84,11 @@ def main() -> None:
                 a = s.rgba[..., 3]
                 usable += int((a == STATUS_USABLE).sum())
                 rejected += int((a == STATUS_REJECTED).sum())
-        s, m = leak.seen, leak.seen_model
+        s, m, u = leak.seen, leak.seen_model, leak.model_unseen
         rows.append([seed, len(scene.photos), leak.behind,
                      s.texels, f"{100 * s.rate(0):.1f}%", f"{100 * s.rate(1):.1f}%", f"{100 * s.reduction():.0f}%",
                      m.texels, f"{100 * m.rate(0):.1f}%", f"{100 * m.rate(1):.1f}%", f"{100 * m.reduction():.0f}%",
+                     f"{100 * u.texels / max(m.texels, 1):.0f}%", f"{100 * u.leaks[0] / max(m.leaks[0], 1):.0f}%",
                      f"{100 * e0.coverage:.2f}%", f"{100 * e1.coverage:.2f}%", f"{e0.psnr_db:.2f}", f"{e1.psnr_db:.2f}",
                      f"{100 * rejected / max(usable + rejected, 1):.2f}%", f"{voted.timings['consensus']:.2f}",
                      f"{plain.timings['total']:.2f}", f"{voted.timings['total']:.2f}",
@@ -98,7 +100,9 @@ def main() -> None:
         print("| " + " | ".join(map(str, r)) + " |")
     print("behind: sampled texels behind an occluder from the plain bake's master photo; seen by 3+: of them,"
           " those 3+ photos see (occluders included; the issue's criterion); model 3+: those 3+ photos see with"
-          " the occluders ignored. Coverage and PSNR: fxtex.evaluate (all facades). Rejected samples: share of"
+          " the occluders ignored; 'seen by none': of those, the texels no photo sees (every ray to the wall crosses"
+          " an occluder), and their share of the model 3+ leaks in the plain bake: no choice among the photos can"
+          " remove those, so the cut on model 3+ is bounded by 1 minus that share. Coverage and PSNR: fxtex.evaluate (all facades). Rejected samples: share of"
           " the usable sample texels (before the pass) that it rejected.")
 
 

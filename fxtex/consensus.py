@@ -494,11 +494,14 @@ class OccluderLeak:
     truth.json and by no building or ground triangle (Truth.visible with and without the occluders);
     seen : those of them that at least ``min_photos`` photos see (oracle with the occluders, incidence
     below max_incidence_deg): the texels a consensus can fix; seen_model : those that at least
-    ``min_photos`` photos see when the occluders are ignored (what the building model alone says)."""
+    ``min_photos`` photos see when the occluders are ignored (what the building model alone says);
+    model_unseen : those of seen_model that no photo sees (every ray to the wall crosses an occluder):
+    no choice among the photos can give them the wall's colour."""
 
     behind: int
     seen: LeakCount
     seen_model: LeakCount
+    model_unseen: LeakCount
 
 
 def _segment_point_distance(start: np.ndarray, ends: np.ndarray, point: np.ndarray) -> np.ndarray:
@@ -528,7 +531,8 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
     max_inc = reference.settings.max_incidence_deg
     facades = {f.id: f for f in reference.facades}
     n_res = len(results)
-    counts = {k: [0, np.zeros(n_res, np.int64), np.zeros(n_res, np.int64)] for k in ("seen", "seen_model")}
+    counts = {k: [0, np.zeros(n_res, np.int64), np.zeros(n_res, np.int64)]
+              for k in ("seen", "seen_model", "model_unseen")}
     behind_total = 0
     for fid in sorted(reference.textures):
         tex = reference.textures[fid]
@@ -565,7 +569,8 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
         gsds = [g for (_, g) in reference.photo_means.get(fid, {}).values() if np.isfinite(g)]
         sigma = 0.5 * max(fa.texel_size, float(np.mean(gsds)) if gsds else fa.texel_size)
         ref = truth.sample_lowpass(P, normals, sigma)
-        for key, sel in (("seen", n_seen >= min_photos), ("seen_model", n_model >= min_photos)):
+        for key, sel in (("seen", n_seen >= min_photos), ("seen_model", n_model >= min_photos),
+                         ("model_unseen", (n_model >= min_photos) & (n_seen == 0))):
             sel &= np.isfinite(ref).all(axis=1)
             counts[key][0] += int(sel.sum())
             r, c = rows[idx[sel]], cols[idx[sel]]
@@ -576,4 +581,4 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
                 counts[key][1][i] += int(cov.sum())
                 counts[key][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
     lc = {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
-    return OccluderLeak(behind_total, lc["seen"], lc["seen_model"])
+    return OccluderLeak(behind_total, lc["seen"], lc["seen_model"], lc["model_unseen"])
