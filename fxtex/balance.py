@@ -152,12 +152,12 @@ def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     inside each bin gives the median m and the scale 1.4826 MAD about m (bisection), floored at
     BIWEIGHT_MIN_SIGMA; then BIWEIGHT_ITERATIONS re-weightings from m, weight 0 beyond BIWEIGHT_C
     sigmas. Returns (r,) float64."""
-    hist = np.asarray(hist, np.float64)
+    hist = np.asarray(hist)  # integer counts stay integers: no float copy of the whole histogram
     r, nb = hist.shape
     W = (nb - 1) // 2
     offsets = LOG_RATIO_BIN * (np.arange(nb) - W)
     cdf = np.cumsum(hist, axis=1)
-    total = cdf[:, -1]
+    total = cdf[:, -1].astype(np.float64)
     rows = np.arange(r)
 
     def cdf_at(x):  # counts below offset x
@@ -166,7 +166,7 @@ def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
         return cdf[rows, k] - (1 - (t - k)) * hist[rows, k]
 
     half = total / 2
-    k = np.minimum((cdf < half[:, None]).sum(axis=1), nb - 1)  # the bin that reaches half the counts
+    k = np.minimum(np.count_nonzero(cdf < half[:, None], axis=1), nb - 1)  # the bin that reaches half the counts
     below = cdf[rows, k] - hist[rows, k]
     median = LOG_RATIO_BIN * (k - W - 0.5 + np.clip((half - below) / np.maximum(hist[rows, k], 1e-300), 0, 1))
     lo, hi = np.zeros(r), np.full(r, 2 * LOG_RATIO_BIN * (W + 1))
@@ -178,7 +178,7 @@ def robust_location(hist: np.ndarray, start: np.ndarray) -> np.ndarray:
     sigma = np.maximum(1.4826 * hi, BIWEIGHT_MIN_SIGMA)
     # the iterations over the filled bins only (a row holds at most MAX_PAIR_TEXELS counts)
     filled = np.flatnonzero(hist)
-    row, x, count = filled // nb, offsets[filled % nb], hist.reshape(-1)[filled]
+    row, x, count = filled // nb, offsets[filled % nb], hist.reshape(-1)[filled].astype(np.float64)
     scale = 1.0 / (BIWEIGHT_C * sigma)
     mu = median
     for _ in range(BIWEIGHT_ITERATIONS):
