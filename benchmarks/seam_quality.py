@@ -109,9 +109,9 @@ def pass_times(gl, scene, repeats: int = 3) -> None:
         "balance: apply_gains (GPU)": lambda: apply_gains(gl, samples, gains),
         "mosaic_facade, every facade (direct fill)": lambda: [mosaic_facade(samples[f], masks[f], settings.texel_size)
                                                              for f in samples],
-        "blend_facade, per facade (as bake() calls it)": lambda: [blend_facade(gl, samples[f], masks[f], settings)
+        "blend_facade, one call per facade": lambda: [blend_facade(gl, samples[f], masks[f], settings)
                                                                  for f in samples],
-        "blend_facades, all facades batched": lambda: blend_facades(gl, samples, masks, settings),
+        "blend_facades, all facades batched (as bake() calls it)": lambda: blend_facades(gl, samples, masks, settings),
     }
     print(f"passes alone: {len(samples)} facades, {sum(map(len, samples.values()))} samples, {texels / 1e6:.2f} M"
           f" sample texels, {len(stats)} overlap statistics, bake total {r.timings['total']:.2f} s")
