@@ -53,9 +53,12 @@ NEIGHBOURHOOD_RADIUS = 1
 #: no sample's distance or mean lies within this of the threshold
 GPU_TOLERANCE_DELTA_E = 2e-3
 #: at most this many sample texels (K x rows x width, summed over the facades of a batch) per
-#: dispatch, i.e. 64 MiB per SSBO; a larger facade goes in bands of rows (with a halo of
-#: NEIGHBOURHOOD_RADIUS rows for the 3 x 3 means)
-MAX_DISPATCH_SAMPLE_TEXELS = 1 << 24
+#: dispatch, i.e. 16 MiB per SSBO; a larger facade goes in bands of rows (with a halo of
+#: NEIGHBOURHOOD_RADIUS rows for the 3 x 3 means). Small enough that the buffers and upload arrays
+#: stay under glibc's mmap threshold (at most 32 MiB): they reuse memory the process has touched
+#: before, where a fresh mapping costs its page faults (~0.5 ms per MiB on llvmpipe; 64 MiB
+#: batches made XL's consensus ~25 ms slower, with the same result)
+MAX_DISPATCH_SAMPLE_TEXELS = 1 << 22
 #: compute work group (both shaders: local_size 8 x 8)
 _GROUP = 8
 #: the median shader is compiled for a sample count rounded up to a multiple of this (few variants)
