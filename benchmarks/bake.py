@@ -1,7 +1,7 @@
 """Bake benchmark: synthetic scenes at several sizes, per-stage times, texels per second, and the
 ratio of the whole bake's wall time to the time it takes only to decode every photo once.
 
-    .venv/bin/python benchmarks/bake.py [--sizes S,M,L,XL] [--repeat 3] [--cache DIR]
+    .venv/bin/python benchmarks/bake.py [--sizes S,M,L,XL] [--repeat 5] [--cache DIR]
 
 Scenes are generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
 from __future__ import annotations
@@ -44,7 +44,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="S,M,L,XL")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
-    ap.add_argument("--repeat", type=int, default=3, help="bakes of each kind, the fastest counts")
+    ap.add_argument("--repeat", type=int, default=5, help="bakes of each kind, the fastest counts")
     args = ap.parse_args()
     cache = Path(args.cache)
     gl = GLContext.shared()
