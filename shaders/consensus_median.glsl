@@ -59,16 +59,14 @@ vec3 srgb8_to_lab_table(uint p) {
     return vec3(116.0 * f.y - 16.0, 500.0 * (f.x - f.y), 200.0 * (f.y - f.z));
 }
 
+#include "include/consensus_tiles.glsl"
+
 void main() {
-    int tile = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
-    if (tile >= n_tiles) return;
-    ivec4 tl = tiles[tile];
-    ivec4 pa = pieces[2 * tl.x];
-    ivec4 pb = pieces[2 * tl.x + 1];
+    ivec4 pa, pb;
+    ivec2 q;
+    if (!consensus_texel(pa, pb, q)) return;
     int n_samples = pb.x;
     ivec2 size = pa.zw;
-    ivec2 q = tl.yz + ivec2(gl_LocalInvocationID.xy);
-    if (q.x >= size.x || q.y >= size.y) return;
     int texels = size.x * size.y;
     int local = q.y * size.x + q.x;
     int t = pa.x + local;   // sample 0's slot; sample k at t + k * texels

@@ -27,16 +27,14 @@ uniform int n_tiles;
 uniform float max_delta_e;
 uniform int radius;        // 1: 3 x 3
 
+#include "include/consensus_tiles.glsl"
+
 void main() {
-    int tile = int(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x);
-    if (tile >= n_tiles) return;
-    ivec4 tl = tiles[tile];
-    ivec4 pa = pieces[2 * tl.x];
-    ivec4 pb = pieces[2 * tl.x + 1];
+    ivec4 pa, pb;
+    ivec2 q;
+    if (!consensus_texel(pa, pb, q)) return;
     int n_samples = pb.x;
     ivec2 size = pa.zw;
-    ivec2 q = tl.yz + ivec2(gl_LocalInvocationID.xy);
-    if (q.x >= size.x || q.y >= size.y) return;
     int texels = size.x * size.y;
     int t = q.y * size.x + q.x;
     if (reject[pb.y + t] == 0u) {
