@@ -1,6 +1,6 @@
-// sRGB (8 bit) -> CIELAB (D65 white), included by consensus_median.glsl (not a program of its own).
-// Twin of fxtex/consensus.py srgb_to_lab: IEC 61966-2-1 decoding, the sRGB -> XYZ matrix of
-// IEC 61966-2-1 / Lindbloom, CIE 1976 L*a*b* with the linear segment below (6/29)^3.
+// Linear sRGB -> CIELAB (D65 white) pieces, included by consensus_median.glsl (not a program of its
+// own; it decodes the 8-bit values by a table first). Twin of fxtex/consensus.py srgb_to_lab: the
+// sRGB -> XYZ matrix of IEC 61966-2-1 / Lindbloom, CIE 1976 L*a*b* with the linear segment below (6/29)^3.
 const vec3 LAB_WHITE_D65 = vec3(0.95047, 1.0, 1.08883);
 const mat3 SRGB_TO_XYZ = mat3(       // columns: the XYZ of linear R, G, B
     0.4124564, 0.2126729, 0.0193339,
@@ -10,11 +10,4 @@ const mat3 SRGB_TO_XYZ = mat3(       // columns: the XYZ of linear R, G, B
 vec3 lab_f(vec3 t) {
     const float d = 6.0 / 29.0;
     return mix(t / (3.0 * d * d) + 4.0 / 29.0, pow(max(t, vec3(0.0)), vec3(1.0 / 3.0)), greaterThan(t, vec3(d * d * d)));
-}
-
-vec3 srgb8_to_lab(uvec3 c8) {
-    vec3 c = vec3(c8) / 255.0;
-    vec3 lin = mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
-    vec3 f = lab_f(SRGB_TO_XYZ * lin / LAB_WHITE_D65);
-    return vec3(116.0 * f.y - 16.0, 500.0 * (f.x - f.y), 200.0 * (f.y - f.z));
 }
