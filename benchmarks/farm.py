@@ -3,10 +3,10 @@ stay flat once the photo cache is full), and wall time of 1 vs 2 local Dask work
 
     .venv/bin/python benchmarks/farm.py [--photos 50,200,800] [--cache-budget 32MB] [--passes off|on] [--cache DIR]
 
---passes off (default) bakes master + fill (--no-balance --no-blend): samples a higher-ranked photo
-covers are dropped, so memory is bounded. With balance/blend on, each chunk keeps every photo's
-sample of its facades (the passes need the whole stack): memory then grows with the photos per
-facade, bounded only by the chunk size.
+--passes off (default) bakes master + fill (every post-resample pass off): samples a higher-ranked
+photo covers are dropped, so memory is bounded. With the passes on, each facade keeps the samples
+of its max_photos_per_facade (8) best-scored photos (the passes need a stack): memory is bounded by
+facades x 8 samples, however many photos see them.
 
 Scenes: one small synthetic city photographed BASE_PHOTOS times (640 x 480); the larger scenes
 repeat those photos under new PhotoIDs (hard links, same poses), so generating 800 photos costs
@@ -91,14 +91,14 @@ def main() -> None:
     ap.add_argument("--passes", choices=("off", "on"), default="off")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench-farm"))
     args = ap.parse_args()
-    passes = ["--no-balance", "--no-blend"] if args.passes == "off" else []
+    passes = ["--no-trim", "--no-balance", "--no-consensus", "--no-blend"] if args.passes == "off" else []
     cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
     photo_mb = BASE.width * BASE.height * 3 / 2**20
     budget_mb = parse_bytes(args.cache_budget) / 2**20
     print(f"{os.cpu_count()} CPUs; photos {BASE.width} x {BASE.height} ({photo_mb:.2f} MiB decoded); "
           f"photo cache {args.cache_budget} = {budget_mb:.0f} MiB (~{budget_mb / photo_mb:.0f} photos); "
-          f"{args.chunks} chunk(s); balance/blend {args.passes}")
+          f"{args.chunks} chunk(s); post-resample passes {args.passes}")
     print("| photos | wall (s) | peak RSS (MiB) | exit |")
     print("|---|---|---|---|")
     counts = [int(x) for x in args.photos.split(",")]
