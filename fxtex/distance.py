@@ -227,17 +227,15 @@ def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
     gx = min(blocks.size, 1 << 12)
     groups = (max(gx, 1), (blocks.size + gx - 1) // gx if gx else 0, 1)
     reach = max(int(np.ceil(cap)) - 1, 0)
-    bufs = []
-    out = None
-    try:
-        a = ctx.buffer(bits.tobytes()); bufs.append(a)
+    with gl.buffers() as bufs:
+        a = bufs.new(bits.tobytes())
         if labels_buffer is None:
-            labels_buffer = ctx.buffer(np.ascontiguousarray(labels, np.int32).tobytes()); bufs.append(labels_buffer)
-        col = ctx.buffer(reserve=H * W * 4); bufs.append(col)
+            labels_buffer = bufs.new(np.ascontiguousarray(labels, np.int32).tobytes())
+        col = bufs.new(reserve=H * W * 4)
         col.clear()  # 0: a block of seeds (not listed)
-        out = ctx.buffer(reserve=H * W * 4)
+        out = bufs.new(reserve=H * W * 4)
         out.clear()  # float 0.0: the distance in a block of seeds
-        listed = ctx.buffer(blocks.tobytes() if blocks.size else b"\0" * 4); bufs.append(listed)
+        listed = bufs.new(blocks.tobytes() if blocks.size else b"\0" * 4)
         if blocks.size:
             a.bind_to_storage_buffer(0)
             labels_buffer.bind_to_storage_buffer(1)
@@ -254,13 +252,7 @@ def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
             rows.run(*groups)
             ctx.memory_barrier()
         gl.check("distance_exact")
-        result, out = out, None
-        return result
-    finally:
-        for buf in bufs:
-            buf.release()
-        if out is not None:
-            out.release()
+        return bufs.keep(out)
 
 
 def _flood_jfa(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
@@ -272,14 +264,12 @@ def _flood_jfa(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, 
     jump = gl.program("distance_jfa", PASS=0)
     final = gl.program("distance_jfa", PASS=1)
     groups = ((W + _GROUP - 1) // _GROUP, (H + _GROUP - 1) // _GROUP, 1)
-    bufs = []
-    out = None
-    try:
-        a = ctx.buffer(seeds.tobytes()); bufs.append(a)
-        b = ctx.buffer(reserve=seeds.nbytes); bufs.append(b)
+    with gl.buffers() as bufs:
+        a = bufs.new(seeds.tobytes())
+        b = bufs.new(reserve=seeds.nbytes)
         if labels_buffer is None:
-            labels_buffer = ctx.buffer(np.ascontiguousarray(labels, np.int32).tobytes()); bufs.append(labels_buffer)
-        out = ctx.buffer(reserve=H * W * 4)
+            labels_buffer = bufs.new(np.ascontiguousarray(labels, np.int32).tobytes())
+        out = bufs.new(reserve=H * W * 4)
         labels_buffer.bind_to_storage_buffer(1)
         jump["size"].value = (W, H)
         for step in jfa_steps(cap):
@@ -296,10 +286,4 @@ def _flood_jfa(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, 
         final.run(*groups)
         ctx.memory_barrier()
         gl.check("distance_jfa")
-        result, out = out, None
-        return result
-    finally:
-        for buf in bufs:
-            buf.release()
-        if out is not None:
-            out.release()
+        return bufs.keep(out)

@@ -56,3 +56,19 @@ def test_egl_backend_gives_a_context():
     r = _run("egl")
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("egl ")
+
+
+def test_a_blocks_buffers_are_released_however_it_ends_except_the_kept_one(gl):
+    def released(buf):
+        return type(buf.mglo).__name__ == "InvalidObject"
+
+    with gl.buffers() as bufs:
+        a, b = bufs.new(b"\0" * 16), bufs.new(reserve=16)
+        kept = bufs.keep(b)
+    assert released(a) and not released(kept)
+    kept.release()
+    with pytest.raises(RuntimeError):
+        with gl.buffers() as bufs:
+            c = bufs.new(reserve=8)
+            raise RuntimeError("fails half-way")
+    assert released(c)

@@ -68,6 +68,10 @@ class GLContext:
             self._programs[key] = build_program(self.ctx, name, defines)
         return self._programs[key]
 
+    def buffers(self) -> "Buffers":
+        """A ``with`` block's GL buffers: see ``Buffers``."""
+        return Buffers(self.ctx)
+
     def home(self) -> None:
         """Bind the context's own 1x1 framebuffer (call before releasing a bound framebuffer)."""
         self._home.use()
@@ -127,3 +131,31 @@ def _create(backend: str | None):
     if backend not in (None, "egl", "osmesa"):
         errors.append(f"unknown backend {backend!r} (egl or osmesa)")
     raise GLError(f"no headless OpenGL {REQUIRED_GL_VERSION // 100}.{REQUIRED_GL_VERSION % 100 // 10} context: " + "; ".join(errors))
+
+
+class Buffers:
+    """The GL buffers one piece of work owns: every buffer made by ``new`` is released when the
+    ``with`` block ends, however it ends, except those handed to the caller with ``keep``."""
+
+    def __init__(self, ctx: moderngl.Context):
+        self._ctx = ctx
+        self._owned: list = []
+
+    def new(self, data: bytes | None = None, *, reserve: int = 0) -> moderngl.Buffer:
+        """ctx.buffer(data) or ctx.buffer(reserve=bytes), owned by this block."""
+        buf = self._ctx.buffer(data, reserve=reserve)
+        self._owned.append(buf)
+        return buf
+
+    def keep(self, buf: moderngl.Buffer) -> moderngl.Buffer:
+        """Hand ``buf`` on: the caller releases it."""
+        self._owned.remove(buf)
+        return buf
+
+    def __enter__(self) -> "Buffers":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for buf in self._owned:
+            buf.release()
+        self._owned.clear()
