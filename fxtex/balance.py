@@ -478,13 +478,12 @@ def apply_gains(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]], ga
         batches = []
     prog = gl.program("balance_apply")
     ctx = gl.ctx
-    bufs = []
-    try:
+    with gl.buffers() as bufs:
         # one buffer, processed in place and reused by every batch: a fresh large buffer costs
         # its page faults
-        texels = ctx.buffer(reserve=4 * max(largest, _GROUP)); bufs.append(texels)
-        lut = ctx.buffer(tables.tobytes()); bufs.append(lut)
-        groups = ctx.buffer(reserve=4 * max(largest // _GROUP, 1)); bufs.append(groups)
+        texels = bufs.new(reserve=4 * max(largest, _GROUP))
+        lut = bufs.new(tables.tobytes())
+        groups = bufs.new(reserve=4 * max(largest // _GROUP, 1))
         texels.bind_to_storage_buffer(0)
         lut.bind_to_storage_buffer(2)
         groups.bind_to_storage_buffer(3)
@@ -501,9 +500,6 @@ def apply_gains(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]], ga
             for (m, a, b), off in batch:
                 texels.read_into(results[m][a:b], size=4 * (b - a), offset=4 * off)
         gl.check("balance_apply")
-    finally:
-        for buf in bufs:
-            buf.release()
     for (fid, k), f in zip(members, results):
         s = samples[fid][k]
         out[fid][k] = replace(s, rgba=f.view(np.uint8).reshape(s.rgba.shape))

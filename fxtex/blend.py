@@ -283,14 +283,10 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
     gx = min(len(wg), 1 << 15)
     ctx = gl.ctx
     prog = gl.program("blend_step")
-    bufs = []
+    with gl.buffers() as bufs:
+        def buf(data=None, reserve=0):
+            return bufs.new(data) if data is not None and data.nbytes else bufs.new(reserve=max(reserve, 16))
 
-    def buf(data=None, reserve=0):
-        b = ctx.buffer(data) if data is not None and data.nbytes else ctx.buffer(reserve=max(reserve, 16))
-        bufs.append(b)
-        return b
-
-    try:
         texels = buf(reserve=4 * n_texels)
         source = buf(reserve=4 * n_texels)
         slave = buf(reserve=4 * n_slaves)
@@ -309,9 +305,6 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
         rgba = np.frombuffer(texels.read(), np.uint8).reshape(-1, 4)
         src = np.frombuffer(source.read(), np.int32)
         gl.check("blend_step")
-    finally:
-        for b in bufs:
-            b.release()
     out = {}
     for i, (fid, plan) in enumerate(group):
         h, w = plan.mask.shape

@@ -329,10 +329,9 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
     if labels.max() >= 1 << 22:  # the shader's state packs the label with row and flags
         raise ValueError(f"{int(labels.max()) + 1} samples on a canvas: at most {1 << 22}")
     ctx = gl.ctx
-    bufs = []
-    try:
-        lab = ctx.buffer(labels.astype(np.int32).tobytes()); bufs.append(lab)
-        dist = flood_canvas(gl, occluded, labels, B + DISTANCE_MARGIN, labels_buffer=lab); bufs.append(dist)
+    with gl.buffers() as bufs:
+        lab = bufs.new(labels.astype(np.int32).tobytes())
+        dist = bufs.own(flood_canvas(gl, occluded, labels, B + DISTANCE_MARGIN, labels_buffer=lab))
         # the examined texels, sorted by row: the passes run over them only (a few % of the canvas)
         row = np.floor(np.frombuffer(dist.read(), np.float32) + np.float32(0.5))
         examined = np.flatnonzero((lum.ravel() >= 0) & (row >= 1) & (row <= B - 1))
@@ -343,14 +342,14 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         texels = examined[order].astype(np.int32)
         starts = np.searchsorted(rows[order], np.arange(1, B + 1))  # row k: texels[starts[k-1]:starts[k]]
         n = texels.size
-        lum_b = ctx.buffer(np.ascontiguousarray(lum, np.float32).tobytes()); bufs.append(lum_b)
-        index = ctx.buffer(reserve=H * W * 4); bufs.append(index)  # int t per examined texel
-        prof = ctx.buffer(reserve=n * 4 * 8); bufs.append(prof)  # float v_0 .. v_S per t, padded to 2 vec4
+        lum_b = bufs.new(np.ascontiguousarray(lum, np.float32).tobytes())
+        index = bufs.new(reserve=H * W * 4)  # int t per examined texel
+        prof = bufs.new(reserve=n * 4 * 8)  # float v_0 .. v_S per t, padded to 2 vec4
         # int row | DEFINED | label << 9, 0 = not examined; + 16 bytes: PASS 1 loads whole ivec4s
-        state = ctx.buffer(reserve=H * W * 4 + 16); bufs.append(state)
+        state = bufs.new(reserve=H * W * 4 + 16)
         state.clear()
-        removed = ctx.buffer(reserve=n * 4); bufs.append(removed)  # int per t: 2 stable, 1 removed, 0 neither
-        list_b = ctx.buffer(texels.tobytes()); bufs.append(list_b)
+        removed = bufs.new(reserve=n * 4)  # int per t: 2 stable, 1 removed, 0 neither
+        list_b = bufs.new(texels.tobytes())
         for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6), (list_b, 7)):
             b.bind_to_storage_buffer(binding)
         common = {"size": (W, H), "band": B}
@@ -380,9 +379,6 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         result[texels[np.frombuffer(removed.read(), np.int32) == 1]] = True
         gl.check("trim_border")
         return result.reshape(H, W)
-    finally:
-        for b in bufs:
-            b.release()
 
 
 def _set(prog, values: dict) -> None:

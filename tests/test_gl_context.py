@@ -64,8 +64,9 @@ def test_a_blocks_buffers_are_released_however_it_ends_except_the_kept_one(gl):
 
     with gl.buffers() as bufs:
         a, b = bufs.new(b"\0" * 16), bufs.new(reserve=16)
+        made_elsewhere = bufs.own(gl.ctx.buffer(reserve=4))
         kept = bufs.keep(b)
-    assert released(a) and not released(kept)
+    assert released(a) and released(made_elsewhere) and not released(kept)
     kept.release()
     with pytest.raises(RuntimeError):
         with gl.buffers() as bufs:

@@ -147,6 +147,11 @@ class Buffers:
         self._owned.append(buf)
         return buf
 
+    def own(self, buf: moderngl.Buffer) -> moderngl.Buffer:
+        """Take ``buf`` (made elsewhere, e.g. returned by a function) into this block."""
+        self._owned.append(buf)
+        return buf
+
     def keep(self, buf: moderngl.Buffer) -> moderngl.Buffer:
         """Hand ``buf`` on: the caller releases it."""
         self._owned.remove(buf)
