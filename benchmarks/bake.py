@@ -19,7 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.scene import decode_image, load_scene  # noqa: E402
-from fxtex.synth import SynthSpec, write_synthetic_scene  # noqa: E402
+from fxtex.synth import SynthSpec  # noqa: E402
+
+from common import cached_scene  # noqa: E402
 
 # buildings x photos (4 directions x stations), 2000 x 1500 photos (3 MP)
 SIZES = {
@@ -32,12 +34,7 @@ PHOTO = dict(width=2000, height=1500, seed=21)
 
 
 def scene_for(name: str, cache: Path) -> Path:
-    root = cache / f"{name}-{PHOTO['width']}x{PHOTO['height']}"
-    if not (root / "scene.toml").exists():
-        t = time.perf_counter()
-        write_synthetic_scene(root, SynthSpec(**SIZES[name], **PHOTO), overwrite=True)
-        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
-    return root
+    return cached_scene(cache / f"{name}-{PHOTO['width']}x{PHOTO['height']}", SynthSpec(**SIZES[name], **PHOTO))
 
 
 def main() -> None:

@@ -27,7 +27,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fxtex.cache import parse_bytes  # noqa: E402
-from fxtex.synth import SynthSpec, write_synthetic_scene  # noqa: E402
+from fxtex.synth import SynthSpec  # noqa: E402
+
+from common import cached_scene  # noqa: E402
 
 #: photos actually rendered: 4 directions x 12 stations
 BASE = SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=12, supersample=1, seed=5)
@@ -35,12 +37,7 @@ BASE_PHOTOS = len(BASE.directions) * BASE.photos_per_direction
 
 
 def base_scene(cache: Path) -> Path:
-    root = cache / f"base-{BASE_PHOTOS}"
-    if not (root / "scene.toml").exists():
-        t = time.perf_counter()
-        write_synthetic_scene(root, BASE, overwrite=True)
-        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
-    return root
+    return cached_scene(cache / f"base-{BASE_PHOTOS}", BASE)
 
 
 def scene_with(n: int, cache: Path) -> Path:

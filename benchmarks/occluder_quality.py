@@ -21,7 +21,6 @@ import argparse
 import os
 import sys
 import tempfile
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -33,7 +32,9 @@ from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.resample import STATUS_REJECTED, STATUS_USABLE  # noqa: E402
 from fxtex.scene import load_scene  # noqa: E402
-from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene  # noqa: E402
+from fxtex.synth import SynthSpec, load_truth  # noqa: E402
+
+from common import cached_scene  # noqa: E402
 
 
 def spec_for(seed: int, occluders: int, stations: int, width: int) -> SynthSpec:
@@ -42,12 +43,8 @@ def spec_for(seed: int, occluders: int, stations: int, width: int) -> SynthSpec:
 
 
 def scene_for(spec: SynthSpec, cache: Path) -> Path:
-    root = cache / f"occluders-o{spec.occluders}-p{spec.photos_per_direction}-w{spec.width}-s{spec.seed}"
-    if not (root / "scene.toml").exists():
-        t = time.perf_counter()
-        write_synthetic_scene(root, spec, overwrite=True)
-        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
-    return root
+    return cached_scene(cache / f"occluders-o{spec.occluders}-p{spec.photos_per_direction}-w{spec.width}-s{spec.seed}",
+                        spec)
 
 
 def main() -> None:

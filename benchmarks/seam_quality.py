@@ -28,19 +28,16 @@ from fxtex.evaluate import evaluate_bake  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.scene import load_scene  # noqa: E402
-from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene  # noqa: E402
+from fxtex.synth import SynthSpec, load_truth  # noqa: E402
+
+from common import cached_scene  # noqa: E402
 
 VARIANTS = {"direct fill": (False, False), "blend only": (False, True),
             "balance only": (True, False), "balance + blend": (True, True)}
 
 
 def scene_for(size: str, jitter: float, seed: int, cache: Path) -> Path:
-    root = cache / f"seams-{size}-j{jitter:g}-s{seed}"
-    if not (root / "scene.toml").exists():
-        t = time.perf_counter()
-        write_synthetic_scene(root, SynthSpec.preset(size, gain_jitter=jitter, seed=seed), overwrite=True)
-        print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
-    return root
+    return cached_scene(cache / f"seams-{size}-j{jitter:g}-s{seed}", SynthSpec.preset(size, gain_jitter=jitter, seed=seed))
 
 
 def main() -> None:

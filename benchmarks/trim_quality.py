@@ -168,11 +168,10 @@ def main() -> None:
     args = ap.parse_args()
     from fxtex.gl import GLContext
     from fxtex.scene import load_scene
-    from fxtex.synth import load_truth, write_synthetic_scene
+    from fxtex.synth import load_truth
+    from common import cached_scene
 
-    root = Path(args.cache) / f"trim-{args.size}-seed{args.seed}"
-    if not (root / "scene.toml").exists():
-        write_synthetic_scene(root, spec_for(args.size, args.seed), overwrite=True)
+    root = cached_scene(Path(args.cache) / f"trim-{args.size}-seed{args.seed}", spec_for(args.size, args.seed))
     gl = GLContext.shared()
     scene, truth = load_scene(root), load_truth(root / "truth")
     r = measure(scene, truth, gl, timing=True)
