@@ -17,6 +17,7 @@ import os
 import re
 import threading
 import tomllib
+from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 from pathlib import Path
@@ -186,20 +187,11 @@ def read_image_size(path: Path) -> tuple[int, int]:
     unreadable header or an EXIF orientation other than 1 (pitfall P14)."""
     from PIL import Image
 
-    try:
-        with _open_image(path) as im:
-            size = im.size
-            # The base-class getexif reads the header's EXIF only: PNG's override decodes the whole
-            # image to look for an eXIf chunk after the pixels (the PNG spec puts it before them).
-            orientation = Image.Image.getexif(im).get(EXIF_ORIENTATION_TAG, 1)
-    except SceneError:
-        raise
-    except FileNotFoundError:
-        raise SceneError(f"{path}: image not found") from None
-    except OSError as exc:
-        raise SceneError(f"{path}: cannot read image header: {exc.strerror or exc}") from None
-    except Exception as exc:  # PIL raises assorted errors (SyntaxError, struct.error, ...) on broken headers
-        raise SceneError(f"{path}: cannot read image header: {type(exc).__name__}: {exc}") from None
+    with _image_errors(path, "cannot read image header"), _open_image(path) as im:
+        size = im.size
+        # The base-class getexif reads the header's EXIF only: PNG's override decodes the whole
+        # image to look for an eXIf chunk after the pixels (the PNG spec puts it before them).
+        orientation = Image.Image.getexif(im).get(EXIF_ORIENTATION_TAG, 1)
     if orientation != 1:
         raise SceneError(f"{path}: EXIF orientation is {orientation}, not 1: viewers show this photo rotated or "
                          "mirrored while Metashape calibrates the stored pixel grid; re-save it upright without "
@@ -213,23 +205,31 @@ def decode_image(path: Path) -> np.ndarray:
     The one place photos are decoded (a later byte-budget cache wraps this function). 16-bit
     grey images keep their 8 high bits (mode "I" is taken as 16-bit, as older PIL reads 16-bit
     PNGs); grey, palette, CMYK and alpha images are converted to RGB."""
+    with _image_errors(path, "cannot decode image"), _open_image(path) as im:
+        if im.mode in ("I;16", "I;16B", "I;16L", "I"):
+            grey = np.clip(np.asarray(im, dtype=np.int64), 0, 65535) >> 8
+            return np.repeat(grey.astype(np.uint8)[:, :, None], 3, axis=2)
+        if im.mode != "RGB":
+            im = im.convert("RGB")
+        pixels = np.asarray(im, dtype=np.uint8)
+    return np.ascontiguousarray(pixels)
+
+
+@contextmanager
+def _image_errors(path: Path, doing: str):
+    """Any error reading ``path`` as one SceneError "<path>: <doing>: <why>" (a missing file:
+    "<path>: image not found"); PIL raises assorted errors (SyntaxError, struct.error, ...) on
+    broken files."""
     try:
-        with _open_image(path) as im:
-            if im.mode in ("I;16", "I;16B", "I;16L", "I"):
-                grey = np.clip(np.asarray(im, dtype=np.int64), 0, 65535) >> 8
-                return np.repeat(grey.astype(np.uint8)[:, :, None], 3, axis=2)
-            if im.mode != "RGB":
-                im = im.convert("RGB")
-            pixels = np.asarray(im, dtype=np.uint8)
+        yield
     except SceneError:
         raise
     except FileNotFoundError:
         raise SceneError(f"{path}: image not found") from None
     except OSError as exc:
-        raise SceneError(f"{path}: cannot decode image: {exc.strerror or exc}") from None
-    except Exception as exc:  # broken files make PIL raise assorted errors
-        raise SceneError(f"{path}: cannot decode image: {type(exc).__name__}: {exc}") from None
-    return np.ascontiguousarray(pixels)
+        raise SceneError(f"{path}: {doing}: {exc.strerror or exc}") from None
+    except Exception as exc:
+        raise SceneError(f"{path}: {doing}: {type(exc).__name__}: {exc}") from None
 
 
 def _check_image_size(path: Path, cal: Calibration, cal_source: str) -> None:
