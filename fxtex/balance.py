@@ -119,6 +119,13 @@ def srgb_to_linear(c: np.ndarray) -> np.ndarray:
                     c / np.float32(12.92)).astype(np.float32)
 
 
+def srgb_to_linear64(c: np.ndarray) -> np.ndarray:
+    """c : array in [0, 1], sRGB-encoded -> same shape float64, linear RGB (IEC 61966-2-1): the
+    float64 decoding that the tables of balance (``transfer_tables``) and consensus start from."""
+    c = np.asarray(c, np.float64)
+    return np.where(c > 0.04045, ((c + 0.055) / 1.055) ** 2.4, c / 12.92)
+
+
 def linear_to_srgb(lin: np.ndarray) -> np.ndarray:
     """lin : array, linear RGB (clipped to [0, 1]) -> same shape float32, sRGB-encoded in [0, 1]."""
     lin = np.clip(np.asarray(lin, np.float32), 0, 1)
@@ -419,8 +426,7 @@ def transfer_tables(gains: np.ndarray) -> np.ndarray:
     input level, floor(255 srgb(g linear(level / 255)) + 0.5) in float64 (an 8-bit sRGB input has
     256 levels, so a photo's transfer is three tables)."""
     g = np.asarray(gains, np.float64)
-    level = np.arange(256) / 255.0
-    lin = np.where(level > 0.04045, ((level + 0.055) / 1.055) ** 2.4, level / 12.92)
+    lin = srgb_to_linear64(np.arange(256) / 255.0)
     out = np.clip(g[:, :, None] * lin[None, None, :], 0, 1)
     enc = np.where(out > 0.0031308, 1.055 * out ** (1 / 2.4) - 0.055, out * 12.92)
     return np.clip(np.floor(255 * enc + 0.5), 0, 255).astype(np.uint8)

@@ -40,6 +40,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from .balance import srgb_to_linear64
 from .gl.context import GLContext
 from .mosaic import FacadeSample
 from .resample import STATUS_REJECTED, STATUS_USABLE
@@ -94,8 +95,7 @@ class Consensus:
 
 def srgb_to_lab(rgb: np.ndarray) -> np.ndarray:
     """rgb : (..., 3) uint8 sRGB -> (..., 3) float64 CIELAB (L* 0..100), D65 white."""
-    c = np.asarray(rgb, np.float64) / 255.0
-    lin = np.where(c > 0.04045, ((c + 0.055) / 1.055) ** 2.4, c / 12.92)
+    lin = srgb_to_linear64(np.asarray(rgb, np.float64) / 255.0)
     t = (lin @ SRGB_TO_XYZ.T) / LAB_WHITE_D65
     d = 6.0 / 29.0
     f = np.where(t > d ** 3, np.cbrt(t), t / (3 * d * d) + 4.0 / 29.0)
@@ -164,11 +164,11 @@ def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max
     return Consensus(median, count, delta_e, smoothed, reject)
 
 
-def srgb8_linear_table() -> np.ndarray:
+def srgb8_decode_table() -> np.ndarray:
     """(256,) float32: linear RGB of each 8-bit sRGB value, decoded in float64 as ``srgb_to_lab``
-    (the GPU looks it up instead of computing a pow per channel and sample)."""
-    c = np.arange(256) / 255.0
-    return np.where(c > 0.04045, ((c + 0.055) / 1.055) ** 2.4, c / 12.92).astype(np.float32)
+    (balance.srgb_to_linear64), then rounded: the GPU looks it up instead of computing a pow per
+    channel and sample. (blend.srgb8_linear_table is the float32 decoding its twin shares.)"""
+    return srgb_to_linear64(np.arange(256) / 255.0).astype(np.float32)
 
 
 def sorting_network(n: int) -> list[tuple[int, int]]:
@@ -327,7 +327,7 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
     median_prog["n_tiles"].value = n_tiles
     median_prog["min_photos"].value = int(min_photos)
     median_prog["max_delta_e"].value = float(max_delta_e)
-    median_prog["srgb_linear"].write(srgb8_linear_table().tobytes())
+    median_prog["srgb_linear"].write(srgb8_decode_table().tobytes())
     median_prog.run(*groups)
     gl.ctx.memory_barrier()
     reject_prog["n_tiles"].value = n_tiles
