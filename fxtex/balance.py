@@ -226,8 +226,10 @@ def _locate(d: np.ndarray, pair: np.ndarray, n_pairs: int) -> np.ndarray:
 
 
 def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
-    """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels, (k, 3) float32 log ratios of
-    the strided subsets, (k,) int64 pair of each), pairs of >= MIN_OVERLAP_TEXELS only."""
+    """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels (counted in the facade's
+    strided subset, times its stride), (k, 3) float32 natural-log ratios log(c_j / c_i) of linear
+    RGB over each pair's strided share, (k,) int64 pair of each, ascending), pairs whose overlap
+    is >= MIN_OVERLAP_TEXELS only."""
     group = sorted(group, key=lambda s: s.photo)
     for a, b in zip(group, group[1:]):
         if a.photo == b.photo:
@@ -273,7 +275,8 @@ def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
     samples : {facade id: [FacadeSample]} (rgba (h, w, 4) uint8, alpha STATUS_*), as bake() holds them.
     masks : masks[facade id] (h, w) bool, the facade's polygon texels.
     Overlap of a pair: polygon texels usable in both samples, neither saturated (SATURATED_U8) nor
-    dark (DARK_LINEAR) in either; over an evenly strided subset of at most MAX_PAIR_TEXELS of them,
+    dark (DARK_LINEAR) in either, counted over the facade's evenly strided subset of at most
+    MAX_FACADE_TEXELS texels (times the stride); over every step-th of them, about MAX_PAIR_TEXELS,
     per channel, the ``robust_location`` of the log ratios (in LOG_RATIO_BIN bins about the median of
     START_VALUES of them). Returns an OverlapStats with one row per (facade, pair) of
     >= MIN_OVERLAP_TEXELS such texels, weight = their count. Each row depends on its facade's
