@@ -50,36 +50,108 @@ class _Node:
         return [c for c in self.children if c.tag == tag]
 
 
+#: Largest calibration / cameras.xml file read, bytes (a cameras.xml of 10,000 cameras is ~20 MB;
+#: a sensor's own calibration file is ~1 KB).
+MAX_XML_BYTES = 64 * 1024 * 1024
+#: Longest text of one element, characters: numbers and dates are a few dozen.
+MAX_ELEMENT_TEXT = 64 * 1024
+#: Most elements kept in memory (those under SKIPPED_SUBTREES are not kept).
+MAX_ELEMENTS = 100_000
+#: cameras.xml sections that hold no sensor calibration: their elements are parsed but not kept
+#: (a project's <cameras>/<markers>/<frames> can be most of the file).
+SKIPPED_SUBTREES = {"cameras", "markers", "frames", "shapes", "scalebars", "components"}
+
+
+class _Refused(Exception):
+    """Raised inside an expat handler to stop the parse; carries the SceneError's message."""
+
+
 def _parse_xml(path: Path) -> _Node:
-    """Parse ``path`` with expat into _Node's; SceneError with the parser's line on bad XML."""
+    """Parse ``path`` with expat into _Node's; SceneError with the parser's line on bad XML.
+
+    Hostile input is bounded: a DTD that declares entities is refused when expat reports the
+    declaration (Metashape never writes one; entity expansion is how a few hundred bytes become
+    gigabytes), element text is collected in a list and joined once, capped at MAX_ELEMENT_TEXT
+    characters, and at most MAX_ELEMENTS elements are kept; time and memory stay linear in the
+    file's size (<= MAX_XML_BYTES)."""
     try:
+        size = path.stat().st_size
+        if size > MAX_XML_BYTES:
+            raise SceneError(f"{path}: calibration file is {size} bytes, more than {MAX_XML_BYTES}: save the sensor's "
+                             "calibration alone (Metashape: Tools > Camera Calibration > Save) and name that file")
         data = path.read_bytes()
     except OSError as exc:
         raise SceneError(f"{path}: cannot read calibration: {exc.strerror or exc}") from None
     parser = xml.parsers.expat.ParserCreate()
     stack: list[_Node] = []
+    parts: list[list[str]] = []                  # text pieces of each open element
+    sizes: list[int] = []
     root: list[_Node] = []
+    count = [0]                                  # elements kept
+    skip = [0]                                   # nesting depth inside a skipped subtree
+
+    def refuse(what: str):
+        raise _Refused(f"{path}:{parser.CurrentLineNumber}: {what}")
 
     def start(tag, attrib):
+        parent = stack[-1] if stack else None
+        if parent is not None and parent.tag in SKIPPED_SUBTREES:
+            # not kept: count nesting only, with handlers that cost the least per element
+            skip[0] = 1
+            parser.StartElementHandler, parser.EndElementHandler = skip_start, skip_end
+            parser.CharacterDataHandler = None
+            return
+        count[0] += 1
+        if count[0] > MAX_ELEMENTS:
+            refuse(f"more than {MAX_ELEMENTS} elements: not a Metashape calibration or cameras.xml")
         node = _Node(tag, dict(attrib), parser.CurrentLineNumber)
-        if stack:
-            stack[-1].children.append(node)
+        if parent is not None:
+            parent.children.append(node)
         else:
             root.append(node)
         stack.append(node)
+        parts.append([])
+        sizes.append(0)
 
     def end(tag):
-        stack.pop()
+        node = stack.pop()
+        pieces = parts.pop()
+        sizes.pop()
+        if pieces:
+            node.text = "".join(pieces)
+
+    def skip_start(tag, attrib):
+        skip[0] += 1
+
+    def skip_end(tag):
+        skip[0] -= 1
+        if not skip[0]:
+            parser.StartElementHandler, parser.EndElementHandler = start, end
+            parser.CharacterDataHandler = text
 
     def text(chars):
-        if stack:
-            stack[-1].text += chars
+        if not stack:
+            return
+        sizes[-1] += len(chars)
+        if sizes[-1] > MAX_ELEMENT_TEXT:
+            node = stack[-1]
+            raise _Refused(f"{path}:{node.line}: <{node.tag}> text is longer than {MAX_ELEMENT_TEXT} characters "
+                           "(a calibration term is a number): not a Metashape calibration file")
+        parts[-1].append(chars)
+
+    def entity_decl(name, is_parameter_entity, *_):
+        kind = "parameter entity" if is_parameter_entity else "entity"
+        refuse(f"the DTD declares the {kind} {name!r}: entity declarations are refused "
+               "(Metashape never writes them; they can expand to gigabytes)")
 
     parser.StartElementHandler = start
     parser.EndElementHandler = end
     parser.CharacterDataHandler = text
+    parser.EntityDeclHandler = entity_decl
     try:
         parser.Parse(data, True)
+    except _Refused as exc:
+        raise SceneError(str(exc)) from None
     except xml.parsers.expat.ExpatError as exc:
         raise SceneError(f"{path}:{exc.lineno}: not well-formed XML: "
                          f"{xml.parsers.expat.ErrorString(exc.code)} (column {exc.offset + 1})") from None
