@@ -30,8 +30,9 @@ def register(sub) -> None:
             p.add_argument(f"--no-{flag}", dest=f.name, action="store_const", const=False, default=None,
                            help=f"switch off: {help_of(f.name)}")
         else:
-            p.add_argument(f"--{flag}", dest=f.name, type=type(f.default), default=None,
-                           help=f"{help_of(f.name)} (default: scene.toml [bake], else {f.default})")
+            # parsed and range-checked in run() by settings.check_setting: one line, exit 2
+            p.add_argument(f"--{flag}", dest=f.name, default=None, metavar=f.name.upper(),
+                           help=f"{help_of(f.name)} (default: scene.toml [bake], else {f.default:g})")
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
@@ -73,19 +74,59 @@ def _progress():
     return progress
 
 
-def _finish(summary) -> int:
-    for w in summary.warnings:
+def _finish(summary, scene_warnings: list[str] = (), settings: BakeSettings | None = None) -> int:
+    """Print the warnings (the scene loader's, then the run's) and the summary; the exit status:
+    1 a chunk failed, 3 completed with any warning, 0 otherwise."""
+    warnings = list(scene_warnings) + list(summary.warnings)
+    if not summary.pending and summary.texels and not summary.covered:
+        why = ""
+        if settings is not None and settings.max_incidence_deg < 45:
+            why = (f"; max_incidence_deg = {settings.max_incidence_deg:g}: oblique photos see walls and roofs "
+                   f"at 30-70 degrees, so few texels or none are usable (the default is 80)")
+        warnings.append(f"no photo supplied a single texel (0 of {summary.texels} covered){why}")
+    for w in warnings:
         print(f"fxtex: warning: {w}", file=sys.stderr)
     for name, why in summary.failed:
         print(f"fxtex: error: chunk {name.replace('-of-', '/')} failed: {why}", file=sys.stderr)
     if summary.pending:     # a --chunk run of a balanced city, waiting for the others' statistics
-        return EXIT_WARNINGS if summary.skipped_photos else 0
+        return EXIT_WARNINGS if warnings else 0
     print(summary.line())
     if summary.failed:
         print("fxtex: the other chunks are done; run the same command again to retry the failed ones",
               file=sys.stderr)
         return 1
-    return EXIT_WARNINGS if summary.skipped_photos else 0
+    return EXIT_WARNINGS if warnings else 0
+
+
+def scene_only_warnings(scene) -> list[str]:
+    """``scene.warnings`` less the skipped photos' lines (the run reports those itself, once)."""
+    skipped = [f"photo {s['photo']!r}" for s in scene.skipped]
+    return [w for w in scene.warnings if not (w.endswith("skipped") and any(p in w for p in skipped))]
+
+
+def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, BakeSettings]:
+    """The bake settings given on the command line: ({field: value}, ``base`` with them applied).
+    Each is checked by the validator of every source (settings.check_setting); a bad one raises
+    SceneError "--texel-size: ...". Checked before the scene is read: a typo fails at once."""
+    from .errors import SceneError
+    from .settings import validate_settings
+
+    values = {}
+    for f in fields(BakeSettings):
+        raw = getattr(args, f.name, None)
+        if raw is None:
+            continue
+        flag = "--" + ("no-" if isinstance(f.default, bool) else "") + f.name.replace("_", "-")
+        if not isinstance(f.default, bool) and isinstance(raw, str):
+            kind, what = (float, "a number") if isinstance(f.default, float) else (int, "a whole number")
+            try:
+                raw = kind(raw.strip())
+            except ValueError:
+                raise SceneError(f"{flag}: expected {what}, got {raw!r}") from None
+        values[f.name] = raw
+    flag_of = {f.name: "--" + ("no-" if isinstance(f.default, bool) else "") + f.name.replace("_", "-")
+               for f in fields(BakeSettings)}
+    return values, validate_settings(values, lambda key: flag_of[key], base)
 
 
 def run(args) -> int:
@@ -107,15 +148,17 @@ def run(args) -> int:
     for name in ("chunks", "workers"):
         if getattr(args, name) is not None and getattr(args, name) < 1:
             raise FxtexError(f"--{name}: expected a positive number, got {getattr(args, name)}")
-    scene, load_skipped = farm.load_scene_lenient(args.scene)
-    overrides = {f.name: getattr(args, f.name) for f in fields(BakeSettings) if getattr(args, f.name) is not None}
-    settings = replace(scene.settings, **overrides)
+    overrides, _ = settings_from_flags(args)         # bad values fail before the scene is read
     facade_ids = None
     if args.facades:
         try:
             facade_ids = [int(x) for x in args.facades.split(",") if x.strip()]
         except ValueError:
             raise SceneError(f"--facades: expected comma-separated integers, got {args.facades!r}") from None
+    scene, load_skipped = farm.load_scene_lenient(args.scene)
+    settings = replace(scene.settings, **overrides)
+    check_size(scene, settings, facade_ids, "--max-texels" if "max_texels" in overrides else
+               ("--texel-size" if "texel_size" in overrides else scene.files.get("scene") or args.scene))
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]
@@ -126,7 +169,23 @@ def run(args) -> int:
     else:
         summary = farm.run_bake(args.scene, args.out, settings, chunks=args.chunks, workers=args.workers,
                                 scheduler=args.scheduler, **common)
-    return _finish(summary)
+    return _finish(summary, scene_only_warnings(scene), settings)
+
+
+def check_size(scene, settings: BakeSettings, facade_ids, source) -> None:
+    """Refuse (SceneError) a bake whose texel estimate exceeds settings.max_texels, before any
+    chunk is planned or anything written (fxtex.estimate)."""
+    from .estimate import check_estimate, estimate_bake
+    from .facades import extract_facades
+
+    facades = extract_facades(scene.buildings, settings.texel_size)
+    if facade_ids is not None:
+        wanted = set(facade_ids)
+        facades = [f for f in facades if f.id in wanted]
+    # the texel count alone decides; the packing is only needed for the message when refused
+    est = estimate_bake(facades, settings, layout=False, floors=facade_ids is not None)
+    if est.texels > settings.max_texels:
+        check_estimate(estimate_bake(facades, settings, floors=facade_ids is not None), settings, str(source))
 
 
 def run_merge(args) -> int:

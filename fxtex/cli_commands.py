@@ -91,6 +91,14 @@ def format_info(scene) -> str:
     kinds = Counter(f.kind for f in scene.facades)
     out.append(f"facades: {sum(kinds.values())} (walls {kinds.get('wall', 0)}, roofs {kinds.get('roof', 0)}, "
                f"floors {kinds.get('floor', 0)}) at texel size {scene.settings.texel_size:g} m")
+    from .estimate import check_estimate, estimate_bake
+
+    est = estimate_bake(scene.facades, scene.settings)
+    out.append(f"bake estimate: {est.line()}")
+    try:
+        check_estimate(est, scene.settings, "  fxtex bake would refuse it")
+    except FxtexError as exc:
+        out.append(str(exc))
     lo, hi = scene.bounds
     out.append("bounding box (world, m): " + ", ".join(f"{a} {l:.3f} .. {h:.3f}" for a, l, h in zip("ENH", lo, hi)))
     out.append("local origin (world, m): " + " ".join(f"{v:.0f}" for v in scene.origin))

@@ -9,6 +9,7 @@ are refused, pitfall P14). Errors are SceneError ``"<file>:<line>: <what>"``.
 """
 from __future__ import annotations
 
+import codecs
 import difflib
 import glob
 import logging
@@ -27,7 +28,7 @@ import numpy as np
 
 from .camera import Calibration, Camera, ExteriorOrientation
 from .errors import SceneError
-from .settings import BakeSettings
+from .settings import BakeSettings, validate_settings
 
 log = logging.getLogger(__name__)
 
@@ -43,19 +44,8 @@ WARNING_NAME_LIMIT = 5
 #: warning, 179 MP error): e.g. 280 MP and 450 MP nadir heads. A header claiming more is refused.
 MAX_PHOTO_PIXELS = 1_000_000_000
 _PIL_OPEN_LOCK = threading.Lock()
-
-# Allowed ranges of [bake] values: (lowest, highest, lowest allowed itself). Other fields get a type check.
-_BAKE_RANGES: dict[str, tuple[float, float, bool]] = {
-    "texel_size": (0.0, math.inf, False),
-    "max_incidence_deg": (0.0, 90.0, False),
-    "max_photos_per_facade": (1, math.inf, True),
-    "trim_band_texels": (1, math.inf, True),
-    "trim_window_texels": (1, math.inf, True),
-    "blend_band_texels": (0, math.inf, True),
-    "consensus_min_photos": (2, math.inf, True),
-    "consensus_max_delta_e": (0.0, math.inf, False),
-}
-
+#: Largest scene.toml read, bytes (a real one is well under 10 KB; tomllib is slow on huge arrays).
+MAX_TOML_BYTES = 64 * 1024
 
 @dataclass(frozen=True)
 class Building:
@@ -273,6 +263,11 @@ class _Toml:
             raise SceneError(f"{path}: scene file not found") from None
         except OSError as exc:
             raise SceneError(f"{path}: cannot read scene file: {exc.strerror or exc}") from None
+        if len(data) > MAX_TOML_BYTES:
+            raise SceneError(f"{path}: scene file is {len(data)} bytes, more than {MAX_TOML_BYTES}: "
+                             "not a scene.toml (it names a few files and settings)")
+        if data.startswith(codecs.BOM_UTF8):          # Notepad writes one; TOML does not allow it
+            data = data[len(codecs.BOM_UTF8):]
         try:
             self.text = data.decode("utf-8")
         except UnicodeDecodeError as exc:
@@ -280,6 +275,8 @@ class _Toml:
             raise SceneError(f"{path}:{line}: not UTF-8 text") from None
         try:
             self.data = tomllib.loads(self.text)
+        except RecursionError:
+            raise SceneError(f"{path}: TOML syntax error: arrays or tables nested too deeply") from None
         except tomllib.TOMLDecodeError as exc:
             msg = str(exc)
             m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
@@ -339,37 +336,9 @@ class _Toml:
 
 
 def _validate_settings(values: Mapping[str, Any], where) -> BakeSettings:
-    """BakeSettings from [bake] values: every key a field, types as the defaults', ranges checked.
+    """BakeSettings from [bake] values, by the one validator of every source (settings.validate_settings).
     ``where(key)`` gives the "file:line" prefix for a message."""
-    defaults = BakeSettings()
-    known = {f.name for f in fields(BakeSettings)}
-    out = {}
-    for key, value in values.items():
-        if key not in known:
-            close = difflib.get_close_matches(key, sorted(known), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise SceneError(f"{where(key)}: unknown bake setting {key!r} (known: {', '.join(sorted(known))}){hint}")
-        default = getattr(defaults, key)
-        if isinstance(default, bool):
-            ok = isinstance(value, bool)
-        elif isinstance(default, float):
-            ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-            value = float(value) if ok else value
-        elif isinstance(default, int):
-            ok = isinstance(value, int) and not isinstance(value, bool)
-        else:
-            ok = isinstance(value, type(default))
-        if not ok:
-            raise SceneError(f"{where(key)}: bake setting {key} must be a {type(default).__name__}, got {value!r}")
-        if isinstance(value, float) and not math.isfinite(value):
-            raise SceneError(f"{where(key)}: bake setting {key} must be finite, got {value!r}")
-        if key in _BAKE_RANGES:
-            lo, hi, lo_ok = _BAKE_RANGES[key]
-            if not ((value >= lo if lo_ok else value > lo) and value <= hi):
-                lo_s = "[" if lo_ok else "("
-                raise SceneError(f"{where(key)}: bake setting {key} = {value!r} is outside {lo_s}{lo:g}, {hi:g}]")
-        out[key] = value
-    return BakeSettings(**out)
+    return validate_settings(values, where)
 
 
 _SENSOR_KEYS = {"calibration", "images", "label", "allow_old_format"}

@@ -1,10 +1,22 @@
 """Bake settings: one dataclass whose defaults also drive the CLI help and scene.toml's [bake].
 
 Every field can be set in scene.toml's [bake] table, as a keyword of ``bake()``'s settings and on
-the command line (``--texel-size 0.1``; booleans as ``--no-trim``). They are recorded in report.json."""
+the command line (``--texel-size 0.1``; booleans as ``--no-trim``). They are recorded in report.json.
+
+Validation is one path for every source (issue 9): ``check_setting`` checks one value's type,
+finiteness and range (``RANGES``) and ``validate_settings`` a mapping of them; ``BakeSettings``
+runs ``check_setting`` on every field in ``__post_init__``, so ``BakeSettings(texel_size=0)``,
+``replace(settings, ...)``, scene.toml's [bake] and the command line all raise the same
+SceneError, prefixed by where the value came from ("scene.toml:12", "--texel-size", "BakeSettings")."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+import difflib
+import math
+import numbers
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, Callable, Mapping
+
+from .errors import SceneError
 
 
 def _knob(default, help: str):
@@ -17,11 +29,85 @@ def help_of(name: str) -> str:
     return next(f.metadata.get("help", name) for f in fields(BakeSettings) if f.name == name)
 
 
+#: Valid range of each numeric setting: (lowest, highest, lowest allowed itself, highest allowed
+#: itself, why). The bounds are those the passes themselves need (trim.check_settings,
+#: blend._band, consensus_samples), so a value accepted here never fails in a chunk.
+RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
+    "texel_size": (0.0, math.inf, False, False, "metres per texel"),
+    # 0 would make every texel unusable; at 90 a texel seen edge-on still counts
+    "max_incidence_deg": (0.0, 90.0, False, True, "degrees from the facade normal"),
+    "max_photos_per_facade": (1, math.inf, True, False, "photos"),
+    "max_texels": (0.0, math.inf, False, False, "texels"),
+    "trim_band_texels": (2, 64, True, True, "texels"),
+    "trim_window_texels": (1, 31, True, True, "texels, odd"),
+    "trim_min_ncc": (-1.0, 1.0, True, True, "a correlation"),
+    "trim_stable_rows": (1, 6, True, True, "row pairs"),
+    "trim_max_step": (0.0, math.inf, False, False, "luminance, 1 = white"),
+    "trim_flat_std": (0.0, math.inf, True, False, "luminance, 1 = white"),
+    "blend_band_texels": (0, math.inf, True, False, "texels"),
+    "consensus_min_photos": (2, math.inf, True, False, "photos"),
+    "consensus_max_delta_e": (0.0, math.inf, False, False, "CIE76 delta E"),
+}
+
+
+def _range_text(lo, hi, lo_ok, hi_ok) -> str:
+    return f"{'[' if lo_ok else '('}{lo:g}, {hi:g}{']' if hi_ok else ')'}"
+
+
+def check_setting(key: str, value: Any, where: str) -> Any:
+    """``value`` of setting ``key`` checked and converted (an int for a float field becomes a
+    float, a numpy scalar a Python one). Raises SceneError "<where>: bake setting <key> ..." for
+    an unknown key, a wrong type, a non-finite number or a value outside RANGES."""
+    defaults = {f.name: f.default for f in fields(BakeSettings)}
+    if key not in defaults:
+        close = difflib.get_close_matches(key, sorted(defaults), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise SceneError(f"{where}: unknown bake setting {key!r} (known: {', '.join(sorted(defaults))}){hint}")
+    default = defaults[key]
+    is_bool = isinstance(value, bool) or type(value).__name__ == "bool_"
+    if isinstance(default, bool):
+        ok = is_bool
+        value = bool(value) if ok else value
+    elif isinstance(default, float):
+        ok = isinstance(value, numbers.Real) and not is_bool
+        value = float(value) if ok else value
+    elif isinstance(default, int):
+        ok = isinstance(value, numbers.Integral) and not is_bool
+        value = int(value) if ok else value
+    else:
+        ok = isinstance(value, type(default))
+    if not ok:
+        raise SceneError(f"{where}: bake setting {key} must be a {type(default).__name__}, got {value!r}")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SceneError(f"{where}: bake setting {key} must be finite, got {value!r}")
+    if key in RANGES:
+        lo, hi, lo_ok, hi_ok, unit = RANGES[key]
+        if not ((value >= lo if lo_ok else value > lo) and (value <= hi if hi_ok else value < hi)):
+            raise SceneError(f"{where}: bake setting {key} = {value!r} is outside "
+                             f"{_range_text(lo, hi, lo_ok, hi_ok)} ({unit})")
+    if key == "trim_window_texels" and value % 2 == 0:
+        # the window is centred on its texel (W // 2 each side): an even W would act as W + 1
+        raise SceneError(f"{where}: bake setting trim_window_texels = {value} must be odd "
+                         f"(the window is W // 2 texels each side of its texel: {value - 1} or {value + 1})")
+    return value
+
+
+def validate_settings(values: Mapping[str, Any], where: Callable[[str], str],
+                      base: "BakeSettings | None" = None) -> "BakeSettings":
+    """``base`` (default: BakeSettings()) with ``values`` ({field: value}) applied, each checked by
+    ``check_setting``; ``where(key)`` is the message prefix of a bad value ("scene.toml:12",
+    "--texel-size"). Raises SceneError."""
+    out = {key: check_setting(key, value, where(key)) for key, value in values.items()}
+    return replace(base if base is not None else BakeSettings(), **out)
+
+
 @dataclass(frozen=True)
 class BakeSettings:
     texel_size: float = _knob(0.10, "metres per texel on the facade")
     max_incidence_deg: float = _knob(80.0, "texels seen at a larger incidence angle are unusable (paper 2.3)")
     max_photos_per_facade: int = _knob(8, "best-scored photos kept per facade for the passes (bounds memory)")
+    max_texels: float = _knob(2e9, "refuse a bake whose estimate (fxtex.estimate) exceeds this many texels "
+                                   "(a unit slip in texel_size)")
 
     # Passes after resampling (issue 4); with all four off the result is the plain master + fill bake.
     trim: bool = _knob(True, "NCC trimming of wrong texels along occlusion borders (paper 2.5, trim.py)")
@@ -31,7 +117,7 @@ class BakeSettings:
 
     # NCC border trimming
     trim_band_texels: int = _knob(10, "B: rows 1 .. B-1 of texels (by distance to an occluded area) are examined")
-    trim_window_texels: int = _knob(7, "W: texels along the border (W x W square, one row) over which each NCC is taken")
+    trim_window_texels: int = _knob(7, "W (odd): texels along the border (W x W square, one row) over which each NCC is taken")
     trim_min_ncc: float = _knob(0.5, "rows k, k+1 correlating less are inconsistent (trim.py defines it all)")
     trim_stable_rows: int = _knob(4, "S: a row is stable when the S row pairs outward from it are consistent (1..6)")
     trim_max_step: float = _knob(0.05, "luminance step (of 1 = white) between two rows' means that makes them inconsistent")
@@ -43,6 +129,11 @@ class BakeSettings:
     # Consensus of 3+ photos
     consensus_min_photos: int = _knob(3, "below this many photos the paper's master + fill rule applies")
     consensus_max_delta_e: float = _knob(20.0, "CIE76 distance to the per-texel median beyond which a sample is rejected")
+
+    def __post_init__(self):
+        # every construction path (API, replace(), TOML, CLI) is checked here, with one message
+        for f in fields(self):
+            object.__setattr__(self, f.name, check_setting(f.name, getattr(self, f.name), "BakeSettings"))
 
     @classmethod
     def keys(cls) -> set[str]:
