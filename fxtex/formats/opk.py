@@ -35,6 +35,12 @@ GEOGRAPHIC_LIMITS_DEG = (180.0, 90.0)
 
 FIELDS_ANGLES = ("PhotoID", "X", "Y", "Z", "Omega", "Phi", "Kappa")
 FIELDS_FULL = FIELDS_ANGLES + ("r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33")
+#: Largest exterior file read, bytes (100,000 cameras with r11..r33 are ~35 MB).
+MAX_OPK_BYTES = 256 * 1024 * 1024
+#: Most camera lines read (each costs ~0.5 KB until the table is built).
+MAX_CAMERAS = 1_000_000
+#: Longest file text quoted in a message, characters.
+QUOTE_LIMIT = 40
 _PIX4D_HEADER = re.compile(r"^\s*image\s*name\s+x\s+y\s+z\s+omega\s+phi\s+kappa\b", re.IGNORECASE)
 
 
@@ -64,6 +70,10 @@ class OPKRecord:
 
 def _read_text(path: Path) -> str:
     try:
+        size = path.stat().st_size
+        if size > MAX_OPK_BYTES:
+            raise SceneError(f"{path}: orientation file is {size} bytes, more than {MAX_OPK_BYTES}: "
+                             "not an Omega Phi Kappa export")
         data = path.read_bytes()
     except OSError as exc:
         raise SceneError(f"{path}: cannot read orientation file: {exc.strerror or exc}") from None
@@ -78,6 +88,42 @@ def _split(line: str) -> list[str]:
     if "\t" in line:
         return [f.strip() for f in line.split("\t")]
     return line.split()
+
+
+def _lines(text: str):
+    """(1-based line number, line) for \n, \r\n and \r line ends, lazily: a list of every line
+    (str.splitlines) of a huge file of empty lines would take gigabytes."""
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    start, lineno, n = 0, 0, len(text)
+    while start < n:
+        end = text.find("\n", start)
+        if end < 0:
+            end = n
+        lineno += 1
+        yield lineno, text[start:end]
+        start = end + 1
+
+
+def _quote(value: str) -> str:
+    """repr of file text for a message, cut to QUOTE_LIMIT characters."""
+    return repr(value) if len(value) <= QUOTE_LIMIT else repr(value[:QUOTE_LIMIT]) + f"... ({len(value)} characters)"
+
+
+_DELIMITERS = ((",", "comma"), (";", "semicolon"), ("|", "pipe"))
+
+
+def _delimiter_hint(line: str) -> str:
+    """A hint when a line without TABs splits into a camera line's field count on another
+    delimiter; "" otherwise. Such files are refused, not guessed at: the export is TAB-separated
+    (conventions.md §1), a label may contain commas, and a decimal comma makes ';' files ambiguous."""
+    if "\t" in line:
+        return ""
+    for char, name in _DELIMITERS:
+        n = len(line.split(char))
+        if n in (len(FIELDS_ANGLES), len(FIELDS_FULL)):
+            return (f"; it looks {name}-separated ({n} fields split on {char!r}): Metashape's Omega Phi Kappa "
+                    f"export is TAB- or whitespace-separated; export it again or replace each {char!r} by a TAB")
+    return ""
 
 
 def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPKRecord]:
@@ -97,7 +143,7 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
     has_matrix: list[bool] = []
     first_line: dict[str, int] = {}
     seen_data = False
-    for lineno, raw in enumerate(text.splitlines(), start=1):
+    for lineno, raw in _lines(text):
         stripped = raw.strip()
         if not stripped or stripped.startswith("#"):
             continue
@@ -107,12 +153,14 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
         fields = _split(raw.rstrip("\r\n").rstrip())
         if len(fields) not in (len(FIELDS_ANGLES), len(FIELDS_FULL)):
             raise SceneError(f"{path}:{lineno}: expected {len(FIELDS_ANGLES)} fields (PhotoID X Y Z Omega Phi Kappa) "
-                             f"or {len(FIELDS_FULL)} (with r11..r33), got {len(fields)}")
+                             f"or {len(FIELDS_FULL)} (with r11..r33), got {len(fields)}{_delimiter_hint(stripped)}")
         photo_id = fields[0]
         if not photo_id:
             raise SceneError(f"{path}:{lineno}: empty PhotoID")
         if photo_id in first_line:
-            raise SceneError(f"{path}:{lineno}: duplicate PhotoID {photo_id!r} (first on line {first_line[photo_id]})")
+            raise SceneError(f"{path}:{lineno}: duplicate PhotoID {_quote(photo_id)} (first on line {first_line[photo_id]})")
+        if len(ids) >= MAX_CAMERAS:
+            raise SceneError(f"{path}:{lineno}: more than {MAX_CAMERAS} camera lines: not an Omega Phi Kappa export")
         first_line[photo_id] = lineno
         try:
             values = list(map(float, fields[1:]))
@@ -121,7 +169,8 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
                 try:
                     float(raw_value)
                 except ValueError:
-                    raise SceneError(f"{path}:{lineno}: {name} is not a number: {raw_value!r}") from None
+                    raise SceneError(f"{path}:{lineno}: {name} is not a number: "
+                                     f"{_quote(raw_value)}{_delimiter_hint(stripped)}") from None
             raise
         has_matrix.append(len(values) == 15)
         values.extend([np.nan] * (15 - len(values)))
@@ -137,7 +186,7 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
     if not finite.all():
         i = int(np.argmin(finite.all(axis=1)))
         bad = [FIELDS_FULL[1 + j] for j in np.flatnonzero(~finite[i])]
-        raise SceneError(f"{path}:{lines[i]}: photo {ids[i]!r}: non-finite value in {', '.join(bad)}")
+        raise SceneError(f"{path}:{lines[i]}: photo {_quote(ids[i])}: non-finite value in {', '.join(bad)}")
     positions = table[:, 0:3]
     angles = table[:, 3:6]
     from_angles = _rotations_from_opk(angles)                 # (n, 3, 3)
@@ -145,19 +194,22 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
     rotations = np.where(with_matrix[:, None, None], file_m, from_angles)
 
     if with_matrix.any():
-        eye_err = np.abs(np.einsum("nij,nkj->nik", file_m, file_m) - np.eye(3)).max(axis=(1, 2))
-        not_rot = with_matrix & ((eye_err > ORTHONORMAL_TOLERANCE) | (np.linalg.det(file_m) < 0))
+        # angle-only rows are NaN in file_m: checked on the matrix rows only (no numpy warning on NaN)
+        file_m_rows = np.where(with_matrix[:, None, None], file_m, np.eye(3))
+        eye_err = np.abs(np.einsum("nij,nkj->nik", file_m_rows, file_m_rows) - np.eye(3)).max(axis=(1, 2))
+        det = np.linalg.det(file_m_rows)
+        not_rot = with_matrix & ((eye_err > ORTHONORMAL_TOLERANCE) | (det < 0))
         if not_rot.any():
             i = int(np.argmax(not_rot))
-            raise SceneError(f"{path}:{lines[i]}: photo {ids[i]!r}: r11..r33 is not a rotation "
-                             f"(max |M M^T - I| = {eye_err[i]:.3g}, det = {np.linalg.det(file_m[i]):.6f})")
-        delta = np.abs(file_m - from_angles).max(axis=(1, 2))
+            raise SceneError(f"{path}:{lines[i]}: photo {_quote(ids[i])}: r11..r33 is not a rotation "
+                             f"(max |M M^T - I| = {eye_err[i]:.3g}, det = {det[i]:.6f})")
+        delta = np.abs(file_m_rows - from_angles).max(axis=(1, 2))
         off = with_matrix & (delta > MATRIX_ANGLE_TOLERANCE)
         if off.any():
             i = int(np.argmax(off))
             o, p, k = angles[i]
             raise SceneError(
-                f"{path}:{lines[i]}: photo {ids[i]!r}: r11..r33 contradicts the angles "
+                f"{path}:{lines[i]}: photo {_quote(ids[i])}: r11..r33 contradicts the angles "
                 f"(max |dM| = {delta[i]:.3g} > {MATRIX_ANGLE_TOLERANCE:g}): file M = {_fmt(file_m[i])}, "
                 f"M from omega/phi/kappa = ({o:g}, {p:g}, {k:g}) deg = {_fmt(from_angles[i])}")
 
@@ -169,7 +221,7 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
 
     axis_z = -rotations[:, 2, 2]  # optical axis in world = -M[2, :]; its z component
     for i in np.flatnonzero(axis_z >= 0.0):
-        msg = (f"{path}:{lines[i]}: photo {ids[i]!r}: optical axis points up or level (z = {axis_z[i]:+.3f}); "
+        msg = (f"{path}:{lines[i]}: photo {_quote(ids[i])}: optical axis points up or level (z = {axis_z[i]:+.3f}); "
                "an aerial photo looks down: check the camera-axes setting of the export (conventions.md P12)")
         if warnings is None:
             log.warning(msg)
