@@ -220,3 +220,98 @@ def test_info_lists_warnings(tmp_path, capsys):
     write_image(root / "images" / "LOOSE.jpg", SMALL_CAL.width, SMALL_CAL.height)
     rc, out, _ = run(capsys, "info", root)
     assert rc == 0 and "warnings: 1" in out and "LOOSE.jpg" in out
+
+
+# ------------------------------------------------------------- bake settings and size (issue 9)
+
+
+@pytest.mark.parametrize("flag, value, expect", [
+    ("--texel-size", "nan", "must be finite"),
+    ("--texel-size", "0", "texel_size = 0.0 is outside (0, inf)"),
+    ("--texel-size", "-0.1", "texel_size = -0.1 is outside"),
+    ("--texel-size", "1O", "expected a number, got '1O'"),
+    ("--max-incidence-deg", "95", "max_incidence_deg = 95.0 is outside (0, 90]"),
+    ("--max-incidence-deg", "0", "max_incidence_deg = 0.0 is outside (0, 90]"),
+    ("--trim-window-texels", "0", "trim_window_texels = 0 is outside [1, 31]"),
+    ("--trim-window-texels", "8", "must be odd"),
+    ("--trim-window-texels", "7.5", "expected a whole number"),
+    ("--max-texels", "-1", "max_texels = -1.0 is outside"),
+])
+def test_bad_bake_flags_exit_2_with_one_line_and_write_nothing(tmp_path, capsys, monkeypatch, flag, value, expect):
+    import fxtex.farm
+
+    def no_bake(*a, **kw):
+        raise AssertionError("the bake must not start")
+    monkeypatch.setattr(fxtex.farm, "run_bake", no_bake)
+    scene = write_scene(tmp_path / "s", 1)
+    out = tmp_path / "out"
+    rc, _, err = run(capsys, "bake", scene, "-o", out, flag, value)
+    assert rc == 2 and "Traceback" not in err and err.count("\n") == 1, err
+    assert err.startswith(f"fxtex: error: {flag}: ") and expect in err, err
+    assert not out.exists()
+
+
+def test_toml_and_api_settings_go_through_the_same_checks(tmp_path):
+    from fxtex.errors import SceneError
+    from fxtex.scene import load_scene, make_scene
+    from fxtex.settings import BakeSettings
+
+    # trim_window_texels = 40 was accepted by [bake] and failed later in every chunk
+    write_scene(tmp_path, 1, bake={"trim_window_texels": 41})
+    with pytest.raises(SceneError, match=r"scene\.toml:\d+: bake setting trim_window_texels = 41 is outside \[1, 31\]"):
+        load_scene(tmp_path)
+    with pytest.raises(SceneError, match=r"^BakeSettings: bake setting texel_size must be finite"):
+        BakeSettings(texel_size=float("nan"))
+    with pytest.raises(SceneError, match="max_incidence_deg = 95.0 is outside"):
+        make_scene([], [], settings={"max_incidence_deg": 95})
+    assert BakeSettings(max_photos_per_facade=np.int64(4), texel_size=1).texel_size == 1.0
+
+
+def test_a_unit_slip_in_texel_size_is_refused_before_planning(tmp_path, capsys, monkeypatch):
+    import fxtex.farm
+
+    def no_plan(*a, **kw):
+        raise AssertionError("no chunk may be planned")
+    monkeypatch.setattr(fxtex.farm, "run_bake", no_plan)
+    # two 10 x 6 x 8 m boxes: ~1e9 texels at 1 mm, over a max_texels of 1e8
+    scene = write_scene(tmp_path / "s", 1, bake={"texel_size": 0.001, "max_texels": 1e8})
+    out = tmp_path / "out"
+    rc, _, err = run(capsys, "bake", scene, "-o", out)
+    assert rc == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert "texels" in err and "over max_texels = 100,000,000" in err
+    assert "texel_size = 0.001 m: did you mean 0.1 (metres per texel)?" in err
+    assert not out.exists()
+    # the flag raises the limit; the default limit (2e9) also refuses 0.1 mm
+    rc, _, err = run(capsys, "bake", scene, "-o", out, "--texel-size", "0.0001", "--max-texels", "2e9")
+    assert rc == 2 and err.startswith("fxtex: error: --max-texels: the bake would need") and not out.exists()
+
+
+def test_info_prints_the_bake_estimate(tmp_path, capsys):
+    from fxtex.atlas import pack_charts
+    from fxtex.estimate import estimate_bake
+    from fxtex.scene import load_scene
+
+    scene = write_scene(tmp_path, 1, bake={"texel_size": 0.001, "max_texels": 1e8})
+    rc, out, err = run(capsys, "info", scene)
+    assert rc == 0, err
+    facades = [f for f in load_scene(scene).facades if f.kind != "floor"]
+    texels = sum(f.size[0] * f.size[1] for f in facades)
+    pages = len(pack_charts([f.size for f in facades]).page_sizes)
+    line = next(x for x in out.splitlines() if x.startswith("bake estimate: "))
+    assert f"{texels:,} texels on {len(facades)} facades" in line and f"atlas {pages} pages" in line
+    assert "GiB RGBA" in line and "of memory" in line
+    assert "fxtex bake would refuse it" in out and "did you mean 0.1" in out
+    est = estimate_bake(facades)
+    assert est.texels == texels and est.pages == pages and est.atlas_bytes == 4 * est.page_texels
+
+
+def test_bake_prints_the_scene_warnings_and_exits_3(tmp_path, capsys):
+    from scenefiles import SMALL_CAL, write_image
+
+    root = write_scene(tmp_path / "s", 2)
+    write_image(root / "images" / "LOOSE.jpg", SMALL_CAL.width, SMALL_CAL.height)   # no orientation: a warning
+    rc, out, err = run(capsys, "bake", root, "-o", tmp_path / "out", "--texel-size", "0.5")
+    assert rc == 3, err
+    warnings = [x for x in err.splitlines() if x.startswith("fxtex: warning: ")]
+    assert len(warnings) == 1 and "LOOSE.jpg" in warnings[0] and "no orientation" in warnings[0]
+    assert (tmp_path / "out" / "model.obj").exists()
