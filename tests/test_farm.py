@@ -198,7 +198,7 @@ def test_a_failing_chunk_is_retried_then_reported_and_the_others_complete(scene_
             raise RuntimeError("worker lost")
         return real(plan, k, work, **kw)
 
-    monkeypatch.setattr(farm, "bake_chunk", flaky)
+    monkeypatch.setattr(farm.run, "bake_chunk", flaky)     # _bake_here looks it up in fxtex.farm.run
     out = tmp_path / "out"
     assert main(["bake", str(scene_dir), "-o", str(out), "--chunks", "3", "--texel-size", "0.3"]) == 1
     err = capsys.readouterr().err
@@ -206,7 +206,7 @@ def test_a_failing_chunk_is_retried_then_reported_and_the_others_complete(scene_
     assert "chunk 2/3 failed" in err and "worker lost" in err
     assert set(farm.read_manifest(out)["entries"]) == {"1-of-3", "3-of-3"}
     assert not (out / "model.obj").exists()
-    monkeypatch.setattr(farm, "bake_chunk", real)
+    monkeypatch.setattr(farm.run, "bake_chunk", real)
     assert main(["bake", str(scene_dir), "-o", str(out), "--texel-size", "0.3"]) == 0    # a rerun finishes the job
     assert "chunk 1/3: up to date, skipped" in capsys.readouterr().err
 

@@ -1,0 +1,190 @@
+"""Render farm, one chunk: bake it, or compute its colour statistics, into OUT/chunks and OUT/balance.
+
+Takes a Plan (plan.py), a chunk index k (1-based) and the work folder. Gives
+OUT/chunks/K-of-N/{chunk.json, textures.npz} (written under a temporary name, renamed into place
+when complete) and the chunk's summary dict; for a balanced city (N > 1) phase 1 gives
+OUT/balance/K-of-N.npz (overlap statistics) and solve_city_gains the city's colour gains.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import socket
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..atlas import AtlasLayout, build_pages
+from ..errors import OutputError
+from ..export import remove_path
+from .plan import MANIFEST_FORMAT, Chunk, Plan, Progress
+
+CHUNK_DIR = "chunks"
+CHUNK_FILE = "chunk.json"
+TEXTURES_FILE = "textures.npz"
+#: A chunk whose task raises (or whose worker dies) is tried again this many times, then reported.
+CHUNK_RETRIES = 2
+
+
+# --------------------------------------------------------------------------- one chunk
+
+
+def chunk_is_current(work: Path, chunk: Chunk, digest: str) -> bool:
+    """True when OUT/chunks/K-of-N holds a finished chunk baked from inputs of hash ``digest``."""
+    info = _read_chunk_info(Path(work) / CHUNK_DIR / chunk.name)
+    return info is not None and info.get("hash") == digest and (Path(work) / CHUNK_DIR / chunk.name / TEXTURES_FILE).is_file()
+
+
+def _read_chunk_info(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / CHUNK_FILE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def chart_block(rgba: np.ndarray, gutter: int) -> np.ndarray:
+    """(h + 2 g, w + 2 g, 4) uint8: a facade texture as ``atlas.build_pages`` lays it on its page
+    (holes filled by pull-push, gutter repeating the edge, alpha kept), so merge only pastes."""
+    h, w = rgba.shape[:2]
+    g = int(gutter)
+    one = AtlasLayout(np.zeros(1, np.int64), np.array([g]), np.array([g]), np.array([w]), np.array([h]),
+                      [(w + 2 * g, h + 2 * g)], g)
+    return build_pages(one, [rgba])[0]
+
+
+def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
+               gl=None, force: bool = False) -> dict:
+    """Bake chunk ``k`` (1-based) of ``plan`` into ``work``/chunks/K-of-N (a temporary folder
+    renamed into place when complete). Skipped when it is current, unless ``force``. Returns the
+    chunk's summary (status "baked" or "skipped", facades, texels, covered, photos, skipped
+    photos, seconds)."""
+    from ..export import _version, facade_report
+    from ..pipeline import bake
+
+    chunk = plan.chunks[k - 1]
+    digest = plan.digest(k)
+    work = Path(work)
+    folder = work / CHUNK_DIR
+    final = folder / chunk.name
+    if not force and chunk_is_current(work, chunk, digest):
+        info = _read_chunk_info(final)
+        return dict(info["summary"], status="skipped")
+    t0 = time.perf_counter()
+    folder.mkdir(parents=True, exist_ok=True)
+    for stale in folder.glob(f".{chunk.name}.*"):    # left by a process killed while writing this chunk
+        remove_path(stale)
+    photos = plan.chunk_photos[k - 1]
+    if chunk.facades:
+        result = bake(plan.scene, plan.settings, facade_ids=list(chunk.facades), photo_ids=photos,
+                      layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
+                      prune_samples=True, gains=plan.gains)
+        entries = [facade_report(result, plan.facades[fid], i) for i, fid in enumerate(chunk.facades)]
+        photo_reports = [{"id": p.id, "facades_visible": p.facades_visible, "facades_served": p.facades_served,
+                          "seconds": p.seconds} for p in result.photos]
+        skipped, timings = result.skipped_photos, result.timings
+    else:
+        result, entries, photo_reports, skipped, timings = None, [], [], [], {}
+    tmp = folder / f".{chunk.name}.tmp-{socket.gethostname()}-{os.getpid()}"
+    try:
+        tmp.mkdir()
+        arrays = {}
+        for fid in chunk.facades:
+            tex = result.textures[fid]
+            arrays.update({f"rgba_{fid}": tex.rgba, f"source_{fid}": tex.source, f"mask_{fid}": tex.mask,
+                           f"chart_{fid}": chart_block(tex.rgba, plan.layout.gutter)})
+        np.savez_compressed(tmp / TEXTURES_FILE, **arrays)
+        del arrays
+        summary = {"chunk": chunk.name, "k": chunk.k, "n": chunk.n, "hash": digest, "facades": len(chunk.facades),
+                   "texels": sum(e["polygon_texels"] for e in entries),
+                   "covered": sum(e["covered_texels"] for e in entries), "photos": len(photos),
+                   "skipped_photos": skipped, "seconds": time.perf_counter() - t0}
+        info = {"format": MANIFEST_FORMAT, "fxtex_version": _version(), "hash": digest, "summary": summary,
+                "buildings": list(chunk.buildings), "facades": list(chunk.facades), "photos": photos,
+                "facade_reports": entries, "photo_reports": photo_reports, "skipped": skipped,
+                "timings": {k: float(v) for k, v in timings.items()},
+                "rankings": {str(fid): [result.textures[fid].ranking, result.textures[fid].scores]
+                             for fid in chunk.facades}}
+        (tmp / CHUNK_FILE).write_text(json.dumps(info, indent=1, allow_nan=False) + "\n", encoding="utf-8")
+        _swap_in(tmp, final)
+    except BaseException as exc:
+        remove_path(tmp, missing_ok=True)
+        if isinstance(exc, OSError):
+            raise OutputError(f"{final}: cannot write the chunk: {exc}") from exc
+        raise
+    return dict(summary, status="baked")
+
+
+def _swap_in(tmp: Path, final: Path) -> None:
+    """Rename the finished folder ``tmp`` to ``final``, replacing an old ``final``."""
+    if final.exists():
+        aside = final.parent / f".{final.name}.old-{socket.gethostname()}-{os.getpid()}"
+        os.rename(final, aside)
+        os.rename(tmp, final)
+        remove_path(aside, missing_ok=True)
+    else:
+        os.rename(tmp, final)
+
+
+# --------------------------------------------------------------------------- city-wide colour gains
+
+BALANCE_DIR = "balance"
+
+
+def _stats_path(work: Path, chunk: Chunk) -> Path:
+    return Path(work) / BALANCE_DIR / f"{chunk.name}.npz"
+
+
+def stats_are_current(plan: Plan, k: int, work: Path) -> bool:
+    try:
+        with np.load(_stats_path(work, plan.chunks[k - 1])) as z:
+            return str(z["hash"]) == plan.hashes[k - 1]
+    except (OSError, KeyError, ValueError):
+        return False
+
+
+def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
+                gl=None) -> dict:
+    """Phase 1 of a balanced city: chunk ``k``'s overlap statistics (balance.overlap_statistics of
+    its samples after the passes that run before balance) -> OUT/balance/K-of-N.npz."""
+    from ..balance import OverlapStats, overlap_statistics
+    from ..pipeline import bake
+
+    chunk = plan.chunks[k - 1]
+    t0 = time.perf_counter()
+    skipped: list[dict] = []
+    if chunk.facades:
+        before = dataclasses.replace(plan.settings, balance=False, consensus=False, blend=False)
+        result = bake(plan.scene, before, facade_ids=list(chunk.facades), photo_ids=plan.chunk_photos[k - 1],
+                      layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
+                      keep_samples=True)
+        stats = overlap_statistics(result.samples, {fid: t.mask for fid, t in result.textures.items()})
+        skipped = result.skipped_photos
+        del result
+    else:
+        stats = OverlapStats.empty()
+    path = _stats_path(Path(work), chunk)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.stem}.tmp-{socket.gethostname()}-{os.getpid()}.npz"
+    np.savez(tmp, pairs=stats.pairs, log_ratio=stats.log_ratio, weight=stats.weight, facade=stats.facade,
+             hash=np.array(plan.hashes[k - 1]))
+    os.replace(tmp, path)
+    return {"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)), "skipped_photos": skipped,
+            "seconds": time.perf_counter() - t0}
+
+
+def solve_city_gains(plan: Plan, work: str | Path) -> np.ndarray:
+    """The gains of one unchunked bake, from every chunk's statistics: rows in facade order as
+    overlap_statistics gives them for the whole scene, then balance.solve_gains. Sets plan.gains."""
+    from ..balance import OverlapStats, solve_gains
+
+    parts = []
+    for chunk in plan.chunks:
+        with np.load(_stats_path(Path(work), chunk)) as z:
+            parts.append(OverlapStats(z["pairs"], z["log_ratio"], z["weight"], z["facade"]))
+    stats = OverlapStats.concatenate(parts)
+    order = np.argsort(stats.facade, kind="stable")
+    stats = OverlapStats(stats.pairs[order], stats.log_ratio[order], stats.weight[order], stats.facade[order])
+    plan.gains = solve_gains(stats, len(plan.scene.photos))
+    return plan.gains

@@ -1,0 +1,126 @@
+"""Render farm on Dask: the chunks as tasks of a local cluster (--workers N) or of a running one (--scheduler).
+
+Takes a Plan, the stale chunk indices and the work folder (at the same path on every worker).
+Gives the chunks written by the workers into the work folder, their summaries recorded in the
+manifest and in the FarmSummary. Dask is an optional dependency ("fxtex[farm]"): imported only
+when a Dask run starts.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import socket
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import FxtexError
+from ..settings import BakeSettings
+from .chunks import CHUNK_RETRIES, bake_chunk, chunk_stats
+from .manifest import _record_chunk, update_manifest
+from .plan import Plan, Say, plan_bake
+
+if TYPE_CHECKING:
+    from .run import FarmSummary
+
+
+def _dask():
+    try:
+        import dask
+        import distributed
+    except ImportError as exc:
+        raise FxtexError(f'--workers and --scheduler need Dask ({exc.name} is not installed): '
+                         'pip install "fxtex[farm]"') from None
+    return dask, distributed
+
+
+def _dask_client(workers: int | None, scheduler: str | None, say: Say):
+    """A Dask client of the cluster at ``scheduler``, or of a new local cluster of ``workers``
+    processes with one thread each (one task, one GL context per process). A task whose worker
+    dies is tried CHUNK_RETRIES more times (the local scheduler's allowed-failures)."""
+    dask, distributed = _dask()
+    cluster = None
+    if scheduler:
+        client = distributed.Client(scheduler)
+    else:
+        with dask.config.set({"distributed.scheduler.allowed-failures": CHUNK_RETRIES}):
+            cluster = distributed.LocalCluster(n_workers=int(workers), processes=True, threads_per_worker=1,
+                                               dashboard_address=":0")
+        client = distributed.Client(cluster)
+    say(f"dask: {len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}, "
+        f"dashboard {client.dashboard_link}")
+    return client, cluster
+
+
+def _close_client(client, cluster) -> None:
+    client.close()
+    if cluster is not None:     # the local cluster this run started
+        cluster.close()
+
+
+def _bake_on_dask(client, plan: Plan, stale: list[int], work: Path, cache_bytes, summary: "FarmSummary",
+                  say: Say, phase: str = "bake") -> None:
+    """The stale chunks as Dask tasks: each worker process loads the scene, keeps one GL context
+    and one photo cache across its tasks and writes its chunks into ``work`` itself; only small
+    summaries travel back. A task that raises is retried CHUNK_RETRIES times."""
+    _, distributed = _dask()
+    spec = {"scene": str(plan.scene_file), "settings": dataclasses.asdict(plan.settings), "n": len(plan.chunks),
+            "facades": plan.facade_filter, "photos": plan.photo_filter, "work": str(Path(work).resolve()),
+            "cache_bytes": cache_bytes, "phase": phase,
+            "gains": None if plan.gains is None or phase == "stats" else plan.gains.tolist()}
+    futures = {}
+    for k in stale:
+        digest = plan.hashes[k - 1] if phase == "stats" else plan.digest(k)
+        f = client.submit(_chunk_task, dict(spec, k=k, hash=digest), retries=CHUNK_RETRIES,
+                          pure=False, key=f"fxtex-{phase}-{k}-of-{len(plan.chunks)}-{digest[:12]}")
+        futures[f] = plan.chunks[k - 1]
+    for f in distributed.as_completed(list(futures)):
+        chunk = futures[f]
+        if f.status == "finished" and phase == "stats":
+            s = f.result()
+            summary.add_skipped(s)
+            say(f"chunk {chunk.label}: colour statistics ({s['rows']} overlaps) in {s['seconds']:.1f} s "
+                f"({s.get('worker', '?')})")
+        elif f.status == "finished":
+            s = f.result()
+            update_manifest(work, _record_chunk(s))
+            summary.baked.append(s["chunk"])
+            summary.add(s)
+            say(f"chunk {chunk.label}: baked {s['facades']} facades from {s['photos']} photos in "
+                f"{s['seconds']:.1f} s ({s.get('worker', '?')})")
+        else:
+            exc = f.exception()
+            summary.failed.append((chunk.name, f"{type(exc).__name__}: {exc}"))
+            say(f"chunk {chunk.label}: failed after {CHUNK_RETRIES + 1} tries: {type(exc).__name__}: {exc}")
+
+
+#: per worker process: the plan of the job it last ran and its photo cache
+_WORKER: dict = {}
+
+
+def _chunk_task(spec: dict) -> dict:
+    """One Dask task: bake chunk spec["k"] into spec["work"] (runs in a worker process)."""
+    from ..cache import PhotoCache, parse_bytes
+
+    key = json.dumps({k: spec[k] for k in ("scene", "settings", "n", "facades", "photos")}, sort_keys=True)
+    for fresh in (False, True):
+        if fresh or _WORKER.get("key") != key:
+            _WORKER["plan"] = plan_bake(spec["scene"], BakeSettings(**spec["settings"]), spec["n"],
+                                        facade_ids=spec["facades"], photo_ids=spec["photos"])
+            _WORKER["key"] = key
+        plan = _WORKER["plan"]
+        plan.gains = None if spec.get("gains") is None else np.asarray(spec["gains"], np.float64)
+        if (plan.hashes[spec["k"] - 1] if spec["phase"] == "stats" else plan.digest(spec["k"])) == spec["hash"]:
+            break
+    else:
+        raise FxtexError(f"chunk {spec['k']}/{spec['n']}: the inputs changed while the run was going on")
+    cache = _WORKER.get("cache")
+    if cache is None or cache.budget != parse_bytes(spec["cache_bytes"]):
+        cache = _WORKER["cache"] = PhotoCache(spec["cache_bytes"])
+    if spec["phase"] == "stats":
+        s = chunk_stats(plan, spec["k"], spec["work"], photo_cache=cache)
+    else:
+        s = bake_chunk(plan, spec["k"], spec["work"], photo_cache=cache, force=True)
+    return dict(s, worker=f"{socket.gethostname()}:{os.getpid()}")

@@ -1,0 +1,153 @@
+"""Render farm, merge: OUT's finished chunks -> model.obj/mtl, atlas pages, model.glb, report.json, QA page.
+
+Takes OUT (its manifest and chunks; a Plan when the caller has one). Gives the same files as one
+unchunked bake (the chunks' charts pasted into the atlas a page at a time), written in
+OUT/.merge.tmp-HOST-PID/ and moved into OUT, report.json last; returns report.json's totals.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+import socket
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import OutputError
+from ..export import remove_path
+from ..settings import BakeSettings
+from .chunks import CHUNK_DIR, TEXTURES_FILE, _read_chunk_info, chunk_is_current, solve_city_gains, stats_are_current
+from .manifest import MANIFEST_FILE, read_manifest, update_manifest
+from .plan import Plan, Say, plan_bake
+
+log = logging.getLogger(__name__)
+
+
+def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> dict:
+    """``fxtex merge OUT``: assemble OUT's chunks into model.obj/mtl, atlas pages, model.glb and
+    report.json (same packing and texels as one unchunked bake). Every chunk must be present and
+    current (OutputError naming those that are not). Pages are built and written one at a time.
+    Returns report.json's totals plus "skipped" (the photos skipped as unreadable)."""
+    from .. import qa
+    from ..export import (GLB_FILE, MTL_FILE, OBJ_FILE, REPORT_FILE, _png_bytes, facade_report,
+                         report_from_entries, write_model_files, write_report)
+    from ..pipeline import BakeResult, PhotoReport
+
+    out = Path(out)
+    t0 = time.perf_counter()
+    manifest = read_manifest(out)
+    if manifest is None:
+        raise OutputError(f"{out}: no fxtex farm manifest ({MANIFEST_FILE}); bake into it with --chunk K/N first")
+    if plan is None:
+        plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
+                         facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+    problems = []
+    infos = []
+    if plan.needs_gains and plan.gains is None:
+        missing = [c.label for c in plan.chunks if not stats_are_current(plan, c.k, out)]
+        if missing:
+            raise OutputError(f"{out}: cannot merge: no current colour statistics of chunk{'s' * (len(missing) > 1)} "
+                              f"{', '.join(missing[:5])} (bake them with --chunk K/N)")
+        solve_city_gains(plan, out)
+    for chunk in plan.chunks:
+        digest = plan.digest(chunk.k)
+        info = _read_chunk_info(out / CHUNK_DIR / chunk.name)
+        if info is None or not chunk_is_current(out, chunk, digest):
+            problems.append(f"chunk {chunk.label} " + ("is missing" if info is None else "is out of date"))
+        infos.append(info)
+    if problems:
+        raise OutputError(f"{out}: cannot merge: {'; '.join(problems[:5])}"
+                          f"{' ...' if len(problems) > 5 else ''} (bake them with --chunk K/N)")
+    merged = hashlib.sha256("".join(plan.digest(c.k) for c in plan.chunks).encode()).hexdigest()
+    if manifest.get("merged") == merged and all((out / f).is_file() for f in (OBJ_FILE, GLB_FILE, REPORT_FILE,
+                                                                                qa.REPORT_HTML)):
+        say("merge: up to date")
+        report = json.loads((out / REPORT_FILE).read_text(encoding="utf-8"))
+        return dict(report["totals"], skipped=report.get("skipped", []))
+
+    # per facade: its report entry and the chunk holding its texture
+    entries: dict[int, dict] = {}
+    where: dict[int, int] = {}
+    photo_sums: dict[str, list] = {}
+    skipped = {s["photo"]: s for s in plan.load_skipped}
+    timings: dict[str, float] = {}
+    for j, info in enumerate(infos):
+        for e in info["facade_reports"]:
+            entries[e["id"]] = e
+            where[e["id"]] = j
+        for p in info["photo_reports"]:
+            acc = photo_sums.setdefault(p["id"], [0, 0, 0.0])
+            acc[0] += p["facades_visible"]
+            acc[1] += p["facades_served"]
+            acc[2] += p["seconds"]
+        for s in info["skipped"]:
+            skipped.setdefault(s["photo"], s)
+        for k, v in info["timings"].items():
+            timings[k] = timings.get(k, 0.0) + v
+    photo_ids = plan.photo_filter if plan.photo_filter is not None else [p.id for p in plan.scene.photos]
+    photos = [PhotoReport(pid, *photo_sums.get(pid, [0, 0, 0.0])) for pid in photo_ids if pid not in skipped]
+    result = BakeResult(plan.scene, plan.settings, plan.facades, {}, plan.layout, list(plan.targets), photos, timings)
+    facade_entries = [entries.get(f.id) or facade_report(result, f, -1) for f in sorted(plan.facades, key=lambda f: f.id)]
+
+    npz = [np.load(out / CHUNK_DIR / c.name / TEXTURES_FILE) for c in plan.chunks]
+    try:
+        tmp = out / f".merge.tmp-{socket.gethostname()}-{os.getpid()}"
+        remove_path(tmp, missing_ok=True)
+        tmp.mkdir()
+        try:
+            lay = plan.layout
+            g = int(lay.gutter)
+
+            def pages():
+                for page, (pw, ph) in enumerate(lay.page_sizes):
+                    img = np.zeros((int(ph), int(pw), 4), np.uint8)
+                    for c in np.flatnonzero(lay.page == page).tolist():
+                        fid = plan.targets[c]
+                        block = npz[where[fid]][f"chart_{fid}"]
+                        y0, x0 = int(lay.y[c]) - g, int(lay.x[c]) - g
+                        py0, px0 = max(y0, 0), max(x0, 0)
+                        py1, px1 = min(y0 + block.shape[0], img.shape[0]), min(x0 + block.shape[1], img.shape[1])
+                        if py1 > py0 and px1 > px0:     # clipped to the page, as build_pages does
+                            img[py0:py1, px0:px1] = block[py0 - y0:py1 - y0, px0 - x0:px1 - x0]
+                    yield _png_bytes(img)
+
+            write_model_files(result, tmp, pages())
+            if manifest.get("facade_pngs"):
+                (tmp / "facades").mkdir()
+                for fid in plan.targets:
+                    (tmp / "facades" / f"{fid}.png").write_bytes(_png_bytes(npz[where[fid]][f"rgba_{fid}"]))
+            timings["merge"] = time.perf_counter() - t0
+            content = report_from_entries(result, facade_entries, photos, sorted(skipped.values(), key=lambda s: s["photo"]))
+            content["chunks"] = {"n": len(plan.chunks), "hashes": [plan.digest(c.k) for c in plan.chunks],
+                                 "facades": [len(c.facades) for c in plan.chunks],
+                                 "photos": [len(p) for p in plan.chunk_photos]}
+            content["warnings"] = list(plan.scene.warnings)     # the skipped photos are in "skipped"
+            write_report(tmp, content)
+            qa.write_qa_report(tmp)
+            # into OUT: the model files, the pages (and no stale page of an earlier merge), report.json last
+            n_pages = len(lay.page_sizes)
+            for old in out.glob("atlas_*.png"):
+                if old.stem.split("_")[-1].isdigit() and int(old.stem.split("_")[-1]) >= n_pages:
+                    old.unlink()
+            for folder in ("facades", qa.QA_FOLDER):
+                remove_path(out / folder, missing_ok=True)
+                if (tmp / folder).exists():
+                    os.rename(tmp / folder, out / folder)
+            for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, qa.REPORT_HTML]:
+                os.replace(tmp / name, out / name)
+            os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
+        finally:
+            remove_path(tmp, missing_ok=True)
+    finally:
+        for z in npz:
+            z.close()
+
+    def done(m: dict) -> None:
+        m["merged"] = merged
+    update_manifest(out, done)
+    say(f"merge: {len(plan.chunks)} chunks -> {out} ({len(lay.page_sizes)} atlas pages) in "
+        f"{time.perf_counter() - t0:.1f} s")
+    return dict(content["totals"], skipped=content["skipped"])
