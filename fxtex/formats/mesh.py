@@ -27,6 +27,9 @@ OBJ_SUFFIXES = {".obj"}
 TRIMESH_SUFFIXES = {".ply", ".glb", ".gltf"}
 #: A polygon corner is strictly convex if its turn exceeds this fraction of |e1| |e2| (unitless).
 CONVEX_CORNER_FRACTION = 1e-9
+#: Most corners of a concave polygon: ear clipping costs ~corners² Python steps (1000 corners ~0.3 s),
+#: so one hostile polygon of 100,000 corners would take hours. Convex polygons (fans) have no limit.
+MAX_EAR_CLIP_CORNERS = 1000
 
 
 def read_buildings(path: Path) -> list[Building]:
@@ -241,6 +244,11 @@ def _triangulate(path: Path, V: np.ndarray, idx: np.ndarray, start: np.ndarray, 
         convex = np.ones(npoly, bool)
         np.logical_and.at(convex, corner_poly, strict)
         redo = np.flatnonzero(big & ~convex)
+        huge = redo[counts[redo] > MAX_EAR_CLIP_CORNERS]
+        if len(huge):
+            p = int(huge[0])
+            raise SceneError(f"{path}:{lines[p]}: concave polygon with {int(counts[p])} corners, more than "
+                             f"{MAX_EAR_CLIP_CORNERS}: split it into smaller polygons")
         if len(redo):
             keep = ~np.isin(tri_poly, redo)
             new_tris, new_poly = [fan[keep]], [tri_poly[keep]]
