@@ -27,12 +27,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from fxtex.consensus import occluder_leak  # noqa: E402
-from fxtex.evaluate import evaluate_bake  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.resample import STATUS_REJECTED, STATUS_USABLE  # noqa: E402
 from fxtex.scene import load_scene  # noqa: E402
 from fxtex.synth import SynthSpec, load_truth  # noqa: E402
+from fxtex.synth.evaluate import evaluate_bake  # noqa: E402
 
 from common import cached_scene  # noqa: E402
 

@@ -24,11 +24,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 
 from fxtex.blend import seam_step  # noqa: E402
-from fxtex.evaluate import evaluate_bake  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.scene import load_scene  # noqa: E402
 from fxtex.synth import SynthSpec, load_truth  # noqa: E402
+from fxtex.synth.evaluate import evaluate_bake  # noqa: E402
 
 from common import cached_scene  # noqa: E402
 

@@ -40,10 +40,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from fxtex.camera import Camera, ExteriorOrientation, pixel_to_ray, project  # noqa: E402
 from fxtex.distance import distance_to_area_reference  # noqa: E402
-from fxtex.evaluate import LEAK_LUMINANCE, evaluate_bake  # noqa: E402
 from fxtex.mosaic import NO_PHOTO  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.resample import STATUS_OCCLUDED  # noqa: E402
+from fxtex.synth.evaluate import LEAK_LUMINANCE, evaluate_bake  # noqa: E402
 
 #: width of the border band that is scored, texels
 BAND_TEXELS = 10

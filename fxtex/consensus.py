@@ -520,7 +520,7 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
     same for every result. truth : fxtex.synth.load_truth of the scene. stride : every stride-th
     polygon texel (row-major) of every baked facade is sampled. True colours: the truth low-passed as
     in evaluate_bake (sigma = 0.5 x max(texel size, the facade's mean GSD))."""
-    from .evaluate import LEAK_LUMINANCE, _LUMA
+    from .synth.evaluate import LEAK_LUMINANCE, _LUMA
     from .camera import incidence_angle
     from .mosaic import NO_PHOTO
     from .synth import Truth

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from fxtex.cli import main
-from fxtex.evaluate import evaluate_bake
 from fxtex.pipeline import bake
 from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.scene import load_scene
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene
+from fxtex.synth.evaluate import evaluate_bake
 
 # issue 3 "Done when": exact orientations
 MIN_COVERAGE = 0.97

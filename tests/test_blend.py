@@ -8,13 +8,13 @@ import pytest
 
 from fxtex.blend import blend_facade, blend_reference, seam_pairs, seam_step
 from fxtex.distance import distance_to_areas
-from fxtex.evaluate import evaluate_bake
 from fxtex.mosaic import NO_PHOTO, FacadeSample, mosaic_facade
 from fxtex.pipeline import bake
 from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.scene import load_scene
 from fxtex.settings import BakeSettings
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene
+from fxtex.synth.evaluate import evaluate_bake
 
 #: stated tolerances of the GPU pass against blend_reference: 8-bit levels, and the share of
 #: texels whose source photo may differ (float32 rounding near a weight tie)

@@ -1,4 +1,4 @@
-"""The synthetic scene maker (fxtex/synth.py), the project's test oracle.
+"""The synthetic scene maker (the package fxtex/synth/), the project's test oracle.
 
 The photographer is checked here without fxtex.camera: the camera model is rebuilt from the written
 files (calibration XML, OPK export) with conventions.md §4/§5 written out again in this file, and
@@ -6,7 +6,9 @@ the photos must show the true texture where cv2.projectPoints puts the faces."""
 from __future__ import annotations
 
 import argparse
+import ast
 import math
+import subprocess
 import sys
 import tomllib
 import xml.etree.ElementTree as ET
@@ -17,9 +19,9 @@ import pytest
 
 cv2 = pytest.importorskip("cv2")
 
-from fxtex import synth  # noqa: E402
 from fxtex.errors import FxtexError, OutputError  # noqa: E402
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene  # noqa: E402
+from fxtex.synth import cli as synth_cli, city as synth_city, photographer, scene_files  # noqa: E402
 
 TINY = SynthSpec(n_buildings=4, width=480, height=360, gsd_m=0.25, truth_texel_m=0.05, photos_per_direction=2, seed=5)
 
@@ -291,15 +293,15 @@ def test_same_seed_writes_identical_files(scene, tmp_path):
 
 
 def test_other_seed_other_city():
-    a = synth._make_city(TINY)
-    b = synth._make_city(SynthSpec(**{**TINY.__dict__, "seed": TINY.seed + 1}))
+    a = synth_city._make_city(TINY)
+    b = synth_city._make_city(SynthSpec(**{**TINY.__dict__, "seed": TINY.seed + 1}))
     assert not np.array_equal(a.buildings[0].vertices, b.buildings[0].vertices)
 
 
 def test_orientation_noise_changes_only_the_written_pose():
-    city = synth._make_city(TINY)
-    clean = synth._make_cameras(TINY, city)
-    noisy = synth._make_cameras(SynthSpec(**{**TINY.__dict__, "angle_noise_deg": 0.05, "position_noise_m": 0.2}), city)
+    city = synth_city._make_city(TINY)
+    clean = photographer._make_cameras(TINY, city)
+    noisy = photographer._make_cameras(SynthSpec(**{**TINY.__dict__, "angle_noise_deg": 0.05, "position_noise_m": 0.2}), city)
     for c, n in zip(clean, noisy):
         assert np.array_equal(c.position, n.position) and np.array_equal(c.rotation_cv, n.rotation_cv)
         assert 0 < np.abs(n.written_position - n.position).max() < 2.0
@@ -311,7 +313,7 @@ def test_refuses_a_non_empty_folder_and_replaces_it_atomically(tmp_path, monkeyp
     def fake(root, spec):
         (root / "scene.toml").write_text("new\n")
 
-    monkeypatch.setattr(synth, "_write_scene_into", fake)
+    monkeypatch.setattr(scene_files, "_write_scene_into", fake)
     out = tmp_path / "scene"
     out.mkdir()
     (out / "old.txt").write_text("old\n")
@@ -326,7 +328,7 @@ def test_refuses_a_non_empty_folder_and_replaces_it_atomically(tmp_path, monkeyp
         (root / "half").write_text("x")
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(synth, "_write_scene_into", broken)
+    monkeypatch.setattr(scene_files, "_write_scene_into", broken)
     with pytest.raises(RuntimeError):
         write_synthetic_scene(out, TINY, overwrite=True)
     assert sorted(p.name for p in out.iterdir()) == ["scene.toml"]
@@ -335,10 +337,10 @@ def test_refuses_a_non_empty_folder_and_replaces_it_atomically(tmp_path, monkeyp
 
 def test_cli_builds_the_spec(tmp_path, monkeypatch, capsys):
     seen = {}
-    monkeypatch.setattr(synth, "write_synthetic_scene", lambda out, spec, overwrite=False: seen.update(out=out, spec=spec, ow=overwrite) or out)
+    monkeypatch.setattr(synth_cli, "write_synthetic_scene", lambda out, spec, overwrite=False: seen.update(out=out, spec=spec, ow=overwrite) or out)
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
-    synth.register_cli(sub)
+    synth_cli.register_cli(sub)
     args = parser.parse_args(["synth", str(tmp_path / "x"), "--size", "medium", "--buildings", "5", "--photos-per-direction", "3",
                               "--seed", "7", "--overwrite"])
     assert args.func(args) == 0
@@ -361,3 +363,35 @@ def test_spec_rejects_bad_values():
     with pytest.raises(ValueError, match="directions"):
         SynthSpec(directions=("NE",))
     assert SynthSpec.preset("small").width == 1000
+
+
+# ---- the package ---------------------------------------------------------------------------------
+SYNTH_DIR = Path(__file__).resolve().parent.parent / "fxtex" / "synth"
+
+
+def test_synth_shares_no_code_with_the_pipeline():
+    """The oracle stays independent: fxtex.synth's modules import only fxtex.errors and fxtex.gl's
+    context (its own GL program) from fxtex; evaluate.py, which scores a bake, is the one exception."""
+    outside = {}
+    for path in sorted(SYNTH_DIR.glob("*.py")):
+        if path.name == "evaluate.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level >= 2:
+                outside.setdefault(path.name, set()).add(node.module)
+            elif isinstance(node, (ast.Import, ast.ImportFrom)):
+                names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
+                assert not any(n.startswith("fxtex") for n in names), (path.name, names)
+    assert set().union(*outside.values()) <= {"errors", "gl.context"}, outside
+
+
+def test_python_m_fxtex_synth_still_runs():
+    run = subprocess.run([sys.executable, "-m", "fxtex.synth", "--help"], capture_output=True, text=True,
+                         cwd=SYNTH_DIR.parent.parent, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert "--photos-per-direction" in run.stdout
+
+
+def test_the_wheel_lists_the_package():
+    packages = tomllib.loads((SYNTH_DIR.parent.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    assert "fxtex.synth" in packages

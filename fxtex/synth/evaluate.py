@@ -2,6 +2,9 @@
 not use fxtex's renderer: visibility by ray casting (``Truth.visible``), true colours from the
 truth textures (``Truth.sample_lowpass``).
 
+Takes a BakeResult (fxtex.pipeline.bake) and the scene's ``Truth`` (load_truth); gives an
+``Evaluation`` (``evaluate_bake``).
+
 Figures, over a seeded random sample of polygon texels of every baked wall and roof:
 - coverage: covered texels / texels that some photo can see (oracle: in frame, facing, incidence
   below the bake's max_incidence_deg, unhidden by any scene triangle);
@@ -12,12 +15,16 @@ Figures, over a seeded random sample of polygon texels of every baked wall and r
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .camera import incidence_angle
-from .mosaic import NO_PHOTO
-from .pipeline import BakeResult
+from ..camera import incidence_angle
+from ..mosaic import NO_PHOTO
+from .truth import Truth
+
+if TYPE_CHECKING:  # annotation only: pipeline -> consensus imports LEAK_LUMINANCE from here, so no runtime import back
+    from ..pipeline import BakeResult
 
 #: luminance difference (of 1.0 = white) above which a covered texel counts as a leak
 LEAK_LUMINANCE = 0.25
@@ -43,7 +50,7 @@ class Evaluation:
                 f"PSNR {self.psnr_db:.2f} dB, leak {100 * self.leak_rate:.3f}% of {self.covered} covered")
 
 
-def evaluate_bake(result: BakeResult, truth, texels_per_facade: int = 400, seed: int = 0,
+def evaluate_bake(result: BakeResult, truth: Truth, texels_per_facade: int = 400, seed: int = 0,
                   facade_ids=None) -> Evaluation:
     """Evaluate ``result`` (from bake()) against ``truth`` (fxtex.synth.load_truth)."""
     rng = np.random.default_rng(seed)
