@@ -285,3 +285,45 @@ def ground_sampling_distance(points: np.ndarray, camera: Camera, normals: np.nda
         inc = incidence_angle(points, normals, camera.exterior.position)
         gsd = rng / camera.calibration.f / np.cos(np.radians(inc))
         return np.where((z > 0) & (inc < 90.0), gsd, np.nan)
+
+
+#: Grid of frame samples per side used by frame_projectability (corners and edges included).
+FRAME_SAMPLES = 33
+
+
+@dataclass(frozen=True)
+class FrameProjectability:
+    """How much of a calibration's frame any world point can land on (frame_projectability).
+
+    not_projectable : fraction (0..1) of an even grid over the frame whose pixels cannot be
+        inverted: past the radial fold-back (d(r rad)/dr <= 0, the test ``project`` applies) or
+        where the distortion cannot be undone; no world point projects there.
+    from_radius : smallest distance of such a pixel from the principal point, as a fraction of
+        the frame's half-diagonal (NaN when every pixel is projectable).
+    border_scale : max over the projectable border samples of undistorted / distorted normalised
+        radius (1 = no distortion; > 1 barrel, < 1 pincushion); NaN if none is projectable."""
+
+    not_projectable: float
+    from_radius: float
+    border_scale: float
+
+
+def frame_projectability(cal: Calibration, samples: int = FRAME_SAMPLES) -> FrameProjectability:
+    """Sample ``samples`` x ``samples`` pixels evenly over the frame [0, w] x [0, h] (corners and
+    edges included) and invert the distortion at each (``undistort``, which returns NaN past the
+    fold-back radius and where Newton does not converge). Vectorised: one undistort call."""
+    u, v = np.meshgrid(np.linspace(0.0, cal.width, samples), np.linspace(0.0, cal.height, samples))
+    u, v = u.ravel(), v.ravel()
+    with np.errstate(all="ignore"):          # absurd terms (k1 = 1e30) overflow; NaN is the answer
+        xd, yd = pixel_to_normalized(u, v, cal)
+        x, y = undistort(xd, yd, cal)
+        bad = ~(np.isfinite(x) & np.isfinite(y))
+        radius = np.hypot(u - 0.5 * cal.width - cal.cx, v - 0.5 * cal.height - cal.cy) / np.hypot(
+            0.5 * cal.width, 0.5 * cal.height)
+        border = ((u == 0) | (u == cal.width) | (v == 0) | (v == cal.height)) & ~bad
+        rd = np.hypot(xd, yd)
+        scale = np.hypot(x, y)[border] / rd[border]
+    return FrameProjectability(
+        not_projectable=float(bad.mean()),
+        from_radius=float(radius[bad].min()) if bad.any() else float("nan"),
+        border_scale=float(scale[np.isfinite(scale)].max()) if np.isfinite(scale).any() else float("nan"))

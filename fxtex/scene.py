@@ -397,6 +397,7 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
             raise doc.error("sensors", "allow_old_format", f"allow_old_format must be true or false, got {allow_old!r}", i)
         cal_path = doc.existing_file(root, "sensors", st, "calibration", index=i)
         cal = read_calibration(cal_path, allow_old_format=allow_old)
+        warnings.extend(distortion_warnings(cal, str(cal_path)))
         sensors.append(Sensor(label or "", cal, str(cal_path)))
         matches = sorted(glob.glob(os.path.join(glob.escape(str(root)), pattern), recursive=True))
         matches = [m for m in matches if os.path.isfile(m)]
@@ -463,16 +464,96 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
         skipped = [img.name for k, (img, si) in enumerate(images) if si == s and k not in used]
         if skipped:
             listed = ", ".join(skipped[:WARNING_NAME_LIMIT]) + (", ..." if len(skipped) > WARNING_NAME_LIMIT else "")
-            msg = (f"{exterior_path}: {len(skipped)} image(s) of sensor {sensor.label!r} have no orientation "
-                   f"and are skipped: {listed}")
+            msg = (f"{exterior_path}: no PhotoID names {len(skipped)} image(s) of sensor {sensor.label!r} "
+                   f"({listed}): they have no orientation and are skipped; add their lines to the exterior "
+                   "file or move them out of the images glob")
             log.info(msg)
             warnings.append(msg)
 
     photos.sort(key=lambda p: p.id)
+    far = far_building_warning(buildings, photos, str(buildings_path))
+    if far:
+        log.info(far)
+        warnings.append(far)
     return Scene(buildings=buildings, sensors=sensors, photos=photos, origin=local_origin(buildings),
                  settings=settings, root=root, warnings=warnings,
                  files={"scene": toml_path, "buildings": buildings_path, "exterior": exterior_path},
                  skipped=skipped_photos)
+
+
+#: Warn when more than this fraction of a frame cannot be projected onto (distortion_warnings).
+FOLDED_FRAME_FRACTION = 0.01
+#: Warn when the distortion scales the frame's border by more than this factor (or 1 / it).
+DISTORTION_SCALE_LIMIT = 4.0
+#: A building is far from the photos when its nearest camera is more than FAR_FACTOR times the
+#: photos' typical distance to the model and more than FAR_MIN_M away (far_building_warning).
+FAR_FACTOR = 20.0
+FAR_MIN_M = 5000.0
+#: No aerial photo sees a model farther than this from every camera centre (metres).
+FAR_MODEL_M = 50_000.0
+#: Cameras sampled (strided) for the photos' typical distance to the model.
+FAR_SAMPLE_CAMERAS = 64
+
+
+def distortion_warnings(cal: Calibration, source: str) -> list[str]:
+    """Warnings for a calibration whose distortion leaves part of the frame unusable.
+
+    By camera.frame_projectability (a 33 x 33 grid over the frame, inverted at once): more than
+    FOLDED_FRAME_FRACTION of the frame past the radial fold-back or not invertible (no world
+    point lands there: e.g. k1 = 1e30, 0 % coverage), or the frame's border scaled by more than
+    DISTORTION_SCALE_LIMIT (the photo sees a field of view that many times too small or large).
+    ``source`` names the calibration file in the message."""
+    from .camera import frame_projectability
+
+    fp = frame_projectability(cal)
+    terms = ", ".join(f"{n} = {getattr(cal, n):g}" for n in ("k1", "k2", "k3", "k4", "p1", "p2", "p3", "p4")
+                      if getattr(cal, n) != 0.0) or "no radial terms"
+    out = []
+    if fp.not_projectable > FOLDED_FRAME_FRACTION:
+        where = ("everywhere but the principal point" if fp.from_radius < 0.05 else
+                 f"beyond {100 * fp.from_radius:.0f}% of the half-diagonal from the principal point")
+        out.append(f"{source}: the lens distortion ({terms}) folds the frame: {100 * fp.not_projectable:.1f}% of it "
+                   f"({where}) is past the radial fold-back or cannot be inverted, so no world point lands there "
+                   "and those pixels give no texture; check k1..k4 and p1..p4 (sign, units, a value in the wrong term)")
+    elif math.isfinite(fp.border_scale) and not (1 / DISTORTION_SCALE_LIMIT <= fp.border_scale <= DISTORTION_SCALE_LIMIT):
+        out.append(f"{source}: the lens distortion ({terms}) scales the frame's border by {fp.border_scale:.3g}x "
+                   "(undistorted / distorted radius; a real frame lens stays near 1): check k1..k4 and p1..p4")
+    for msg in out:
+        log.info(msg)
+    return out
+
+
+def far_building_warning(buildings: Sequence[Building], photos: Sequence[Photo], source: str) -> str | None:
+    """A warning naming the buildings that lie far from every photo (another coordinate system?).
+
+    Rule: d_ref = the median, over at most FAR_SAMPLE_CAMERAS strided cameras, of the distance from
+    the camera to the nearest building centre (bounding-box centre): the photos' typical distance
+    to the model. A building is far when the distance from its centre to the box around all
+    camera centres exceeds max(FAR_FACTOR * d_ref, FAR_MIN_M) (a lower bound of its distance to
+    the nearest camera). If every building is more than FAR_MODEL_M from that box (the whole model
+    off, so d_ref is no reference), it says so instead. All in world
+    metres, 3D. ``source`` names the buildings file. None when nothing is far or there are no photos."""
+    if not photos or not buildings:
+        return None
+    centres = np.array([0.5 * (b.vertices.min(axis=0) + b.vertices.max(axis=0)) for b in buildings])
+    cams = np.array([p.exterior.position for p in photos])
+    sample = cams[:: max(1, len(cams) // FAR_SAMPLE_CAMERAS)]
+    d_ref = float(np.median([np.sqrt(((centres - c) ** 2).sum(axis=1).min()) for c in sample]))
+    lo, hi = cams.min(axis=0), cams.max(axis=0)
+    d_box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - centres, centres - hi)), axis=1)
+    limit = max(FAR_FACTOR * d_ref, FAR_MIN_M)
+    far = np.flatnonzero(d_box > limit)
+    if d_box.min() > FAR_MODEL_M:
+        return (f"{source}: every building is more than {d_box.min():.3g} m from the box around the cameras "
+                "(another coordinate system or unit than the exterior file?): no photo can texture the model")
+    if not len(far):
+        return None
+    names = ", ".join(buildings[i].source or buildings[i].name for i in far[:WARNING_NAME_LIMIT])
+    more = ", ..." if len(far) > WARNING_NAME_LIMIT else ""
+    return (f"{source}: {len(far)} of {len(buildings)} building(s) lie far from every photo ({d_box[far].min():.3g} m "
+            f"or more from the cameras, which are typically {d_ref:.3g} m from the model): {names}{more}. Another "
+            "coordinate system? They get no texture, widen the model's extent and move the local origin, which costs "
+            "the other buildings precision and the bake time")
 
 
 def _expected_image(root: Path, sensors_t: list, photo_id: str) -> str:

@@ -230,3 +230,14 @@ def test_non_utf8_file_names_line(tmp_path):
     p = tmp_path / "ext.txt"
     p.write_bytes(OPK_HEADER.format(n=1).encode() + b"caf\xe9\t1\t2\t3\t0\t0\t0\n")
     assert error_of(read_opk, p).startswith(f"{p}:3: ")
+
+
+@pytest.mark.parametrize("eol", ["\n", "\r\n", "\r"])
+def test_line_numbers_count_blank_and_comment_lines_for_any_line_end(tmp_path, eol):
+    lines = ["# header", "", "   ", opk_line("A", C, *OPK), "  # indented comment", "", opk_line("B", C, *OPK), "B\tx"]
+    p = tmp_path / "ext.txt"
+    p.write_bytes(("\ufeff" + eol.join(lines) + eol).encode())
+    msg = error_of(read_opk, p)
+    assert msg.startswith(f"{p}:8: "), msg
+    recs = read_opk(write(tmp_path, "ok.txt", eol.join(lines[:-1])))
+    assert [r.line for r in recs] == [4, 7]

@@ -90,18 +90,19 @@ def _split(line: str) -> list[str]:
     return line.split()
 
 
+_CANDIDATE_LINE = re.compile(r"^[^\S\n]*[^#\s].*$", re.MULTILINE)
+
+
 def _lines(text: str):
-    """(1-based line number, line) for \n, \r\n and \r line ends, lazily: a list of every line
-    (str.splitlines) of a huge file of empty lines would take gigabytes."""
+    """(1-based line number, line) of each line that is neither blank nor a ``#`` comment, for
+    \n, \r\n and \r line ends, found by one regular expression: a file of millions of empty or
+    comment lines costs no Python step per line, and no list of every line (str.splitlines)."""
     text = text.replace("\r\n", "\n").replace("\r", "\n")
-    start, lineno, n = 0, 0, len(text)
-    while start < n:
-        end = text.find("\n", start)
-        if end < 0:
-            end = n
-        lineno += 1
-        yield lineno, text[start:end]
-        start = end + 1
+    lineno, pos = 1, 0
+    for m in _CANDIDATE_LINE.finditer(text):
+        lineno += text.count("\n", pos, m.start())
+        pos = m.start()
+        yield lineno, m.group()
 
 
 def _quote(value: str) -> str:
