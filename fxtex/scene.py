@@ -18,6 +18,7 @@ import os
 import re
 import threading
 import tomllib
+import warnings as _pywarnings
 from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
 from functools import cached_property
@@ -44,6 +45,8 @@ WARNING_NAME_LIMIT = 5
 #: warning, 179 MP error): e.g. 280 MP and 450 MP nadir heads. A header claiming more is refused.
 MAX_PHOTO_PIXELS = 1_000_000_000
 _PIL_OPEN_LOCK = threading.Lock()
+#: Most PNG chunks / JPEG markers before the image data (real photos: a few dozen).
+MAX_HEADER_SEGMENTS = 10_000
 #: Largest scene.toml read, bytes (a real one is well under 10 KB; tomllib is slow on huge arrays).
 MAX_TOML_BYTES = 64 * 1024
 
@@ -153,11 +156,50 @@ class Scene:
 # images
 
 
+def _check_header_segments(path: Path) -> None:
+    """Refuse a PNG or JPEG with more than MAX_HEADER_SEGMENTS chunks / markers before its
+    image data: PIL walks them in Python (~10 us each), so a few MB of empty chunks would make
+    one header read take seconds. Real photos have a few dozen. Other formats pass unchecked."""
+    with open(path, "rb") as f:
+        head = f.read(8)
+        n = 0
+        if head == b"\x89PNG\r\n\x1a\n":
+            while n <= MAX_HEADER_SEGMENTS:
+                rec = f.read(8)
+                if len(rec) < 8 or rec[4:8] == b"IDAT":
+                    return
+                f.seek(int.from_bytes(rec[:4], "big") + 4, os.SEEK_CUR)
+                n += 1
+        elif head[:2] == b"\xff\xd8":
+            f.seek(2)
+            while n <= MAX_HEADER_SEGMENTS:
+                rec = f.read(2)
+                if len(rec) < 2 or rec[0] != 0xFF:
+                    return                                   # PIL names what is wrong
+                if rec[1] == 0xFF:                           # fill byte
+                    f.seek(-1, os.SEEK_CUR)
+                    continue
+                if rec[1] == 0xDA:                           # start of scan: the header ends
+                    return
+                if not (0xD0 <= rec[1] <= 0xD7 or rec[1] == 0x01):
+                    size = f.read(2)
+                    if len(size) < 2:
+                        return
+                    f.seek(int.from_bytes(size, "big") - 2, os.SEEK_CUR)
+                n += 1
+        else:
+            return
+    what = "chunks" if head.startswith(b"\x89PNG") else "markers"
+    raise SceneError(f"{path}: more than {MAX_HEADER_SEGMENTS} {what} before the image data: not a photo from a camera")
+
+
 def _open_image(path: Path):
     """PIL.Image.open with PIL's decompression-bomb limit replaced by MAX_PHOTO_PIXELS for this
-    call (PIL's module-global limit is lifted under a lock, only while the header is parsed)."""
+    call (PIL's module-global limit is lifted under a lock, only while the header is parsed).
+    A PNG / JPEG header of more than MAX_HEADER_SEGMENTS segments is refused first."""
     from PIL import Image
 
+    _check_header_segments(path)
     with _PIL_OPEN_LOCK:
         saved = Image.MAX_IMAGE_PIXELS
         Image.MAX_IMAGE_PIXELS = None
@@ -177,11 +219,14 @@ def read_image_size(path: Path) -> tuple[int, int]:
     unreadable header or an EXIF orientation other than 1 (pitfall P14)."""
     from PIL import Image
 
-    with _image_errors(path, "cannot read image header"), _open_image(path) as im:
-        size = im.size
-        # The base-class getexif reads the header's EXIF only: PNG's override decodes the whole
-        # image to look for an eXIf chunk after the pixels (the PNG spec puts it before them).
-        orientation = Image.Image.getexif(im).get(EXIF_ORIENTATION_TAG, 1)
+    with _image_errors(path, "cannot read image header"), _pywarnings.catch_warnings():
+        # PIL warns (to stderr) on damaged EXIF and TIFF tags it skips; the size is what matters here
+        _pywarnings.simplefilter("ignore")
+        with _open_image(path) as im:
+            size = im.size
+            # The base-class getexif reads the header's EXIF only: PNG's override decodes the whole
+            # image to look for an eXIf chunk after the pixels (the PNG spec puts it before them).
+            orientation = Image.Image.getexif(im).get(EXIF_ORIENTATION_TAG, 1)
     if orientation != 1:
         raise SceneError(f"{path}: EXIF orientation is {orientation}, not 1: viewers show this photo rotated or "
                          "mirrored while Metashape calibrates the stored pixel grid; re-save it upright without "

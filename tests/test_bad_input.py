@@ -250,3 +250,52 @@ def test_mixed_7_and_16_column_exterior_file_loads_per_line_without_numpy_warnin
     assert rc == 0 and err == "", err
     assert len(scene.photos) == 3 and scene.warnings == []
     np.testing.assert_allclose(scene.photos[1].exterior.rotation, scene.photos[0].exterior.rotation, atol=1e-15)
+
+
+# ---------------------------------------------------------------------------------- image headers
+
+
+def _png_chunk(kind: bytes, data: bytes) -> bytes:
+    import struct
+    import zlib
+
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+
+@pytest.mark.parametrize("ext", [".png", ".jpg"])
+def test_photo_header_flooded_with_segments_is_refused(tmp_path, capsys, ext):
+    from scenefiles import image_bytes
+
+    root = write_scene(tmp_path / "s", 2, image_ext=ext)
+    good = image_bytes(SMALL_CAL.width, SMALL_CAL.height, fmt="PNG" if ext == ".png" else "JPEG")
+    if ext == ".png":      # 20,001 empty text chunks before IDAT: PIL takes ~10 us each
+        data = good[:33] + _png_chunk(b"tEXt", b"k\x00v") * 20_001 + good[33:]
+    else:                  # 20,001 empty APP5 markers before the frame
+        data = good[:2] + b"\xff\xe5\x00\x02" * 20_001 + good[2:]
+    (root / "images" / f"IMG_0001{ext}").write_bytes(data)
+    assert_bad_input(*run(capsys, "info", root), f"IMG_0001{ext}: more than 10000 ")
+
+
+def test_photo_header_with_a_few_thousand_segments_is_read(tmp_path, capsys):
+    from scenefiles import image_bytes
+
+    root = write_scene(tmp_path / "s", 2, image_ext=".png")
+    good = image_bytes(SMALL_CAL.width, SMALL_CAL.height, fmt="PNG")
+    (root / "images" / "IMG_0001.png").write_bytes(good[:33] + _png_chunk(b"tEXt", b"k\x00v") * 2000 + good[33:])
+    assert _warnings_of(capsys, root) == []
+
+
+def test_damaged_tiff_tags_print_no_pil_warning(tmp_path, capsys):
+    import struct
+
+    root = write_scene(tmp_path / "s", 2, image_ext=".tif")
+    w, h = SMALL_CAL.width, SMALL_CAL.height
+    tags = [(256, 4, 1, w), (257, 4, 1, h), (258, 3, 1, 8), (262, 3, 1, 1), (273, 4, 1, 256), (277, 3, 1, 1),
+            (279, 4, 1, w * h), (270, 2, 0x7FFFFFFF, 300)]           # 270: a description "larger than the file"
+    head = b"II*\x00\x08\x00\x00\x00" + struct.pack("<H", len(tags)) + b"".join(struct.pack("<HHII", *t) for t in tags)
+    data = head + b"\x00" * 4
+    (root / "images" / "IMG_0001.tif").write_bytes(data + b"\x00" * (256 - len(data)) + b"\x80" * (w * h))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")       # a warning PIL printed to stderr would fail the load here
+        rc, out, err = run(capsys, "info", root)
+    assert rc == 0 and err == "", err
