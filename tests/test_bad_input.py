@@ -104,6 +104,15 @@ def test_a_flood_of_elements_is_refused(tmp_path, capsys):
     assert_bad_input(*run(capsys, "info", root), "calibration.xml:", "more than 100000 elements")
 
 
+def test_long_calibration_term_is_quoted_short(tmp_path, capsys):
+    root = write_scene(tmp_path / "s", 2)
+    text = calibration_xml(SMALL_CAL).replace("<f>80.0</f>", "<f>" + "8" * 60_000 + "x</f>")
+    (root / "calibration.xml").write_text(text)
+    rc, out, err = run(capsys, "info", root)
+    assert_bad_input(rc, out, err, "calibration.xml:6: <f> is not a number: '8888", "... (60001 characters)")
+    assert len(err) < 300
+
+
 # ---------------------------------------------------------------------------------- other readers
 
 

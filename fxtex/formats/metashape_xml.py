@@ -62,6 +62,15 @@ MAX_ELEMENTS = 100_000
 SKIPPED_SUBTREES = {"cameras", "markers", "frames", "shapes", "scalebars", "components"}
 
 
+#: Longest file text quoted in a message, characters.
+QUOTE_LIMIT = 40
+
+
+def _quote(value: str) -> str:
+    """repr of file text for a message, cut to QUOTE_LIMIT characters."""
+    return repr(value) if len(value) <= QUOTE_LIMIT else repr(value[:QUOTE_LIMIT]) + f"... ({len(value)} characters)"
+
+
 class _Refused(Exception):
     """Raised inside an expat handler to stop the parse; carries the SceneError's message."""
 
@@ -166,12 +175,12 @@ def _number(path: Path, node: _Node, name: str, integer: bool = False) -> float 
     try:
         value = float(raw)
     except ValueError:
-        raise SceneError(f"{path}:{node.line}: <{name}> is not a number: {raw!r}") from None
+        raise SceneError(f"{path}:{node.line}: <{name}> is not a number: {_quote(raw)}") from None
     if not math.isfinite(value):
-        raise SceneError(f"{path}:{node.line}: <{name}> must be finite, got {raw!r}")
+        raise SceneError(f"{path}:{node.line}: <{name}> must be finite, got {_quote(raw)}")
     if integer:
         if value != int(value) or value <= 0:
-            raise SceneError(f"{path}:{node.line}: <{name}> must be a positive whole number of pixels, got {raw!r}")
+            raise SceneError(f"{path}:{node.line}: <{name}> must be a positive whole number of pixels, got {_quote(raw)}")
         return int(value)
     return value
 
@@ -183,7 +192,7 @@ def _attr_int(path: Path, node: _Node, attr: str) -> int:
     try:
         value = int(raw.strip())
     except ValueError:
-        raise SceneError(f"{path}:{node.line}: <{node.tag} {attr}=> is not a whole number: {raw!r}") from None
+        raise SceneError(f"{path}:{node.line}: <{node.tag} {attr}=> is not a whole number: {_quote(raw)}") from None
     if value <= 0:
         raise SceneError(f"{path}:{node.line}: <{node.tag} {attr}=> must be positive, got {value}")
     return value
@@ -196,7 +205,7 @@ def _check_projection(path: Path, name: str | None, line: int) -> None:
     if name != SUPPORTED_PROJECTION:
         hint = (" (fisheye and spherical cameras use different projection models, which fxtex does not implement)"
                 if name in ("fisheye", "spherical", "equirectangular", "cylindrical", "rpc") else "")
-        raise SceneError(f"{path}:{line}: unsupported camera projection {name!r}; only 'frame' is supported{hint}")
+        raise SceneError(f"{path}:{line}: unsupported camera projection {_quote(name)}; only 'frame' is supported{hint}")
 
 
 def _terms(path: Path, calib: _Node) -> dict[str, _Node]:
