@@ -185,6 +185,14 @@ def test_distortion_that_folds_the_frame_is_a_warning_naming_the_calibration(tmp
     assert share in msg and "no world point lands there" in msg
 
 
+def test_bake_with_a_folding_distortion_warns_on_stderr_and_exits_3(tmp_path, capsys):
+    root = write_scene(tmp_path / "s", 2)
+    write_calibration(root / "calibration.xml", Calibration(64, 48, 80.0, k1=1e30))
+    rc, out, err = run(capsys, "bake", root, "-o", tmp_path / "out", "--texel-size", "0.5")
+    assert rc == 3, err
+    assert f"fxtex: warning: {root / 'calibration.xml'}: the lens distortion (k1 = 1e+30) folds the frame" in err
+
+
 def test_distortion_that_shrinks_the_view_is_a_warning(tmp_path, capsys):
     root = write_scene(tmp_path / "s", 2)
     write_calibration(root / "calibration.xml", Calibration(64, 48, 80.0, k1=1000.0))
