@@ -56,10 +56,14 @@ bool in_tile(ivec2 q, int label) { return in_canvas(q) && labels[q.y * size.x + 
 // usable texel of the tile: its luminance (>= 0), else -1
 float tap(ivec2 q, int label) { return in_tile(q, label) ? lum[q.y * size.x + q.x] : -1.0; }
 
-// lum at pos (texel index coordinates) when all four taps are usable texels of the tile
-bool bilinear(vec2 pos, int label, out float value) {
-    ivec2 q = ivec2(floor(pos));
-    vec2 f = pos - vec2(q);
+// lum at p + o (texel index coordinates) when all four taps are usable texels of the tile. The
+// integer texel and the fraction come from the offset o alone: p + o in float32 would round the
+// fraction by p's magnitude, so a sample's result would depend on where its tile lies on the
+// canvas (i.e. on the other samples of the batch, and a chunked bake would differ from one run)
+bool bilinear(ivec2 p, vec2 o, int label, out float value) {
+    vec2 fo = floor(o);
+    ivec2 q = p + ivec2(fo);
+    vec2 f = o - fo;
     float a = tap(q, label), b = tap(q + ivec2(1, 0), label);
     float c = tap(q + ivec2(0, 1), label), d = tap(q + ivec2(1, 1), label);
     if (a < 0.0 || b < 0.0 || c < 0.0 || d < 0.0) { value = 0.0; return false; }
@@ -98,7 +102,7 @@ void main() {
     if (defined) g /= norm;
     for (int j = 1; j <= STABLE_ROWS; ++j) {
         float value = 0.0;
-        defined = defined && bilinear(vec2(p) + float(j) * g, label, value);
+        defined = defined && bilinear(p, float(j) * g, label, value);
         prof[t * 8 + j] = value;
     }
     for (int j = NV; j < 8; ++j) prof[t * 8 + j] = 0.0;   // unused slots of the second vec4

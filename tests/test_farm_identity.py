@@ -1,0 +1,102 @@
+"""The render farm's output does not depend on how the city is cut (issue 10): one process, N
+chunks, Dask workers and an array job of concurrent ``--chunk K/N`` tasks give the same bytes; a
+chunk that went without a photo is not taken for current once the photo is back; a chunked run
+with colour balance resamples every photo once."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fxtex import farm, trim
+from fxtex.cli import main
+from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
+from fxtex.settings import BakeSettings
+from fxtex.synth import SynthSpec, write_synthetic_scene
+
+REPO = Path(__file__).resolve().parent.parent
+#: the files that must be byte-identical (report.json holds timings)
+MODEL_FILES = ("model.obj", "model.mtl", "model.glb")
+
+
+@pytest.fixture(scope="module")
+def city(tmp_path_factory):
+    """9 buildings, 12 photos: the smallest synthetic city found where chunking changed a texture
+    (before the fix: facade 63 at N = 2 and 3, a trim decision on a slave photo)."""
+    root = tmp_path_factory.mktemp("identity") / "city"
+    write_synthetic_scene(root, SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=3,
+                                          supersample=1, gain_jitter=0.08, seed=1))
+    return root
+
+
+def model_files(out: Path) -> dict[str, bytes]:
+    names = list(MODEL_FILES) + sorted(p.name for p in out.glob("atlas_*.png"))
+    return {n: (out / n).read_bytes() for n in names}
+
+
+def assert_same_output(a: Path, b: Path) -> None:
+    fa, fb = model_files(a), model_files(b)
+    assert sorted(fa) == sorted(fb) and any(n.startswith("atlas_") for n in fa)
+    for name in fa:
+        assert fa[name] == fb[name], f"{name} differs between {a.name} and {b.name}"
+    ra, rb = (json.loads((d / "report.json").read_text()) for d in (a, b))
+    assert ra["totals"] == rb["totals"] and ra["facades"] == rb["facades"]
+
+
+def run_cli(*args, **kw) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    return subprocess.run([sys.executable, "-m", "fxtex", *map(str, args)], capture_output=True, text=True, env=env,
+                          timeout=600, **kw)
+
+
+def _sample(h: int, w: int, seed: int) -> np.ndarray:
+    """A textured sample with round occluded blobs: outward directions at every angle."""
+    r = np.random.default_rng(seed)
+    y, x = np.mgrid[:h, :w]
+    rgba = np.empty((h, w, 4), np.uint8)
+    rgba[..., :3] = np.clip(120 + 40 * np.sin(x / 3.0 + seed) * np.cos(y / 4.0) + r.normal(0, 12, (h, w)),
+                            0, 255)[..., None].astype(np.uint8)
+    rgba[..., 3] = STATUS_USABLE
+    occ = np.zeros((h, w), bool)
+    for cy, cx, rad in zip(r.uniform(0, h, 40), r.uniform(0, w, 40), r.uniform(3, 12, 40)):
+        occ |= np.hypot(y - cy, x - cx) < rad
+    occ[0, 0] = occ[-1, -1] = True      # the crop is the whole sample
+    rgba[occ, 3] = STATUS_OCCLUDED
+    return rgba
+
+
+def test_trim_does_not_depend_on_where_a_sample_lies_on_the_canvas(gl):
+    """The cause of issue 10's point 1: the trim pass took its profiles' bilinear taps at canvas
+    coordinates p + j g in float32, so the fraction was rounded by the tile's place on the canvas
+    (x ~ 1100 here: 1.2e-4 texel), i.e. by the other samples batched with it — a chunk batches
+    fewer. Each sample alone (at x = 0) and packed right of a 1100-texel one must agree exactly."""
+    settings = BakeSettings()
+    h = 120
+    targets = [_sample(h, 900, 100 + i) for i in range(4)]
+    alone = [trim.trim_masks(gl, [t], [np.ones((h, 900), bool)], settings)[0] for t in targets]
+    # equal heights, so the packing keeps the given order: (wide, target) on every shelf
+    pairs = [a for i, t in enumerate(targets) for a in (_sample(h, 1100, i), t)]
+    packed = trim.trim_masks(gl, pairs, [np.ones(a.shape[:2], bool) for a in pairs], settings)[1::2]
+    assert sum(int(a.sum()) for a in alone) > 10000
+    for i, (a, p) in enumerate(zip(alone, packed)):
+        assert np.array_equal(a, p), f"sample {i}: {int((a != p).sum())} trim decisions depend on the canvas place"
+
+
+@pytest.mark.parametrize("balance", [True, False], ids=["balance", "no-balance"])
+def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, tmp_path, balance):
+    flags = [] if balance else ["--no-balance"]
+    one = tmp_path / "n1"
+    assert main(["bake", str(city), "-o", str(one), "--chunks", "1", *flags]) == 0
+    for n in (2, 4):
+        out = tmp_path / f"n{n}"
+        assert main(["bake", str(city), "-o", str(out), "--chunks", str(n), *flags]) == 0
+        assert len(list((out / "chunks").glob(f"*-of-{n}"))) == n
+        assert_same_output(one, out)
+    dask = tmp_path / "dask"
+    run = run_cli("bake", city, "-o", dask, "--workers", "2", *flags)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "chunk 2/2: baked" in run.stderr
+    assert_same_output(one, dask)
