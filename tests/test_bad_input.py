@@ -104,6 +104,12 @@ def test_a_flood_of_elements_is_refused(tmp_path, capsys):
     assert_bad_input(*run(capsys, "info", root), "calibration.xml:", "more than 100000 elements")
 
 
+def test_deeply_nested_elements_are_refused(tmp_path, capsys):
+    root = write_scene(tmp_path / "s", 2)
+    (root / "calibration.xml").write_text("<document>" + "<a>" * 50_000 + "</a>" * 50_000 + "</document>")
+    assert_bad_input(*run(capsys, "info", root), "calibration.xml:1: elements nested more than 64 deep")
+
+
 def test_long_calibration_term_is_quoted_short(tmp_path, capsys):
     root = write_scene(tmp_path / "s", 2)
     text = calibration_xml(SMALL_CAL).replace("<f>80.0</f>", "<f>" + "8" * 60_000 + "x</f>")

@@ -57,6 +57,8 @@ MAX_XML_BYTES = 64 * 1024 * 1024
 MAX_ELEMENT_TEXT = 64 * 1024
 #: Most elements kept in memory (those under SKIPPED_SUBTREES are not kept).
 MAX_ELEMENTS = 100_000
+#: Deepest element nesting (a cameras.xml nests about 6 deep).
+MAX_DEPTH = 64
 #: cameras.xml sections that hold no sensor calibration: their elements are parsed but not kept
 #: (a project's <cameras>/<markers>/<frames> can be most of the file).
 SKIPPED_SUBTREES = {"cameras", "markers", "frames", "shapes", "scalebars", "components"}
@@ -113,6 +115,8 @@ def _parse_xml(path: Path) -> _Node:
         count[0] += 1
         if count[0] > MAX_ELEMENTS:
             refuse(f"more than {MAX_ELEMENTS} elements: not a Metashape calibration or cameras.xml")
+        if len(stack) >= MAX_DEPTH:
+            refuse(f"elements nested more than {MAX_DEPTH} deep: not a Metashape calibration or cameras.xml")
         node = _Node(tag, dict(attrib), parser.CurrentLineNumber)
         if parent is not None:
             parent.children.append(node)
