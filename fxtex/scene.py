@@ -583,9 +583,10 @@ def far_building_warning(buildings: Sequence[Building], photos: Sequence[Photo],
     centres = np.array([0.5 * (b.vertices.min(axis=0) + b.vertices.max(axis=0)) for b in buildings])
     cams = np.array([p.exterior.position for p in photos])
     sample = cams[:: max(1, len(cams) // FAR_SAMPLE_CAMERAS)]
-    d_ref = float(np.median([np.sqrt(((centres - c) ** 2).sum(axis=1).min()) for c in sample]))
-    lo, hi = cams.min(axis=0), cams.max(axis=0)
-    d_box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - centres, centres - hi)), axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):       # 1e300 m coordinates: inf is far enough
+        d_ref = float(np.median([np.sqrt(((centres - c) ** 2).sum(axis=1).min()) for c in sample]))
+        lo, hi = cams.min(axis=0), cams.max(axis=0)
+        d_box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - centres, centres - hi)), axis=1)
     limit = max(FAR_FACTOR * d_ref, FAR_MIN_M)
     far = np.flatnonzero(d_box > limit)
     if d_box.min() > FAR_MODEL_M:

@@ -160,6 +160,19 @@ def test_concave_polygon_with_too_many_corners_is_refused(tmp_path, capsys):
     assert_bad_input(*run(capsys, "info", root), f"buildings.obj:{len(pts) + 1}: concave polygon with 1202 corners")
 
 
+def test_absurd_coordinates_are_refused_before_they_overflow(tmp_path, capsys):
+    root = write_scene(tmp_path / "s", 2)
+    write_obj(root / "buildings.obj", [("b1", *box(499990.0, 4399990.0, 0.0, 500010.0, 4400000.0, 12.0)),
+                                       ("huge", *box(1e300, 4400000.0, 0.0, 1.0000001e300, 4400010.0, 8.0))])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                  # numpy's overflow warning fails the test
+        assert_bad_input(*run(capsys, "info", root), "buildings.obj:17: vertex coordinate 1e+300 is beyond +-1e+09 m")
+    root = write_scene(tmp_path / "t", 2)
+    text = (root / "exterior.txt").read_text().replace("\t120.0000000000000000", "\t1e300", 1)
+    (root / "exterior.txt").write_text(text)
+    assert_bad_input(*run(capsys, "info", root), "exterior.txt:3: photo 'IMG_0000': Z = 1e+300 is beyond")
+
+
 # ---------------------------------------------------------------------------------- point 6
 
 

@@ -27,6 +27,9 @@ OBJ_SUFFIXES = {".obj"}
 TRIMESH_SUFFIXES = {".ply", ".glb", ".gltf"}
 #: A polygon corner is strictly convex if its turn exceeds this fraction of |e1| |e2| (unitless).
 CONVEX_CORNER_FRACTION = 1e-9
+#: Largest |coordinate| of a vertex, metres: projected coordinates on Earth stay below ~2e7 m, and
+#: areas and normals of 1e300 m coordinates overflow float64.
+MAX_COORDINATE_M = 1e9
 #: Most corners of a concave polygon: ear clipping costs ~corners² Python steps (1000 corners ~0.3 s),
 #: so one hostile polygon of 100,000 corners would take hours. Convex polygons (fans) have no limit.
 MAX_EAR_CLIP_CORNERS = 1000
@@ -114,7 +117,8 @@ def _read_obj(path: Path) -> list[Building]:
         _strict_scan(path, text)
         raise
     # float()/int() also take "1_000", "nan" and "inf": not numbers in an OBJ
-    if not np.isfinite(V).all() or "_" in "".join(coords) or "_" in "".join(fidx):
+    if not np.isfinite(V).all() or "_" in "".join(coords) or "_" in "".join(fidx) or (
+            V.size and np.abs(V).max() > MAX_COORDINATE_M):
         _strict_scan(path, text)
     if not fcount:
         raise SceneError(f"{path}:{lineno}: no faces in file")
@@ -167,7 +171,15 @@ def _strict_scan(path: Path, text: str) -> None:
                 x = None
             if x is None or "_" in t or not math.isfinite(x):
                 what = "vertex coordinate" if parts[0] == "v" else "face index"
-                raise SceneError(f"{path}:{lineno}: malformed {what} {t!r} in {line.strip()!r}")
+                raise SceneError(f"{path}:{lineno}: malformed {what} {_quote(t)} in {_quote(line.strip())}")
+            if parts[0] == "v" and abs(x) > MAX_COORDINATE_M:
+                raise SceneError(f"{path}:{lineno}: vertex coordinate {t} is beyond +-{MAX_COORDINATE_M:g} m "
+                                 "(projected metres expected)")
+
+
+def _quote(value: str, limit: int = 40) -> str:
+    """repr of file text for a message, cut to ``limit`` characters."""
+    return repr(value) if len(value) <= limit else repr(value[:limit]) + f"... ({len(value)} characters)"
 
 
 def _split(group: np.ndarray) -> list[tuple[int, np.ndarray]]:
@@ -348,6 +360,9 @@ def _read_trimesh(path: Path) -> list[Building]:
     for name, source, v, f in pieces:
         if not np.isfinite(v).all():
             raise SceneError(f"{path}: {name}: non-finite vertex coordinate")
+        if v.size and np.abs(v).max() > MAX_COORDINATE_M:
+            raise SceneError(f"{path}: {name}: vertex coordinate {np.abs(v).max():g} is beyond +-{MAX_COORDINATE_M:g} m "
+                             "(projected metres expected)")
         check_degenerate(v, f, f"{path}: {name}")
         out += _subsets(np.zeros(len(f), np.int64), lambda _, n=name, s=source: (n, s), v, f, np.zeros(len(f), np.int64))
     return out

@@ -37,6 +37,8 @@ FIELDS_ANGLES = ("PhotoID", "X", "Y", "Z", "Omega", "Phi", "Kappa")
 FIELDS_FULL = FIELDS_ANGLES + ("r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33")
 #: Largest exterior file read, bytes (100,000 cameras with r11..r33 are ~35 MB).
 MAX_OPK_BYTES = 256 * 1024 * 1024
+#: Largest |X|, |Y|, |Z| of a camera, metres (as formats.mesh.MAX_COORDINATE_M).
+MAX_COORDINATE_M = 1e9
 #: Most camera lines read (each costs ~0.5 KB until the table is built).
 MAX_CAMERAS = 1_000_000
 #: Longest file text quoted in a message, characters.
@@ -213,6 +215,12 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
                 f"{path}:{lines[i]}: photo {_quote(ids[i])}: r11..r33 contradicts the angles "
                 f"(max |dM| = {delta[i]:.3g} > {MATRIX_ANGLE_TOLERANCE:g}): file M = {_fmt(file_m[i])}, "
                 f"M from omega/phi/kappa = ({o:g}, {p:g}, {k:g}) deg = {_fmt(from_angles[i])}")
+
+    too_far = np.abs(positions) > MAX_COORDINATE_M
+    if too_far.any():
+        i, j = np.argwhere(too_far)[0]
+        raise SceneError(f"{path}:{lines[i]}: photo {_quote(ids[i])}: {'XYZ'[j]} = {positions[i, j]:g} is beyond "
+                         f"+-{MAX_COORDINATE_M:g} m (projected metres expected)")
 
     lon_lim, lat_lim = GEOGRAPHIC_LIMITS_DEG
     if np.all(np.abs(positions[:, 0]) <= lon_lim) and np.all(np.abs(positions[:, 1]) <= lat_lim):
