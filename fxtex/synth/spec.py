@@ -133,7 +133,7 @@ PRESETS: dict[str, dict] = {
 def _cv2():
     """The cv2 module, or FxtexError naming the extra to install."""
     try:
-        import cv2  # optional dependency (the [synth] extra): imported only when a scene is made or a truth low-passed
+        import cv2  # optional dependency (the [synth] extra): needed only to make a scene or to project or low-pass a Truth
     except ImportError:
         raise FxtexError('the synthetic photographer needs OpenCV: pip install "fxtex[synth]"') from None
     return cv2
