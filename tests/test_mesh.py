@@ -264,3 +264,15 @@ def test_obj_of_a_helper_building_reads_back_its_exact_arrays(tmp_path):
     v = b.vertices[b.faces[~walls_and_roofs]] - b.vertices.min(axis=0)      # the concave L floor
     cross = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
     assert (cross[:, 2] < 0).all() and -0.5 * cross[:, 2].sum() == pytest.approx(256.0)
+
+
+def test_obj_with_a_utf8_bom_reads_its_first_vertex(tmp_path):
+    from scenefiles import box, obj_text
+
+    text = obj_text([("b1", *box(0.0, 0.0, 0.0, 1.0, 1.0, 1.0))]).replace("o b1\n", "")   # first line: a vertex
+    plain, bom = tmp_path / "plain.obj", tmp_path / "bom.obj"
+    plain.write_text(text)
+    bom.write_bytes(b"\xef\xbb\xbf" + text.encode())
+    (a,), (b,) = read_buildings(plain), read_buildings(bom)
+    np.testing.assert_array_equal(a.vertices, b.vertices)
+    np.testing.assert_array_equal(a.faces, b.faces)

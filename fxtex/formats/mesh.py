@@ -57,7 +57,7 @@ def read_buildings(path: Path) -> list[Building]:
 
 def _read_obj(path: Path) -> list[Building]:
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        text = path.read_text(encoding="utf-8-sig", errors="replace")   # a BOM would hide the first statement
     except OSError as e:
         raise SceneError(f"{path}: cannot read: {e.strerror or e}") from e
 
