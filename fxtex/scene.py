@@ -317,7 +317,9 @@ class _Toml:
             self.text = data.decode("utf-8")
         except UnicodeDecodeError as exc:
             line = data.count(b"\n", 0, exc.start) + 1
-            raise SceneError(f"{path}:{line}: not UTF-8 text") from None
+            utf16 = data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE))
+            raise SceneError(f"{path}:{line}: not UTF-8 text" + ("; it is UTF-16 (Notepad's 'Unicode'): save it as "
+                                                                  "UTF-8" if utf16 else "")) from None
         try:
             self.data = tomllib.loads(self.text)
         except RecursionError:

@@ -184,6 +184,14 @@ def test_scene_toml_with_a_utf8_bom_is_read(tmp_path, capsys):
     assert load_scene(root).settings.texel_size == 0.5
 
 
+@pytest.mark.parametrize("name,words", [("scene.toml", "it is UTF-16 (Notepad's 'Unicode'): save it as UTF-8"),
+                                        ("exterior.txt", "(it is UTF-16); re-export as UTF-8")])
+def test_utf16_text_files_say_so(tmp_path, capsys, name, words):
+    root = write_scene(tmp_path / "s", 2)
+    (root / name).write_bytes((root / name).read_text().encode("utf-16"))
+    assert_bad_input(*run(capsys, "info", root), f"{name}:1: not UTF-8 text", words)
+
+
 # ---------------------------------------------------------------------------------- point 9
 
 

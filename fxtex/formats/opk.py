@@ -83,7 +83,8 @@ def _read_text(path: Path) -> str:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line = data.count(b"\n", 0, exc.start) + 1
-        raise SceneError(f"{path}:{line}: not UTF-8 text (byte {data[exc.start]:#04x}); re-export as UTF-8") from None
+        utf16 = " (it is UTF-16)" if data.startswith((b"\xff\xfe", b"\xfe\xff")) else ""
+        raise SceneError(f"{path}:{line}: not UTF-8 text (byte {data[exc.start]:#04x}){utf16}; re-export as UTF-8") from None
 
 
 def _split(line: str) -> list[str]:
