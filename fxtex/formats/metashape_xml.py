@@ -11,6 +11,9 @@ Reads one sensor's interior orientation into a :class:`fxtex.camera.Calibration`
   then converted (f = fy, b1 = fx - fy, b2 = skew, cx/cy absolute -> offsets from the centre,
   p1/p2 swapped from the Lens/OpenCV order to Metashape's).
 
+Hostile input is refused early (_parse_xml): any DTD entity declaration, element text over
+MAX_ELEMENT_TEXT, more than MAX_ELEMENTS kept elements or MAX_DEPTH nesting, a file over MAX_XML_BYTES.
+
 Units: f, cx, cy, b1, b2 in pixels (cx, cy offsets from the image centre); k*, p* dimensionless.
 Every error is a SceneError ``"<file>:<line>: <what>"``.
 """

@@ -3,7 +3,9 @@
 One line per camera: ``PhotoID X Y Z Omega Phi Kappa [r11 r12 r13 r21 r22 r23 r31 r32 r33]``.
 Fields are split on TAB; only a line without any TAB is split on whitespace (a label may contain
 spaces). ``#`` lines and blank lines are skipped, and so is a Pix4D column-name line
-(``imageName X Y Z Omega Phi Kappa``).
+(``imageName X Y Z Omega Phi Kappa``). A comma-, semicolon- or pipe-separated file is refused
+with a hint naming the delimiter (not guessed at: labels may hold commas, decimal commas make ';'
+ambiguous). Lines of 7 and of 16 fields may be mixed; each line stands alone.
 
 - X, Y, Z: perspective centre C, projected metres (E, N, H). A geographic export (lon/lat degrees) is refused.
 - Omega, Phi, Kappa: degrees; M = (Rx(omega) Ry(phi) Rz(kappa))^T.
