@@ -539,7 +539,7 @@ FAR_MIN_M = 5000.0
 #: No aerial photo sees a model farther than this from every camera centre (metres).
 FAR_MODEL_M = 50_000.0
 #: Cameras sampled (strided) for the photos' typical distance to the model.
-FAR_SAMPLE_CAMERAS = 64
+FAR_SAMPLE_CAMERAS = 16
 
 
 def distortion_warnings(cal: Calibration, source: str) -> list[str]:
@@ -582,11 +582,18 @@ def far_building_warning(buildings: Sequence[Building], photos: Sequence[Photo],
     metres, 3D. ``source`` names the buildings file. None when nothing is far or there are no photos."""
     if not photos or not buildings:
         return None
-    centres = np.array([0.5 * (b.vertices.min(axis=0) + b.vertices.max(axis=0)) for b in buildings])
+    sizes = np.array([len(b.vertices) for b in buildings])
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    every = np.concatenate([b.vertices for b in buildings])
+    centres = 0.5 * (np.minimum.reduceat(every, starts, axis=0) + np.maximum.reduceat(every, starts, axis=0))
     cams = np.array([p.exterior.position for p in photos])
     sample = cams[:: max(1, len(cams) // FAR_SAMPLE_CAMERAS)]
     with np.errstate(over="ignore", invalid="ignore"):       # 1e300 m coordinates: inf is far enough
-        d_ref = float(np.median([np.sqrt(((centres - c) ** 2).sum(axis=1).min()) for c in sample]))
+        # squared distances sample x buildings as |s|^2 - 2 s.c + |c|^2, relative to a camera (precision)
+        c = centres - cams[0]
+        q = sample - cams[0]
+        d2 = (q * q).sum(axis=1)[:, None] - 2.0 * (q @ c.T) + (c * c).sum(axis=1)[None, :]
+        d_ref = float(np.median(np.sqrt(np.maximum(d2.min(axis=1), 0.0))))
         lo, hi = cams.min(axis=0), cams.max(axis=0)
         d_box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - centres, centres - hi)), axis=1)
     limit = max(FAR_FACTOR * d_ref, FAR_MIN_M)
