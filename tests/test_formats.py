@@ -241,3 +241,13 @@ def test_line_numbers_count_blank_and_comment_lines_for_any_line_end(tmp_path, e
     assert msg.startswith(f"{p}:8: "), msg
     recs = read_opk(write(tmp_path, "ok.txt", eol.join(lines[:-1])))
     assert [r.line for r in recs] == [4, 7]
+
+
+def test_cameras_xml_camera_section_is_skipped_not_searched(tmp_path):
+    # a <sensor> inside <cameras> (none is, in Metashape's files) would count as a second sensor if searched
+    cams = "".join(f'<camera id="{i}" label="IMG_{i}" sensor_id="0"><transform>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</transform>'
+                   f"<sensor><calibration><f>1</f></calibration></sensor></camera>" for i in range(2000))
+    text = cameras_xml(CAL).replace('<cameras next_id="0"/>', f"<cameras>{cams}</cameras><markers/>")
+    assert read_calibration(write(tmp_path, "cameras.xml", text)) == CAL
+    text = cameras_xml(CAL).replace('<cameras next_id="0"/>', "").replace("</chunk>", f"<cameras>{cams}</cameras></chunk>")
+    assert read_calibration(write(tmp_path, "cameras2.xml", text)) == CAL

@@ -60,6 +60,8 @@ MAX_XML_BYTES = 64 * 1024 * 1024
 MAX_ELEMENT_TEXT = 64 * 1024
 #: Most elements kept in memory (those under SKIPPED_SUBTREES are not kept).
 MAX_ELEMENTS = 100_000
+#: Most elements parsed, kept or not (a cameras.xml has ~10 per camera): bounds the parse time.
+MAX_ELEMENTS_SEEN = 4_000_000
 #: Deepest element nesting (a cameras.xml nests about 6 deep).
 MAX_DEPTH = 64
 #: cameras.xml sections that hold no sensor calibration: their elements are parsed but not kept
@@ -103,18 +105,13 @@ def _parse_xml(path: Path) -> _Node:
     root: list[_Node] = []
     count = [0]                                  # elements kept
     skip = [0]                                   # nesting depth inside a skipped subtree
+    seen = [0]                                   # elements inside skipped subtrees
 
     def refuse(what: str):
         raise _Refused(f"{path}:{parser.CurrentLineNumber}: {what}")
 
     def start(tag, attrib):
         parent = stack[-1] if stack else None
-        if parent is not None and parent.tag in SKIPPED_SUBTREES:
-            # not kept: count nesting only, with handlers that cost the least per element
-            skip[0] = 1
-            parser.StartElementHandler, parser.EndElementHandler = skip_start, skip_end
-            parser.CharacterDataHandler = None
-            return
         count[0] += 1
         if count[0] > MAX_ELEMENTS:
             refuse(f"more than {MAX_ELEMENTS} elements: not a Metashape calibration or cameras.xml")
@@ -128,6 +125,12 @@ def _parse_xml(path: Path) -> _Node:
         stack.append(node)
         parts.append([])
         sizes.append(0)
+        if tag in SKIPPED_SUBTREES:
+            # its content is not kept: until its end tag, count nesting only, with the handlers
+            # that cost the least per element (swapped once per subtree: swapping is not cheap)
+            skip[0] = 0
+            parser.StartElementHandler, parser.EndElementHandler = skip_start, skip_end
+            parser.CharacterDataHandler = None
 
     def end(tag):
         node = stack.pop()
@@ -138,12 +141,18 @@ def _parse_xml(path: Path) -> _Node:
 
     def skip_start(tag, attrib):
         skip[0] += 1
+        seen[0] += 1
+        if seen[0] > MAX_ELEMENTS_SEEN:
+            refuse(f"more than {MAX_ELEMENTS_SEEN} elements: save the sensor's calibration alone "
+                   "(Metashape: Tools > Camera Calibration > Save) and name that file")
 
     def skip_end(tag):
-        skip[0] -= 1
-        if not skip[0]:
-            parser.StartElementHandler, parser.EndElementHandler = start, end
-            parser.CharacterDataHandler = text
+        if skip[0]:
+            skip[0] -= 1
+            return
+        parser.StartElementHandler, parser.EndElementHandler = start, end
+        parser.CharacterDataHandler = text
+        end(tag)                                 # the skipped subtree's own element
 
     def text(chars):
         if not stack:
