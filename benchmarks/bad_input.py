@@ -2,7 +2,7 @@
 
 Each case writes one corrupted file into a fresh copy of a 3-photo scene and runs
 ``fxtex.cli.main(["info", SCENE])`` in-process; prints the case, the file's size, the exit status,
-the wall time and the first 90 characters of the one stderr line. Target: every case < 2 s, exit 2.
+the wall time and the first 90 characters of the one stderr line. Target: exit 2 for every refused case; the issue-9 XML cases < 2 s.
 
     .venv/bin/python benchmarks/bad_input.py
 """
