@@ -143,6 +143,15 @@ def test_huge_field_in_the_exterior_file_is_quoted_short(tmp_path, capsys):
     assert len(err) < 300
 
 
+def test_huge_photo_id_is_refused_quoted_short(tmp_path, capsys):
+    root = write_scene(tmp_path / "s", 2)
+    text = (root / "exterior.txt").read_text().replace("IMG_0000", "IMG_" + "0" * 100_000, 1)
+    (root / "exterior.txt").write_text(text)
+    rc, out, err = run(capsys, "info", root)
+    assert_bad_input(rc, out, err, "exterior.txt:3: PhotoID 'IMG_000", "is longer than 1024 characters")
+    assert len(err) < 300
+
+
 def test_exterior_file_of_empty_lines_is_read_lazily(tmp_path, capsys):
     root = write_scene(tmp_path / "s", 2)
     (root / "exterior.txt").write_text("\n" * 4_000_000 + "#\n" * 2_000_000)

@@ -45,6 +45,8 @@ MAX_COORDINATE_M = 1e9
 MAX_CAMERAS = 1_000_000
 #: Longest file text quoted in a message, characters.
 QUOTE_LIMIT = 40
+#: Longest PhotoID, characters (file names stop at 255 bytes on common file systems).
+MAX_PHOTO_ID = 1024
 _PIX4D_HEADER = re.compile(r"^\s*image\s*name\s+x\s+y\s+z\s+omega\s+phi\s+kappa\b", re.IGNORECASE)
 
 
@@ -163,6 +165,9 @@ def read_opk(path: str | Path, *, warnings: list[str] | None = None) -> list[OPK
         photo_id = fields[0]
         if not photo_id:
             raise SceneError(f"{path}:{lineno}: empty PhotoID")
+        if len(photo_id) > MAX_PHOTO_ID:
+            raise SceneError(f"{path}:{lineno}: PhotoID {_quote(photo_id)} is longer than {MAX_PHOTO_ID} characters "
+                             "(a camera label or file name)")
         if photo_id in first_line:
             raise SceneError(f"{path}:{lineno}: duplicate PhotoID {_quote(photo_id)} (first on line {first_line[photo_id]})")
         if len(ids) >= MAX_CAMERAS:
