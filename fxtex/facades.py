@@ -18,7 +18,6 @@ corner) so large projected coordinates (E ~ 5e5, N ~ 4e6) lose no precision; res
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -281,15 +280,50 @@ def _edge_pairs(wfaces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     return t1[keep], t2[keep], same[keep], manifold[keep]
 
 
-def _csr(m: int, t1: np.ndarray, t2: np.ndarray, data: np.ndarray) -> tuple[list, list, list]:
-    """Symmetric adjacency lists (Python lists, for the per-triangle BFS)."""
-    src = np.r_[t1, t2]
-    dst = np.r_[t2, t1]
+def _csr(m: int, t1: np.ndarray, t2: np.ndarray, data: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Symmetric adjacency in CSR form: (ptr (m + 1,), neighbours, data), int64 / data's dtype;
+    the neighbours of triangle t are nbr[ptr[t]:ptr[t + 1]], ascending."""
+    src = np.r_[t1, t2].astype(np.int64)
+    dst = np.r_[t2, t1].astype(np.int64)
     dat = np.r_[data, data]
     order = np.lexsort((dst, src))
     src, dst, dat = src[order], dst[order], dat[order]
-    ptr = np.searchsorted(src, np.arange(m + 1)).tolist()
-    return ptr, dst.tolist(), dat.tolist()
+    ptr = np.searchsorted(src, np.arange(m + 1))
+    return ptr, dst, dat
+
+
+def _gather(ptr: np.ndarray, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The CSR entries of ``nodes``: (entry indices into nbr, the position in ``nodes`` of each
+    entry's node), vectorised."""
+    starts = ptr[nodes]
+    counts = ptr[nodes + 1] - starts
+    total = int(counts.sum())
+    if total == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    owner = np.repeat(np.arange(len(nodes)), counts)
+    offset = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+    return starts[owner] + offset, owner
+
+
+def _components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Connected components of n nodes joined by edges (a[i], b[i]) (vectorised union-find):
+    (n,) int64 label, numbered in the order of each component's smallest node."""
+    parent = np.arange(n, dtype=np.int64)
+    while True:
+        ra, rb = parent[a], parent[b]
+        diff = ra != rb
+        if not diff.any():
+            break
+        np.minimum.at(parent, np.maximum(ra[diff], rb[diff]), np.minimum(ra[diff], rb[diff]))
+        while True:                                    # pointer jumping to the roots
+            pp = parent[parent]
+            if np.array_equal(pp, parent):
+                break
+            parent = pp
+    # roots are each component's smallest node: rank them in node order
+    is_root = parent == np.arange(n)
+    rank = np.cumsum(is_root) - 1
+    return rank[parent]
 
 
 # --------------------------------------------------------------------------- orientation
@@ -312,27 +346,28 @@ def _orient(building: Building) -> tuple[np.ndarray, np.ndarray, tuple]:
     weld = weld_vertices(vertices)
     t1, t2, same, manifold = _edge_pairs(weld[faces])
 
-    # (a) consistent winding: BFS over manifold edges, triangles in index order as seeds
-    ptr, nbr, flag = _csr(m, t1[manifold], t2[manifold], same[manifold].astype(np.int8))
+    # (a) consistent winding: BFS over manifold edges from each patch's lowest-index triangle,
+    # level by level for all patches at once (vectorised; on an orientable patch the parity of
+    # a path does not depend on the path, so this is the triangle-by-triangle BFS's result)
+    mt1, mt2 = t1[manifold], t2[manifold]
+    patch = _components(m, mt1, mt2)
+    n_patches = int(patch.max()) + 1 if m else 0
+    ptr, nbr, flag = _csr(m, mt1, mt2, same[manifold].astype(np.int8))
     flip = np.full(m, -1, np.int8)
-    patch = np.full(m, -1, np.int64)
-    n_patches = 0
-    for seed in range(m):
-        if flip[seed] >= 0:
-            continue
-        flip[seed] = 0
-        patch[seed] = n_patches
-        queue = deque([seed])
-        while queue:
-            t = queue.popleft()
-            ft = flip[t]
-            for k in range(ptr[t], ptr[t + 1]):
-                u = nbr[k]
-                if flip[u] < 0:
-                    flip[u] = ft ^ flag[k]
-                    patch[u] = n_patches
-                    queue.append(u)
-        n_patches += 1
+    seeds = np.unique(patch, return_index=True)[1].astype(np.int64)   # each patch's lowest triangle
+    flip[seeds] = 0
+    frontier = seeds
+    while len(frontier):
+        entry, owner = _gather(ptr, frontier)
+        u = nbr[entry]
+        new = flip[u] < 0
+        u, entry, owner = u[new], entry[new], owner[new]
+        keep = np.argsort(u, kind="stable")                # one parent per newly reached triangle
+        u = u[keep]
+        first = np.r_[True, u[1:] != u[:-1]] if len(u) else np.zeros(0, bool)
+        u, keep = u[first], keep[first]
+        flip[u] = flip[frontier[owner[keep]]] ^ flag[entry[keep]]
+        frontier = u
     oriented = faces.copy()
     f = flip.astype(bool)
     oriented[f, 1], oriented[f, 2] = faces[f, 2], faces[f, 1]
@@ -377,38 +412,167 @@ def planar_regions(local: np.ndarray, faces: np.ndarray, t1: np.ndarray, t2: np.
     triangles sharing an edge. A triangle joins the region of a seed (the lowest-index unassigned
     triangle) if its normal is within PLANE_ANGLE_TOLERANCE_DEG of the seed's and all its vertices
     are within PLANE_DISTANCE_TOLERANCE_M of the seed's plane. Returns (m,) int64 region label,
-    numbered in the order of each region's smallest triangle index."""
+    numbered in the order of each region's smallest triangle index.
+
+    Vectorised, with the result of the seed-by-seed definition above: two triangles whose
+    normals differ by more than twice the angle tolerance can never be in one region (both
+    would be within the tolerance of its seed), so the edges between them are cut and the
+    components left are grown independently. A component whose every triangle passes its
+    lowest triangle's test is one region; the others are grown in batches of seeds in index
+    order (``_grow``)."""
     m = len(faces)
+    if m == 0:
+        return np.zeros(0, np.int64)
     vec = triangle_vector_areas(local, faces)
     normal = vec / np.linalg.norm(vec, axis=1)[:, None]
     centroid = local[faces].mean(axis=1)
-    ptr, nbr, _ = _csr(m, t1, t2, np.zeros(len(t1), np.int8))
+    corners = local[faces]                                          # (m, 3, 3)
     cos_tol = math.cos(math.radians(PLANE_ANGLE_TOLERANCE_DEG))
-    # per-triangle tests against a seed, vectorised over each triangle's neighbours
-    label = np.full(m, -1, np.int64)
-    n_regions = 0
-    for seed in range(m):
-        if label[seed] >= 0:
-            continue
+    # margin: float rounding of the two seed tests must not let a cut edge into a region
+    cos_cut = math.cos(math.radians(2.0 * PLANE_ANGLE_TOLERANCE_DEG) + 1e-6)
+    t1 = np.asarray(t1, np.int64)
+    t2 = np.asarray(t2, np.int64)
+    keep = np.einsum("ij,ij->i", normal[t1], normal[t2]) >= cos_cut
+    comp = _components(m, t1[keep], t2[keep])
+    n_comp = int(comp.max()) + 1
+    seed_of = np.full(n_comp, m, np.int64)
+    np.minimum.at(seed_of, comp, np.arange(m))
+    s = seed_of[comp]
+
+    def passes(tri: np.ndarray, seed: np.ndarray) -> np.ndarray:
         ns = normal[seed]
-        d0 = float(centroid[seed] @ ns)
-        label[seed] = n_regions
-        queue = deque([seed])
-        while queue:
-            t = queue.popleft()
-            cand = [u for u in nbr[ptr[t]:ptr[t + 1]] if label[u] < 0]
-            if not cand:
-                continue
-            cand = np.array(cand)
-            ok = normal[cand] @ ns > cos_tol
-            dist = np.abs(local[faces[cand]] @ ns - d0).max(axis=1)
-            ok &= dist < PLANE_DISTANCE_TOLERANCE_M
-            for u in cand[ok].tolist():
-                if label[u] < 0:
-                    label[u] = n_regions
-                    queue.append(u)
-        n_regions += 1
-    return label
+        d0 = np.einsum("ij,ij->i", centroid[seed], ns)
+        ok = np.einsum("ij,ij->i", normal[tri], ns) > cos_tol
+        dist = np.abs(np.einsum("ikj,ij->ik", corners[tri], ns) - d0[:, None]).max(axis=1)
+        return ok & (dist < PLANE_DISTANCE_TOLERANCE_M)
+
+    ok = passes(np.arange(m), s) | (s == np.arange(m))
+    whole = np.ones(n_comp, bool)
+    np.logical_and.at(whole, comp, ok)
+    label = np.where(whole[comp], s, -1)                           # region = seed index for now
+    rest = np.flatnonzero(label < 0)
+    if len(rest):
+        ptr, nbr, _ = _csr(m, t1[keep], t2[keep], np.zeros(int(keep.sum()), np.int8))
+        _grow(label, rest, ptr, nbr, passes)
+    # number regions by their seed (= smallest triangle), as the seed-by-seed growth does
+    seeds, inverse = np.unique(label, return_inverse=True)
+    return inverse.reshape(-1).astype(np.int64)
+
+
+#: seeds grown together in one batch of ``_grow`` (the first batch, and the least)
+_GROW_BATCH = 64
+#: (candidate, triangle) pairs a batch may reach; past this it starts again with a quarter of
+#: the candidates (bounds memory and the cost of a batch on large, nearly planar regions)
+_GROW_PAIRS = 1 << 21
+
+
+def _grow(label: np.ndarray, todo: np.ndarray, ptr: np.ndarray, nbr: np.ndarray, passes) -> None:
+    """Seed-by-seed region growing over the triangles ``todo`` (ascending; label -1), in place:
+    label[t] = the region's seed, the result of taking seeds one at a time in index order.
+
+    Each batch takes the next unassigned triangles as candidates c_0 < c_1 < ... and grows, for
+    all at once, R(c): the triangles reachable from c through unassigned triangles that pass c's
+    test (a breadth-first search of (candidate, triangle) pairs). Then, all at once: c_b is a seed
+    unless R of an earlier seed holds it (resolved along the chains of such claims), and a
+    triangle goes to the earliest seed whose R holds it. That is the one-at-a-time result as long
+    as each seed's share stays connected to it; from the first seed whose share falls apart on,
+    that seed keeps its connected part and the later candidates wait for the next batch."""
+    m = len(label)
+    batch = _GROW_BATCH
+    cand_index = np.full(m, -1, np.int64)
+    while True:
+        todo = todo[label[todo] < 0]
+        if not len(todo):
+            return
+        cand = todo[:batch]
+        k = len(cand)
+        # breadth-first search of (candidate b, triangle) pairs, keyed b * m + t
+        pb = np.arange(k, dtype=np.int64)
+        pt = cand.copy()
+        seen = pb * m + pt
+        fb, ft = pb, pt
+        while len(ft) and (len(pb) <= _GROW_PAIRS or k == 1):
+            entry, owner = _gather(ptr, ft)
+            nb, nt = fb[owner], nbr[entry]
+            free = label[nt] < 0
+            key = _uniq(nb[free] * m + nt[free])
+            key = key[~_sorted_isin(key, seen)]
+            nb, nt = key // m, key % m
+            good = passes(nt, cand[nb])
+            nb, nt = nb[good], nt[good]
+            # two ascending runs: the stable sort (timsort) merges them in linear time
+            seen = np.sort(np.concatenate([seen, nb * m + nt]), kind="stable")
+            pb, pt = np.concatenate([pb, nb]), np.concatenate([pt, nt])
+            fb, ft = nb, nt
+        if len(ft):                        # too many pairs: try again with fewer candidates
+            batch = max(1, k // 4)
+            continue
+        # claims: candidate b' < b whose R holds c_b
+        cand_index[cand] = np.arange(k)
+        ci = cand_index[pt]
+        cl = (ci > pb)
+        claimer, claimed = pb[cl], ci[cl]
+        cand_index[cand] = -1
+        # seed status, settled along the claim graph (a DAG: claimer < claimed) in topological
+        # order: a candidate claimed by a seed is not one; one whose claimers all settled as
+        # non-seeds is. Each step touches only the claims of the candidates it settled.
+        order = np.argsort(claimer, kind="stable")
+        claimer, claimed = claimer[order], claimed[order]
+        cptr = np.searchsorted(claimer, np.arange(k + 1))
+        unsettled = np.bincount(claimed, minlength=k)
+        killed = np.zeros(k, bool)
+        status = np.where(unsettled == 0, 1, 0)                         # 1 seed, 2 not, 0 open
+        front = np.flatnonzero(status == 1)
+        while len(front):
+            entry, at = _gather(cptr, front)
+            tgt = claimed[entry]
+            killed[tgt[status[front[at]] == 1]] = True
+            unsettled -= np.bincount(tgt, minlength=k)
+            tgt = _uniq(tgt)
+            new = tgt[(status[tgt] == 0) & (killed[tgt] | (unsettled[tgt] == 0))]
+            status[new] = np.where(killed[new], 2, 1)
+            front = new
+        seed = status == 1
+        sel = seed[pb]
+        owner = np.full(m, k, np.int64)
+        np.minimum.at(owner, pt[sel], pb[sel])
+        tris = _uniq(pt[sel])
+        own = owner[tris]
+        # each seed's share must be connected to it: components over edges inside one share
+        entry, at = _gather(ptr, tris)
+        u = nbr[entry]
+        same = owner[u] == own[at]
+        local_u = np.searchsorted(tris, u[same])
+        comp = _components(len(tris), at[same], local_u)
+        seed_comp = comp[np.searchsorted(tris, cand[own])]
+        broken = comp != seed_comp
+        first_bad = int(own[broken].min()) if broken.any() else k
+        accept_mask = (own < first_bad) | ((own == first_bad) & ~broken)
+        tris, own = tris[accept_mask], own[accept_mask]
+        label[tris] = cand[own]
+        # next batch: about twice the seeds this one found (a candidate past them is mostly
+        # claimed by one: growing its R(c) is wasted work)
+        batch = int(np.clip(2 * len(_uniq(own)) + _GROW_BATCH, _GROW_BATCH, 1 << 16))
+
+
+def _uniq(a: np.ndarray) -> np.ndarray:
+    """Sorted distinct values of an int64 array (sort-based: numpy's hash-based unique costs
+    ~0.3 ms a call even on a few values)."""
+    a = np.sort(a)
+    if len(a) < 2:
+        return a
+    keep = np.empty(len(a), bool)
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
+
+
+def _sorted_isin(keys: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
+    """keys (any order) in the ascending array ``sorted_set``: (len(keys),) bool."""
+    if len(sorted_set) == 0:
+        return np.zeros(len(keys), bool)
+    i = np.minimum(np.searchsorted(sorted_set, keys), len(sorted_set) - 1)
+    return sorted_set[i] == keys
 
 
 def texture_frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
