@@ -1,7 +1,10 @@
 """Render-farm benchmark: peak memory of one bake process against the number of photos (it must
-stay flat once the photo cache is full), and wall time of 1 vs 2 local Dask workers.
+stay flat once the photo cache is full), and wall time of 1 vs 2 local Dask workers; with
+--chunk-cost, the cost of a chunked run instead: one process, single run vs --chunks N (colour
+balance on, every pass on) on the 16-building, 48-photo city of issue 10.
 
     .venv/bin/python benchmarks/farm.py [--photos 50,200,800] [--cache-budget 32MB] [--passes off|on] [--cache DIR]
+    .venv/bin/python benchmarks/farm.py --chunk-cost [--chunk-counts 2,4] [--repeat 2] [--cache DIR]
 
 --passes off (default) bakes master + fill (every post-resample pass off): samples a higher-ranked
 photo covers are dropped, so memory is bounded. With the passes on, each facade keeps the samples
@@ -34,6 +37,32 @@ from common import cached_scene  # noqa: E402
 #: photos actually rendered: 4 directions x 12 stations
 BASE = SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=12, supersample=1, seed=5)
 BASE_PHOTOS = len(BASE.directions) * BASE.photos_per_direction
+
+
+#: issue 10's city: `fxtex synth OUT --size large --buildings 16 --photos-per-direction 12 --seed 1`
+CITY = SynthSpec(n_buildings=16, photos_per_direction=12, seed=1)
+
+
+def chunk_cost(cache: Path, counts: list[int], repeat: int) -> None:
+    """Wall time of the single run against --chunks N in one process (best of ``repeat``, runs
+    interleaved so that a busy machine's drift hits both), outputs compared byte for byte."""
+    scene = cached_scene(cache / "city-16-48-seed1", CITY)
+    runs = ["1"] + [str(n) for n in counts]
+    best = {n: float("inf") for n in runs}
+    for _ in range(repeat):
+        for n in runs:
+            wall, _, rc = run_bake(scene, cache / f"out-{n}", "--chunks", n)
+            if rc != 0:
+                raise SystemExit(f"--chunks {n}: exit {rc}")
+            best[n] = min(best[n], wall)
+    ref = sorted(p.name for p in (cache / "out-1").glob("atlas_*.png")) + ["model.obj", "model.glb"]
+    print(f"{os.cpu_count()} CPUs; {CITY.n_buildings} buildings, {len(CITY.directions) * CITY.photos_per_direction} "
+          f"photos {CITY.width} x {CITY.height}; every pass on (colour balance solved over the city); best of {repeat}")
+    print("| chunks | wall (s) | x single | output |")
+    print("|---|---|---|---|")
+    for n in runs:
+        same = all((cache / f"out-{n}" / f).read_bytes() == (cache / "out-1" / f).read_bytes() for f in ref)
+        print(f"| {n} | {best[n]:.1f} | {best[n] / best['1']:.2f} | {'identical' if same else 'DIFFERS'} |", flush=True)
 
 
 def base_scene(cache: Path) -> Path:
@@ -87,7 +116,15 @@ def main() -> None:
     ap.add_argument("--worker-chunks", type=int, default=2, help="chunks of the 1 vs 2 workers runs")
     ap.add_argument("--passes", choices=("off", "on"), default="off")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench-farm"))
+    ap.add_argument("--chunk-cost", action="store_true", help="single run vs --chunks N on issue 10's city instead")
+    ap.add_argument("--chunk-counts", default="2,4", help="N of the --chunk-cost runs")
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each in --chunk-cost (best taken)")
     args = ap.parse_args()
+    if args.chunk_cost:
+        cache = Path(args.cache)
+        cache.mkdir(parents=True, exist_ok=True)
+        chunk_cost(cache, [int(x) for x in args.chunk_counts.split(",")], args.repeat)
+        return
     passes = ["--no-trim", "--no-balance", "--no-consensus", "--no-blend"] if args.passes == "off" else []
     cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)

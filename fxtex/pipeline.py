@@ -81,6 +81,22 @@ class BakeResult:
     skipped_photos: list[dict] = field(default_factory=list)
 
 
+@dataclass
+class Resampled:
+    """A bake's state after resampling and the passes before colour balance (trim), so that it can
+    be finished later without opening a photo again (the render farm's balanced runs: phase 1
+    keeps it, phase 2 bakes from it with the city's gains; fxtex.farm.chunks).
+
+    samples : {scene facade id: [FacadeSample]} in the order the bake kept them (score order),
+    after trim when settings.trim. photos : the PhotoReports. skipped : the photos that could not
+    be decoded ({"photo", "file", "reason"}). timings : {stage: seconds} of the bake that made it."""
+
+    samples: dict[int, list[FacadeSample]]
+    photos: list[PhotoReport]
+    skipped: list[dict]
+    timings: dict[str, float]
+
+
 class _Timer:
     def __init__(self):
         self.seconds: dict[str, float] = {}
@@ -130,7 +146,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
          photo_ids: Sequence[str] | None = None, out: str | Path | None = None, overwrite: bool = False,
          write_facade_pngs: bool = False, keep_samples: bool = False, progress: Progress | None = None,
          gl: GLContext | None = None, layout: AtlasLayout | None = None, photo_cache=None, gains=None,
-         prune_samples: bool = False) -> BakeResult:
+         prune_samples: bool = False, resampled: Resampled | None = None) -> BakeResult:
     """Bake facade textures of ``scene`` from its photos.
 
     settings : overrides scene.settings. facade_ids / photo_ids : bake only these (facade ids as in
@@ -144,8 +160,12 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     pass (per-photo gains solved over the whole city). prune_samples : drop a photo's sample of a
     facade once higher-ranked samples cover every texel it could supply (it could never fill one),
     so memory does not grow with the photos that see a facade; only with every post-resample pass
-    off and not keep_samples, where the result is the same. A photo that cannot be decoded is
-    skipped and named in ``warnings`` / ``skipped_photos``."""
+    off and not keep_samples, where the result is the same. resampled : the samples of these
+    facades as a bake with the same settings, facades and photos kept them after trim
+    (``Resampled``, e.g. ``BakeResult.samples`` of a bake with balance, consensus and blend off):
+    no photo is opened, the passes from balance on run on them, and the result is that bake's bit
+    for bit; its photo reports, skipped photos and stage timings are carried over. A photo that
+    cannot be decoded is skipped and named in ``warnings`` / ``skipped_photos``."""
     settings = settings or scene.settings
     progress = progress or (lambda *a: None)
     if out is not None and Path(out).exists() and not overwrite:
@@ -176,10 +196,24 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     charts = _Charts(all_facades, targets, local, layout, masks, corners, centres)
     prune = prune_samples and not keep_samples and not (settings.trim or settings.balance or settings.consensus
                                                          or settings.blend)
-    samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
-                                                load=photo_cache.get if photo_cache is not None else Photo.load,
-                                                prune=prune)
-    samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer)
+    if resampled is None:
+        samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
+                                                    load=photo_cache.get if photo_cache is not None else Photo.load,
+                                                    prune=prune)
+        samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer)
+    else:
+        missing = [f.id for f in targets if f.id not in resampled.samples]
+        if missing:
+            raise ValueError(f"resampled: no samples of facade {missing[0]}")
+        samples = {i: list(resampled.samples[f.id]) for i, f in enumerate(targets)}
+        reports, skipped = list(resampled.photos), list(resampled.skipped)
+        # the resampling happened there (its mosaic, of the passes up to trim, is not this bake's)
+        for stage, seconds in resampled.timings.items():
+            if stage not in ("total", "mosaic"):
+                timer.seconds[stage] = timer.seconds.get(stage, 0.0) + seconds
+        t_all -= resampled.timings.get("total", 0.0) - resampled.timings.get("mosaic", 0.0)
+        # trim ran when the samples were kept
+        samples = post_passes(gl, samples, masks, replace(settings, trim=False), len(scene.photos), gains, timer)
     with timer.stage("mosaic"):
         if settings.blend:
             from .blend import blend_facades

@@ -100,3 +100,28 @@ def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, tmp_
     assert run.returncode == 0, run.stderr[-3000:]
     assert "chunk 2/2: baked" in run.stderr
     assert_same_output(one, dask)
+
+
+def test_a_chunked_balanced_run_resamples_every_photo_once(city, tmp_path, monkeypatch):
+    """Phase 1 (colour statistics) keeps what it resampled, phase 2 bakes from it: the photos are
+    resampled as often as the chunks' photo lists say (once per chunk that a photo sees), not
+    twice as often, and the output is the single run's."""
+    from fxtex import pipeline
+
+    resampled = []
+    real = pipeline.resample_photos
+
+    def counting(gl, scene, settings, photos, *args, **kw):
+        resampled.extend(p.id for p in photos)
+        return real(gl, scene, settings, photos, *args, **kw)
+
+    monkeypatch.setattr(pipeline, "resample_photos", counting)
+    one, four = tmp_path / "one", tmp_path / "four"
+    assert main(["bake", str(city), "-o", str(one)]) == 0
+    assert len(resampled) == 12
+    resampled.clear()
+    assert main(["bake", str(city), "-o", str(four), "--chunks", "4"]) == 0
+    plan = farm.plan_bake(city, None, 4)
+    assert len(resampled) == sum(len(p) for p in plan.chunk_photos)      # phase 1 only (was twice that)
+    assert not list((four / "balance").glob("*.samples"))        # removed once each chunk was written
+    assert_same_output(one, four)

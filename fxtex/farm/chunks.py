@@ -3,7 +3,9 @@
 Takes a Plan (plan.py), a chunk index k (1-based) and the work folder. Gives
 OUT/chunks/K-of-N/{chunk.json, textures.npz} (written under a temporary name, renamed into place
 when complete) and the chunk's summary dict; for a balanced city (N > 1) phase 1 gives
-OUT/balance/K-of-N.npz (overlap statistics) and solve_city_gains the city's colour gains.
+OUT/balance/K-of-N.npz (overlap statistics) and solve_city_gains the city's colour gains; it also
+keeps what it resampled (OUT/balance/K-of-N.samples/, when within the photo cache budget), so that
+phase 2 runs only the passes from balance on and no photo is resampled twice.
 """
 from __future__ import annotations
 
@@ -57,9 +59,11 @@ def chart_block(rgba: np.ndarray, gutter: int) -> np.ndarray:
 def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
                gl=None, force: bool = False) -> dict:
     """Bake chunk ``k`` (1-based) of ``plan`` into ``work``/chunks/K-of-N (a temporary folder
-    renamed into place when complete). Skipped when it is current, unless ``force``. Returns the
-    chunk's summary (status "baked" or "skipped", facades, texels, covered, photos, skipped
-    photos, seconds)."""
+    renamed into place when complete). Skipped when it is current, unless ``force``. With the
+    city's gains (phase 2), from the samples phase 1 kept when they are there and current (no
+    photo opened; removed once the chunk is written), else from the photos. Returns the chunk's
+    summary (status "baked" or "skipped", facades, texels, covered, photos, skipped photos,
+    seconds)."""
     from ..export import _version, facade_report
     from ..pipeline import bake
 
@@ -76,10 +80,12 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
     for stale in folder.glob(f".{chunk.name}.*"):    # left by a process killed while writing this chunk
         remove_path(stale)
     photos = plan.chunk_photos[k - 1]
+    kept = load_samples(plan, k, work) if plan.needs_gains and chunk.facades else None
     if chunk.facades:
         result = bake(plan.scene, plan.settings, facade_ids=list(chunk.facades), photo_ids=photos,
                       layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
-                      prune_samples=True, gains=plan.gains)
+                      prune_samples=True, gains=plan.gains, resampled=kept)
+        del kept
         entries = [facade_report(result, plan.facades[fid], i) for i, fid in enumerate(chunk.facades)]
         photo_reports = [{"id": p.id, "facades_visible": p.facades_visible, "facades_served": p.facades_served,
                           "seconds": p.seconds} for p in result.photos]
@@ -113,6 +119,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
         if isinstance(exc, OSError):
             raise OutputError(f"{final}: cannot write the chunk: {exc}") from exc
         raise
+    remove_path(_samples_path(work, chunk), missing_ok=True)     # served its purpose: free the disk
     return dict(summary, status="baked")
 
 
@@ -132,8 +139,88 @@ def _swap_in(tmp: Path, final: Path) -> None:
 BALANCE_DIR = "balance"
 
 
+#: phase 1's samples of a chunk: OUT/balance/K-of-N.samples/{rgba.npy, samples.json}
+SAMPLES_SUFFIX = ".samples"
+SAMPLES_FORMAT = "fxtex-samples 1"
+
+
 def _stats_path(work: Path, chunk: Chunk) -> Path:
     return Path(work) / BALANCE_DIR / f"{chunk.name}.npz"
+
+
+def _samples_path(work: Path, chunk: Chunk) -> Path:
+    return Path(work) / BALANCE_DIR / f"{chunk.name}{SAMPLES_SUFFIX}"
+
+
+def samples_nbytes(samples: dict) -> int:
+    """Bytes of the rgba arrays of {facade: [FacadeSample]}."""
+    return sum(int(x.rgba.nbytes) for v in samples.values() for x in v)
+
+
+def save_samples(path: Path, digest: str, kept) -> None:
+    """Write ``kept`` (pipeline.Resampled, samples by scene facade id) to the folder ``path``:
+    rgba.npy, every sample's rgba one after the other (uint8, plain .npy: written and read at disk
+    speed), and samples.json (per sample: facade, photo, shape, offset, coverage, mean incidence,
+    mean GSD, score, in the kept order; the photo reports, skipped photos, timings; ``digest``).
+    Written under a temporary name and renamed: a folder at ``path`` is complete."""
+    path = Path(path)
+    tmp = path.parent / f".{path.name}.tmp-{socket.gethostname()}-{os.getpid()}"
+    remove_path(tmp, missing_ok=True)
+    tmp.mkdir(parents=True)
+    try:
+        rows, offset = [], 0
+        order = [(fid, x) for fid in sorted(kept.samples) for x in kept.samples[fid]]
+        for fid, x in order:
+            h, w = x.rgba.shape[:2]
+            rows.append([int(fid), int(x.photo), h, w, offset, float(x.coverage), float(x.mean_incidence_deg),
+                         float(x.mean_gsd_m), float(x.score)])
+            offset += h * w * 4
+        flat = np.lib.format.open_memmap(tmp / "rgba.npy", mode="w+", dtype=np.uint8, shape=(max(offset, 1),))
+        for (_, x), row in zip(order, rows):
+            flat[row[4]:row[4] + x.rgba.size] = np.ascontiguousarray(x.rgba).reshape(-1)
+        flat.flush()
+        del flat
+        photos = [dataclasses.asdict(p) for p in kept.photos]
+        # floats through json's repr: every value read back is the one written
+        (tmp / "samples.json").write_text(json.dumps({
+            "format": SAMPLES_FORMAT, "hash": digest, "samples": rows, "photos": photos, "skipped": kept.skipped,
+            "timings": {k: float(v) for k, v in kept.timings.items()}}) + "\n", encoding="utf-8")
+        remove_path(path, missing_ok=True)
+        os.rename(tmp, path)
+    except BaseException:
+        remove_path(tmp, missing_ok=True)
+        raise
+
+
+def read_samples(path: Path, digest: str):
+    """The pipeline.Resampled that ``save_samples`` wrote to ``path`` if it holds ``digest``, else
+    None. The rgba arrays are read-only views of the memory-mapped rgba.npy."""
+    from ..mosaic import FacadeSample
+    from ..pipeline import PhotoReport, Resampled
+
+    path = Path(path)
+    try:
+        meta = json.loads((path / "samples.json").read_text(encoding="utf-8"))
+        if meta.get("format") != SAMPLES_FORMAT or meta.get("hash") != digest:
+            return None
+        flat = np.load(path / "rgba.npy", mmap_mode="r")
+    except (OSError, ValueError):
+        return None
+    samples: dict[int, list] = {}
+    for fid, photo, h, w, offset, cov, inc, gsd, score in meta["samples"]:
+        rgba = flat[offset:offset + h * w * 4].reshape(h, w, 4)
+        samples.setdefault(int(fid), []).append(FacadeSample(int(photo), rgba, cov, inc, gsd, score))
+    return Resampled(samples, [PhotoReport(**p) for p in meta["photos"]], meta["skipped"], meta["timings"])
+
+
+def load_samples(plan: Plan, k: int, work: Path):
+    """Phase 1's samples of chunk ``k`` (pipeline.Resampled) when kept and current, else None.
+    Every facade of the chunk has its list (a facade no photo serves: an empty one)."""
+    kept = read_samples(_samples_path(Path(work), plan.chunks[k - 1]), plan.hashes[k - 1])
+    if kept is not None:
+        for fid in plan.chunks[k - 1].facades:
+            kept.samples.setdefault(int(fid), [])
+    return kept
 
 
 def stats_are_current(plan: Plan, k: int, work: Path) -> bool:
@@ -145,15 +232,25 @@ def stats_are_current(plan: Plan, k: int, work: Path) -> bool:
 
 
 def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
-                gl=None) -> dict:
+                gl=None, keep_bytes: int | None = None) -> dict:
     """Phase 1 of a balanced city: chunk ``k``'s overlap statistics (balance.overlap_statistics of
-    its samples after the passes that run before balance) -> OUT/balance/K-of-N.npz."""
+    its samples after the passes that run before balance) -> OUT/balance/K-of-N.npz; the samples
+    themselves -> OUT/balance/K-of-N.samples/ (``save_samples``) when they take at most
+    ``keep_bytes`` (default: the photo cache's budget), so that phase 2 need not resample.
+    The samples are written before the statistics: current statistics come with current samples
+    (unless they did not fit)."""
     from ..balance import OverlapStats, overlap_statistics
-    from ..pipeline import bake
+    from ..cache import DEFAULT_BUDGET, parse_bytes
+    from ..pipeline import Resampled, bake
 
     chunk = plan.chunks[k - 1]
     t0 = time.perf_counter()
     skipped: list[dict] = []
+    kept_bytes = 0
+    samples_path = _samples_path(Path(work), chunk)
+    remove_path(samples_path, missing_ok=True)
+    if keep_bytes is None:
+        keep_bytes = photo_cache.budget if photo_cache is not None else parse_bytes(DEFAULT_BUDGET)
     if chunk.facades:
         before = dataclasses.replace(plan.settings, balance=False, consensus=False, blend=False)
         result = bake(plan.scene, before, facade_ids=list(chunk.facades), photo_ids=plan.chunk_photos[k - 1],
@@ -161,6 +258,10 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
                       keep_samples=True)
         stats = overlap_statistics(result.samples, {fid: t.mask for fid, t in result.textures.items()})
         skipped = result.skipped_photos
+        if samples_nbytes(result.samples) <= keep_bytes:
+            save_samples(samples_path, plan.hashes[k - 1],
+                         Resampled(result.samples, result.photos, result.skipped_photos, result.timings))
+            kept_bytes = samples_nbytes(result.samples)
         del result
     else:
         stats = OverlapStats.empty()
@@ -171,7 +272,7 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
              hash=np.array(plan.hashes[k - 1]))
     os.replace(tmp, path)
     return {"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)), "skipped_photos": skipped,
-            "seconds": time.perf_counter() - t0}
+            "kept_bytes": kept_bytes, "seconds": time.perf_counter() - t0}
 
 
 def solve_city_gains(plan: Plan, work: str | Path) -> np.ndarray:
