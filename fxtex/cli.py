@@ -33,7 +33,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or EXIT_OK)
     except FxtexError as exc:
         print(f"fxtex: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return getattr(exc, "exit_status", EXIT_BAD_INPUT)     # errors.WriteError (disk full, ...): 1
     except KeyboardInterrupt:
         print("fxtex: interrupted", file=sys.stderr)
         return 130

@@ -7,8 +7,9 @@
     facades/<id>.png       each baked facade's own texture (only with write_facade_pngs)
     report.json            settings, per facade, per photo, totals, timings, local origin, version
 
-Everything is written into ``.<OUT>.tmp-<pid>`` beside OUT and renamed to OUT at the end; any
-failure removes the temporary folder, so nothing half-written ever carries OUT's name.
+Everything is written into ``.<OUT>.tmp-<host>-<pid>`` beside OUT and renamed to OUT at the end; any
+failure removes the temporary folder, so nothing half-written ever carries OUT's name (a killed
+process's one is removed by the next write of OUT, outdir.clean_leftovers).
 
 UV convention: the facade's chart lies at (layout.x, layout.y) of its page, row 0 at the top;
 a point's atlas texel position is (X, Y) = chart position + ``Facade.world_to_texel`` (col, row).
@@ -22,7 +23,6 @@ import json
 import logging
 import math
 import os
-import shutil
 import struct
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,9 +32,11 @@ import numpy as np
 
 from . import qa
 from .atlas import build_pages
-from .errors import OutputError
+from . import outdir
+from .errors import OutputError, write_error
 from .facades import Facade, orient_faces, triangle_vector_areas
 from .mosaic import NO_PHOTO, FacadeTexture
+from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 
 if TYPE_CHECKING:
     from .pipeline import BakeResult
@@ -70,30 +72,57 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
     """Write the output folder ``out`` of a bake (see the module docstring for its files).
 
     result : what ``pipeline.bake`` returned. out : the folder to create; its parent is created if
-    missing. An existing ``out`` raises OutputError unless ``overwrite``; then the old folder is
-    renamed aside, the new one moved in and the old one deleted. On any error the temporary folder
-    is removed and ``out`` is left as it was; OS errors are raised as OutputError."""
+    missing. An OUT that is, contains or lies inside one of the scene's inputs is refused
+    (outdir.check_out). An existing non-empty ``out`` raises OutputError unless ``overwrite`` and it
+    is an fxtex output holding only fxtex's files (fxtex never deletes what it did not write); then
+    the old folder is renamed aside, the new one moved in and the old one's files deleted. On any
+    error the temporary folder is removed and ``out`` is left as it was; OS errors are raised as
+    OutputError (errors.WriteError, exit 1, for a full disk and the like)."""
     out = Path(out)
-    if out.exists() and not overwrite:
-        raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
+    if out.is_symlink():        # write where it points: replacing the link would leave the target stale
+        out = Path(os.path.realpath(out))
+    outdir.check_out(out, result.scene)
+    replace = _check_replace(out, overwrite)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputError(f"{out.parent}: cannot create the output's parent folder: {exc.strerror or exc}") from exc
-    tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
+        why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output's parent folder: {exc.strerror or exc}"
+        raise OutputError(f"{out.parent}: {why}") from exc
+    outdir.clean_leftovers(out.parent, base=out.name)
+    tmp = out.parent / f".{out.name}.tmp-{outdir.owner_tag()}"
     try:
-        if tmp.exists() or tmp.is_symlink():   # left by an earlier process with our pid
-            remove_path(tmp)
-        tmp.mkdir()
+        try:
+            tmp.mkdir()
+        except OSError as exc:
+            raise OutputError(f"{out}: cannot create the output folder: {exc.strerror or exc}") from exc
         _write_all(result, tmp, write_facade_pngs)
         qa.write_qa_report(tmp)
-        _commit(tmp, out, overwrite)
+        _commit(tmp, out, replace)
     except BaseException as exc:
         remove_path(tmp, missing_ok=True)
         if isinstance(exc, OSError) and not isinstance(exc, OutputError):
-            raise OutputError(f"{out}: cannot write the output folder: {exc}") from exc
+            raise write_error(out, exc, "cannot write the output folder") from exc
         raise
     log.info("wrote %s", out)
+
+
+def _check_replace(out: Path, overwrite: bool) -> bool:
+    """Whether ``out`` exists and is to be replaced; OutputError when it may not be: it exists and
+    not ``overwrite``, or it holds files fxtex did not write, or it is not a folder."""
+    if not (out.exists() or out.is_symlink()):
+        return False
+    if out.is_dir() and not os.listdir(out):
+        return True
+    if not overwrite:
+        raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
+    if not out.is_dir():
+        raise OutputError(f"{out}: exists and is not a folder; fxtex never deletes files it did not write")
+    foreign = outdir.foreign_entries(out)
+    if foreign or not outdir.is_fxtex_output(out):
+        why = f"holds files fxtex did not write ({outdir.describe(foreign)})" if foreign else "is not an fxtex output"
+        raise OutputError(f"{out}: output folder {why}; fxtex never deletes files it did not write, even with "
+                          "--overwrite: move them away or choose another output folder")
+    return True
 
 
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
@@ -131,14 +160,15 @@ def write_report(folder: Path, content: dict) -> None:
     (folder / REPORT_FILE).write_text(text + "\n", encoding="utf-8")
 
 
-def _commit(tmp: Path, out: Path, overwrite: bool) -> None:
-    """Move the finished ``tmp`` to ``out`` (replacing an old ``out`` only when ``overwrite``)."""
+def _commit(tmp: Path, out: Path, replace: bool) -> None:
+    """Move the finished ``tmp`` to ``out`` (replacing an old ``out`` only when ``replace``: its
+    fxtex files are deleted, anything else in it is kept aside and named in a warning)."""
     if not (out.exists() or out.is_symlink()):
         os.rename(tmp, out)
         return
-    if not overwrite:   # appeared while we were writing
+    if not replace:     # appeared while we were writing
         raise OutputError(f"{out}: output folder exists; pass overwrite=True (--overwrite) to replace it")
-    aside = out.parent / f".{out.name}.old-{os.getpid()}"
+    aside = out.parent / f".{out.name}.old-{outdir.owner_tag()}"
     if aside.exists() or aside.is_symlink():
         remove_path(aside)
     os.rename(out, aside)
@@ -148,19 +178,9 @@ def _commit(tmp: Path, out: Path, overwrite: bool) -> None:
         os.rename(aside, out)   # put the old output back
         raise
     try:
-        remove_path(aside)
+        outdir.remove_fxtex_entries(aside)
     except OSError as exc:
         log.warning("%s: could not delete the replaced output: %s", aside, exc)
-
-
-def remove_path(path: Path, missing_ok: bool = False) -> None:
-    """Delete a file or a folder tree (a symlink itself, never its target)."""
-    if path.is_dir() and not path.is_symlink():
-        shutil.rmtree(path, ignore_errors=missing_ok)
-    elif path.exists() or path.is_symlink():
-        path.unlink()
-    elif not missing_ok:
-        raise FileNotFoundError(path)
 
 
 def _png_bytes(rgba: np.ndarray) -> bytes:

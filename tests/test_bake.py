@@ -140,9 +140,14 @@ def test_cli_bake_overwrites_when_asked(synthetic, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     (out / "stale.txt").write_text("old")
-    assert main(["bake", str(synthetic), "-o", str(out), "--overwrite", "--photos",
-                 load_scene(synthetic).photos[0].id]) == 0
-    assert not (out / "stale.txt").exists() and (out / "model.obj").exists()
+    photo = load_scene(synthetic).photos[0].id
+    # fxtex never deletes a file it did not write, even with --overwrite (issue 9.1)
+    assert main(["bake", str(synthetic), "-o", str(out), "--overwrite", "--photos", photo]) == 2
+    assert (out / "stale.txt").read_text() == "old"
+    (out / "stale.txt").unlink()
+    assert main(["bake", str(synthetic), "-o", str(out), "--photos", photo]) == 0
+    assert main(["bake", str(synthetic), "-o", str(out), "--overwrite", "--photos", photo]) == 0
+    assert (out / "model.obj").exists()
 
 
 def test_cli_bake_options_reach_the_settings(synthetic, tmp_path):

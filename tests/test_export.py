@@ -5,6 +5,7 @@ one solid colour per chart, texels supplied by three photos with a few holes."""
 import dataclasses
 import json
 import os
+import socket
 import struct
 
 import numpy as np
@@ -379,9 +380,13 @@ def test_an_existing_output_is_refused_without_overwrite_and_replaced_with_it(tm
     (out / "old.txt").write_text("old")
     with pytest.raises(OutputError, match="exists"):
         write_output(result, out)
+    with pytest.raises(OutputError, match="did not write"):    # fxtex never deletes what it did not write
+        write_output(result, out, overwrite=True)
     assert (out / "old.txt").read_text() == "old"
+    (out / "old.txt").unlink()
     write_output(result, out, overwrite=True)
-    assert not (out / "old.txt").exists() and (out / "model.glb").is_file()
+    write_output(result, out, overwrite=True)                   # an fxtex output is replaced
+    assert (out / "model.glb").is_file()
     assert sorted(os.listdir(tmp_path)) == ["OUT"]          # no temporary or set-aside folder left
 
 
@@ -399,10 +404,10 @@ def test_a_failure_midway_leaves_neither_output_nor_temporary_folder(tmp_path, m
     assert calls and os.listdir(tmp_path) == []
     # with overwrite, a failure keeps the old output as it was
     (tmp_path / "OUT").mkdir()
-    (tmp_path / "OUT" / "old.txt").write_text("old")
+    (tmp_path / "OUT" / "report.json").write_text('{"fxtex_version": "0"}')     # an earlier fxtex output
     with pytest.raises(RuntimeError):
         write_output(result, tmp_path / "OUT", overwrite=True)
-    assert sorted(os.listdir(tmp_path)) == ["OUT"] and os.listdir(tmp_path / "OUT") == ["old.txt"]
+    assert sorted(os.listdir(tmp_path)) == ["OUT"] and os.listdir(tmp_path / "OUT") == ["report.json"]
 
 
 def test_the_temporary_folder_sits_beside_out_with_the_pid_in_its_name(tmp_path, monkeypatch):
@@ -416,7 +421,7 @@ def test_the_temporary_folder_sits_beside_out_with_the_pid_in_its_name(tmp_path,
 
     monkeypatch.setattr(export, "_png_bytes", spy)
     write_output(result, tmp_path / "OUT")
-    assert seen[0] == [f".OUT.tmp-{os.getpid()}"]
+    assert seen[0] == [f".OUT.tmp-{socket.gethostname()}-{os.getpid()}"]
     assert sorted(os.listdir(tmp_path)) == ["OUT"]
 
 

@@ -112,13 +112,14 @@ def test_two_dask_workers_give_the_same_output(scene_dir, unchunked, tmp_path):
 
 def test_a_run_killed_halfway_resumes_to_the_same_output(scene_dir, unchunked, tmp_path):
     out = tmp_path / "out"
+    partial = tmp_path / ".out.fxtex-partial"
     env = dict(os.environ, PYTHONPATH=str(REPO))
     proc = subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(scene_dir), "-o", str(out), "--chunks", "3"],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline and proc.poll() is None:
-            manifest = farm.read_manifest(out) if (out / "manifest.json").exists() else None
+            manifest = farm.read_manifest(partial) if (partial / "manifest.json").exists() else None
             if manifest and manifest.get("entries"):
                 break
             time.sleep(0.005)
@@ -126,14 +127,15 @@ def test_a_run_killed_halfway_resumes_to_the_same_output(scene_dir, unchunked, t
         os.kill(proc.pid, signal.SIGKILL)
     finally:
         proc.wait()
-    done = set(farm.read_manifest(out)["entries"])
-    assert done and not (out / "report.json").exists()
+    done = set(farm.read_manifest(partial)["entries"])
+    assert done and not out.exists()                # a new OUT is built beside it, renamed when complete
     run = run_cli("bake", scene_dir, "-o", out)      # the same command, no extra flag
     assert run.returncode == 0, run.stderr[-3000:]
     for name in done:
         assert f"chunk {name.replace('-of-', '/')}: up to date, skipped" in run.stderr
     assert_same_output(unchunked, out)
     assert not [p for p in (out / "chunks").iterdir() if p.name.startswith(".")]   # no temporary left
+    assert sorted(os.listdir(tmp_path)) == ["out"]
 
 
 def test_a_corrupt_and_a_missing_photo_are_skipped_with_exit_3(scene_dir, tmp_path):
@@ -204,8 +206,8 @@ def test_a_failing_chunk_is_retried_then_reported_and_the_others_complete(scene_
     err = capsys.readouterr().err
     assert len(tries) == farm.CHUNK_RETRIES + 1
     assert "chunk 2/3 failed" in err and "worker lost" in err
-    assert set(farm.read_manifest(out)["entries"]) == {"1-of-3", "3-of-3"}
-    assert not (out / "model.obj").exists()
+    assert set(farm.read_manifest(tmp_path / ".out.fxtex-partial")["entries"]) == {"1-of-3", "3-of-3"}
+    assert not out.exists()         # a new OUT appears when complete; the finished chunks wait beside it
     monkeypatch.setattr(farm.run, "bake_chunk", real)
     assert main(["bake", str(scene_dir), "-o", str(out), "--texel-size", "0.3"]) == 0    # a rerun finishes the job
     assert "chunk 1/3: up to date, skipped" in capsys.readouterr().err

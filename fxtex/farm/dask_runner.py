@@ -9,21 +9,26 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 import os
 import socket
+import threading
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import FxtexError
+from ..errors import FxtexError, GLError, OutputError, SceneError, WriteError, is_permanent, permanent_error
 from ..settings import BakeSettings
-from .chunks import CHUNK_RETRIES, bake_chunk, chunk_stats
-from .manifest import _record_chunk, update_manifest
+from .chunks import BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, bake_chunk, chunk_stats
+from .manifest import LOCKS_DIR, _record_chunk, update_manifest
 from .plan import Plan, Say, plan_bake
 
 if TYPE_CHECKING:
     from .run import FarmSummary
+
+log = logging.getLogger(__name__)
 
 
 def _dask():
@@ -64,7 +69,8 @@ def _bake_on_dask(client, plan: Plan, stale: list[int], work: Path, cache_bytes,
                   say: Say, phase: str = "bake") -> None:
     """The stale chunks as Dask tasks: each worker process loads the scene, keeps one GL context
     and one photo cache across its tasks and writes its chunks into ``work`` itself; only small
-    summaries travel back. A task that raises is retried CHUNK_RETRIES times."""
+    summaries travel back. A task that raises is retried CHUNK_RETRIES times, except for a permanent error (full disk,
+    no permission, bad input), which stops the run at once."""
     _, distributed = _dask()
     spec = {"scene": str(plan.scene_file), "settings": dataclasses.asdict(plan.settings), "n": len(plan.chunks),
             "facades": plan.facade_filter, "photos": plan.photo_filter, "work": str(Path(work).resolve()),
@@ -73,11 +79,17 @@ def _bake_on_dask(client, plan: Plan, stale: list[int], work: Path, cache_bytes,
     futures = {}
     for k in stale:
         digest = plan.hashes[k - 1] if phase == "stats" else plan.digest(k)
+        _tries_file(work, phase, plan.chunks[k - 1].name).unlink(missing_ok=True)
         f = client.submit(_chunk_task, dict(spec, k=k, hash=digest), retries=CHUNK_RETRIES,
                           pure=False, key=f"fxtex-{phase}-{k}-of-{len(plan.chunks)}-{digest[:12]}")
         futures[f] = plan.chunks[k - 1]
     for f in distributed.as_completed(list(futures)):
         chunk = futures[f]
+        if f.status == "finished" and f.result().get("permanent"):     # not retried: stop the run
+            client.cancel(list(futures))
+            s = f.result()
+            raise {"SceneError": SceneError, "WriteError": WriteError, "OutputError": OutputError}.get(
+                s["error_type"], FxtexError)(s["message"])
         if f.status == "finished" and phase == "stats":
             s = f.result()
             summary.add_skipped(s)
@@ -93,15 +105,71 @@ def _bake_on_dask(client, plan: Plan, stale: list[int], work: Path, cache_bytes,
         else:
             exc = f.exception()
             summary.failed.append((chunk.name, f"{type(exc).__name__}: {exc}"))
-            say(f"chunk {chunk.label}: failed after {CHUNK_RETRIES + 1} tries: {type(exc).__name__}: {exc}")
+            n = _tries(work, phase, chunk.name)     # the starts the workers recorded, not the retry setting
+            tries = f"after {n} tr{'y' if n == 1 else 'ies'}" if n else "before it started"
+            say(f"chunk {chunk.label}: failed {tries}: {type(exc).__name__}: {exc}")
+
+
+def _tries_file(work, phase: str, name: str) -> Path:
+    return Path(work) / LOCKS_DIR / f"{phase}-{name}.tries"
+
+
+def _tries(work, phase: str, name: str) -> int:
+    try:
+        return len(_tries_file(work, phase, name).read_text(encoding="utf-8").splitlines())
+    except OSError:
+        return 0
 
 
 #: per worker process: the plan of the job it last ran and its photo cache
 _WORKER: dict = {}
+#: per worker process: the one thread that runs chunk tasks (its GL context is current there only)
+_GL_POOL: ThreadPoolExecutor | None = None
+_GL_POOL_LOCK = threading.Lock()
+
+
+def _gl_thread() -> ThreadPoolExecutor:
+    """The worker process's GL thread, started on first use. A process has one OpenGL context, and
+    a context is current in one thread: a Dask worker with several threads would run chunk tasks in
+    any of them ("cannot create buffer"); they take turns on this thread instead."""
+    global _GL_POOL
+    with _GL_POOL_LOCK:
+        if _GL_POOL is None:
+            _GL_POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-gl")
+            try:
+                from distributed import get_worker
+
+                threads = int(get_worker().state.nthreads)
+            except Exception:       # noqa: BLE001 - not in a worker, or another distributed version
+                threads = 1
+            if threads > 1:
+                log.warning("this Dask worker has %d threads; fxtex chunk tasks take turns on one of them (a "
+                            "process has one OpenGL context, usable from one thread): for chunks in parallel start "
+                            "workers with --nthreads 1 and more processes (--nworkers N)", threads)
+    return _GL_POOL
 
 
 def _chunk_task(spec: dict) -> dict:
-    """One Dask task: bake chunk spec["k"] into spec["work"] (runs in a worker process)."""
+    """One Dask task: bake chunk spec["k"] into spec["work"] (runs in a worker process, on its GL
+    thread). A permanent failure (full disk, no permission, bad input) comes back as
+    {"permanent": True, "error_type", "message"} so that Dask does not retry it."""
+    name = f"{spec['k']}-of-{spec['n']}"
+    try:        # the driver reports the true number of tries from these lines
+        with open(_tries_file(spec["work"], spec["phase"], name), "a", encoding="utf-8") as f:
+            f.write(f"{socket.gethostname()}:{os.getpid()}\n")
+    except OSError:
+        pass
+    try:
+        return _gl_thread().submit(_run_task, spec).result()
+    except Exception as exc:        # noqa: BLE001 - sorted into retried and not
+        if is_permanent(exc) or (isinstance(exc, FxtexError) and not isinstance(exc, GLError)):
+            err = permanent_error(exc, Path(spec["work"]) / (BALANCE_DIR if spec["phase"] == "stats" else CHUNK_DIR)
+                                  ) if is_permanent(exc) else exc
+            return {"permanent": True, "error_type": type(err).__name__, "message": str(err)}
+        raise
+
+
+def _run_task(spec: dict) -> dict:
     from ..cache import PhotoCache, parse_bytes
 
     key = json.dumps({k: spec[k] for k in ("scene", "settings", "n", "facades", "photos")}, sort_keys=True)

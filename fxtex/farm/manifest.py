@@ -1,26 +1,45 @@
-"""Render farm, OUT's manifest: OUT/manifest.json, read and updated under a lock, and what OUT is.
+"""Render farm, OUT's record and its locks: manifest.json, chunk claims, run and merge locks, what OUT is.
 
-Takes the work folder, a Plan and chunk summaries. Gives manifest.json (scene, N, settings, filters,
-per finished chunk the hash of its inputs, the hash of the last merge), rewritten atomically under
-an exclusive flock of OUT/.manifest.lock, and _claim's verdict on an existing OUT (new, resume,
-replace).
+Takes the work folder (OUT, or the partial folder a new OUT is built in), a Plan and chunk
+summaries. Gives:
+    manifest.json           scene, N, settings, filters, per finished chunk the hash of its inputs,
+                            the hash of the last merge and the files it wrote; rewritten atomically
+                            under an exclusive flock of OUT/.manifest.lock
+    .locks/<phase>-K-of-N.lock  a chunk's claim: {"host", "pid", "time"}, created with O_EXCL under
+                            the manifest lock; one process bakes a chunk at a time; a claim whose
+                            holder is dead (this host) or silent for STALE_S (another host: the
+                            holder touches it every HEARTBEAT_S) is taken over
+    .locks/run-HOST-PID.lock    one per live run of the folder (so nobody deletes it under a run)
+    .locks/merge.flock      held (flock) while a merge writes into the folder and swaps it in
+    _claim                  what an existing OUT is: new, resume, replace (or OutputError)
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import fcntl
 import json
+import logging
 import os
-import socket
+import threading
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
-from ..errors import OutputError
+from .. import outdir
+from ..errors import OutputError, write_error
 from .plan import MANIFEST_FORMAT, Plan
+
+log = logging.getLogger(__name__)
 
 MANIFEST_FILE = "manifest.json"
 LOCK_FILE = ".manifest.lock"
+LOCKS_DIR = ".locks"
+MERGE_LOCK = "merge.flock"
+#: a claim's holder touches its lock file this often (seconds) ...
+HEARTBEAT_S = 30.0
+#: ... and a claim of another host untouched this long is taken over (its holder is gone)
+STALE_S = 600.0
 
 
 # --------------------------------------------------------------------------- manifest and OUT
@@ -35,22 +54,181 @@ def read_manifest(out: Path) -> dict | None:
     return m if isinstance(m, dict) and m.get("format") == MANIFEST_FORMAT else None
 
 
-def update_manifest(work: Path, change: Callable[[dict], None]) -> dict:
-    """Read, ``change`` and atomically rewrite OUT/manifest.json under an exclusive lock (farm
-    tasks of one OUT may finish at once on several nodes)."""
-    work = Path(work)
-    work.mkdir(parents=True, exist_ok=True)
-    with open(work / LOCK_FILE, "a+") as lock:
+@contextlib.contextmanager
+def _manifest_locked(work: Path) -> Iterator[None]:
+    """The exclusive flock of work/.manifest.lock (manifest updates and chunk claims)."""
+    try:
+        lock = open(Path(work) / LOCK_FILE, "a+")
+    except OSError as exc:
+        raise write_error(Path(work) / LOCK_FILE, exc) from exc
+    with lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         try:
-            m = read_manifest(work) or {}
-            change(m)
-            tmp = work / f".{MANIFEST_FILE}.tmp-{socket.gethostname()}-{os.getpid()}"
-            tmp.write_text(json.dumps(m, indent=1, allow_nan=False) + "\n", encoding="utf-8")
-            os.replace(tmp, work / MANIFEST_FILE)
+            yield
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def update_manifest(work: Path, change: Callable[[dict], None], create: bool = False) -> dict:
+    """Read, ``change`` and atomically rewrite OUT/manifest.json under an exclusive lock (farm
+    tasks of one OUT may finish at once on several nodes). ``create``: make the folder first (else
+    a folder that is gone, renamed into place by another run, stays gone: OutputError)."""
+    work = Path(work)
+    if create:
+        try:
+            work.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output folder: {exc.strerror or exc}"
+            raise OutputError(f"{work}: {why}") from exc
+    with _manifest_locked(work):
+        m = read_manifest(work) or {}
+        change(m)
+        tmp = work / f".{MANIFEST_FILE}.tmp-{outdir.owner_tag()}"
+        try:
+            tmp.write_text(json.dumps(m, indent=1, allow_nan=False) + "\n", encoding="utf-8")
+            os.replace(tmp, work / MANIFEST_FILE)
+        except OSError as exc:
+            outdir.remove_path(tmp, missing_ok=True)
+            raise write_error(work / MANIFEST_FILE, exc) from exc
     return m
+
+
+# --------------------------------------------------------------------------- locks
+
+
+_held: dict[str, float] = {}        # lock files this process holds -> when it last touched them
+_held_lock = threading.Lock()
+_beat: threading.Thread | None = None
+
+
+def _heartbeat() -> None:
+    while True:
+        time.sleep(HEARTBEAT_S)
+        with _held_lock:
+            paths = list(_held)
+        for p in paths:
+            try:
+                os.utime(p)
+            except OSError:     # released meanwhile, or its folder renamed into place
+                pass
+
+
+def _hold(path: Path) -> None:
+    global _beat
+    with _held_lock:
+        _held[str(path)] = time.time()
+        if _beat is None:
+            _beat = threading.Thread(target=_heartbeat, name="fxtex-claims", daemon=True)
+            _beat.start()
+
+
+def _read_holder(path: Path) -> dict | None:
+    try:
+        h = json.loads(Path(path).read_text(encoding="utf-8"))
+        return h if isinstance(h, dict) and "pid" in h else None
+    except (OSError, ValueError):
+        return None
+
+
+def holder_of(path: Path) -> dict | None:
+    """The live holder {"host", "pid", "time"} of lock file ``path``; None when it is free or its
+    holder is gone (dead process of this host, or silent for STALE_S)."""
+    h = _read_holder(path)
+    if h is None:
+        try:        # being written (O_EXCL then write): young means held
+            return {"host": "?", "pid": -1} if time.time() - os.stat(path).st_mtime < STALE_S else None
+        except OSError:
+            return None
+    if h.get("host") == outdir.HOST:
+        return h if outdir.owner_alive(None, int(h["pid"])) else None
+    try:
+        age = time.time() - os.stat(path).st_mtime
+    except OSError:
+        return None
+    return h if age < STALE_S else None
+
+
+def _is_mine(h: dict | None) -> bool:
+    return h is not None and h.get("host") == outdir.HOST and int(h.get("pid", -1)) == os.getpid()
+
+
+def describe_holder(h: dict) -> str:
+    return f"{h.get('host')}:{h.get('pid')}"
+
+
+def claim(work: Path, name: str) -> dict | None:
+    """Claim ``name`` (e.g. "bake-2-of-4") in ``work``: None when this process holds it now, else
+    the live holder's {"host", "pid", "time"}. A gone holder's claim is taken over."""
+    path = Path(work) / LOCKS_DIR / f"{name}.lock"
+    try:
+        path.parent.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise write_error(path.parent, exc) from exc
+    me = json.dumps({"host": outdir.HOST, "pid": os.getpid(), "time": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    with _manifest_locked(work):    # one claimer at a time: no two take over the same stale claim
+        h = holder_of(path)
+        if h is not None and not _is_mine(h):
+            return h
+        old = _read_holder(path)
+        try:
+            if path.exists():
+                if old is not None and not _is_mine(old):
+                    log.info("%s: taking over the claim of %s (gone)", path, describe_holder(old))
+                path.unlink()
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            with os.fdopen(fd, "w") as f:
+                f.write(me + "\n")
+        except OSError as exc:
+            raise write_error(path, exc) from exc
+    _hold(path)
+    return None
+
+
+def release(work: Path, name: str) -> None:
+    """Give up this process's claim ``name`` of ``work`` (nothing when it is not ours)."""
+    path = Path(work) / LOCKS_DIR / f"{name}.lock"
+    with _held_lock:
+        _held.pop(str(path), None)
+    if _is_mine(_read_holder(path)):
+        try:
+            path.unlink()
+        except OSError:
+            pass
+
+
+def register_run(work: Path) -> str:
+    """Mark ``work`` as in use by this process (.locks/run-HOST-PID.lock); returns the claim's name."""
+    name = f"run-{outdir.owner_tag()}"
+    claim(work, name)
+    return name
+
+
+def live_runs(work: Path) -> list[dict]:
+    """The other live processes that registered a run in ``work``."""
+    found = []
+    for p in sorted((Path(work) / LOCKS_DIR).glob("run-*.lock")):
+        h = holder_of(p)
+        if h is not None and not _is_mine(h):
+            found.append(h)
+    return found
+
+
+@contextlib.contextmanager
+def merge_lock(work: Path) -> Iterator[None]:
+    """Exclusive flock of work/.locks/merge.flock while a merge writes into ``work`` (two merges of
+    one OUT at once: the second waits, then finds the output up to date)."""
+    path = Path(work) / LOCKS_DIR / MERGE_LOCK
+    try:
+        path.parent.mkdir(exist_ok=True)
+        lock = open(path, "a+")
+    except OSError as exc:
+        raise write_error(path, exc) from exc
+    with lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 def _init_manifest(plan: Plan, facade_pngs: bool) -> Callable[[dict], None]:
@@ -74,18 +252,40 @@ def _record_chunk(summary: dict) -> Callable[[dict], None]:
     return change
 
 
-def _claim(out: Path, scene_file: Path, overwrite: bool) -> tuple[str, dict | None]:
-    """What OUT is: ("new", None), ("resume", manifest) for a farm OUT of this scene, or
-    ("replace", manifest or None) for anything else when overwrite (else OutputError)."""
+def _claim(out: Path, scene_file: Path, overwrite: bool, scene=None) -> tuple[str, dict | None]:
+    """What OUT is: ("new", None) absent or an empty folder; ("resume", manifest) a farm OUT of this
+    scene; ("replace", manifest or None) with ``overwrite``, an fxtex output (farm manifest or
+    report.json) holding only fxtex's files. OutputError for anything else, and (when ``scene`` is
+    given) for an OUT that is, contains or lies inside one of the scene's inputs (outdir.check_out).
+    fxtex never deletes files it did not write: a folder holding any is refused, even with overwrite,
+    except that a farm OUT of this scene is resumed around them."""
+    if scene is not None:
+        outdir.check_out(out, scene)
+    if out.parent.is_dir():     # what killed runs left beside OUT (.OUT.tmp-*, .OUT.old-*)
+        outdir.clean_leftovers(out.parent, base=out.name)
     if not (out.exists() or out.is_symlink()):
         return "new", None
-    manifest = read_manifest(out) if out.is_dir() else None
-    if manifest is not None and manifest.get("scene") == str(scene_file):
-        return ("replace" if overwrite else "resume"), manifest
-    if manifest is None and out.is_dir() and not any(out.iterdir()):
-        return "new", None
+    if not out.is_dir():
+        raise OutputError(f"{out}: exists and is not a folder; fxtex never deletes files it did not write")
+    manifest = read_manifest(out)
+    same = manifest is not None and manifest.get("scene") == str(scene_file)
+    if same and not overwrite:
+        return "resume", manifest
+    try:
+        if not os.listdir(out):
+            return "new", None
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot read the output folder: {exc.strerror or exc}") from exc
+    what = ("holds no fxtex manifest" if manifest is None
+            else "holds the farm manifest of another scene" + ("" if same else f" ({manifest.get('scene')})"))
+    if same:
+        what = "holds this scene's farm output"
+    foreign = outdir.foreign_entries(out)
+    if foreign or not outdir.is_fxtex_output(out):
+        raise OutputError(f"{out}: output folder {what} and files fxtex did not write "
+                          f"({outdir.describe(foreign) or 'and no fxtex report.json'}); fxtex never deletes files it did not write, even with "
+                          "--overwrite: move them away or choose another output folder")
     if not overwrite:
-        what = (f"holds the farm manifest of another scene ({manifest.get('scene')})" if manifest is not None
-                else "exists and holds no fxtex manifest")
-        raise OutputError(f"{out}: output folder {what}; pass --overwrite to replace it")
+        raise OutputError(f"{out}: output folder {what if manifest is not None else 'holds another fxtex bake'}; "
+                          "pass --overwrite to replace it")
     return "replace", manifest

@@ -10,27 +10,44 @@ import hashlib
 import json
 import logging
 import os
-import socket
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import OutputError
-from ..export import remove_path
+from .. import outdir
+from ..errors import OutputError, write_error
+from ..outdir import remove_path
 from ..settings import BakeSettings
 from .chunks import CHUNK_DIR, TEXTURES_FILE, _read_chunk_info, chunk_is_current, solve_city_gains, stats_are_current
-from .manifest import MANIFEST_FILE, read_manifest, update_manifest
+from .manifest import MANIFEST_FILE, merge_lock, read_manifest, update_manifest
 from .plan import Plan, Say, plan_bake
 
 log = logging.getLogger(__name__)
 
 
-def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> dict:
+def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info, _locked: bool = False) -> dict:
     """``fxtex merge OUT``: assemble OUT's chunks into model.obj/mtl, atlas pages, model.glb and
     report.json (same packing and texels as one unchunked bake). Every chunk must be present and
-    current (OutputError naming those that are not). Pages are built and written one at a time.
-    Returns report.json's totals plus "skipped" (the photos skipped as unreadable)."""
+    current (OutputError naming those that are not). Pages are built and written one at a time,
+    under OUT's merge lock (two merges at once: the second finds OUT up to date). Returns
+    report.json's totals plus "skipped" (the photos skipped as unreadable). A full disk: WriteError
+    (exit 1), OUT's files as they were."""
+    out = Path(out)
+    if _locked:
+        return _merge(out, plan, say)
+    manifest = read_manifest(out)
+    if manifest is None:
+        raise OutputError(f"{out}: no fxtex farm manifest ({MANIFEST_FILE}); bake into it with --chunk K/N first")
+    if plan is None:
+        plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
+                         facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+    outdir.check_out(out, plan.scene)      # before the lock file: nothing is written into a scene
+    with merge_lock(out):
+        return _merge(out, plan, say)
+
+
+def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     from .. import qa
     from ..export import (GLB_FILE, MTL_FILE, OBJ_FILE, REPORT_FILE, _png_bytes, facade_report,
                          report_from_entries, write_model_files, write_report)
@@ -44,6 +61,8 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
     if plan is None:
         plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
                          facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+    outdir.check_out(out, plan.scene)
+    outdir.clean_leftovers(out, base="merge", whole=True)      # a killed merge's temporary folder
     problems = []
     infos = []
     if plan.needs_gains and plan.gains is None:
@@ -94,10 +113,10 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
 
     npz = [np.load(out / CHUNK_DIR / c.name / TEXTURES_FILE) for c in plan.chunks]
     try:
-        tmp = out / f".merge.tmp-{socket.gethostname()}-{os.getpid()}"
-        remove_path(tmp, missing_ok=True)
-        tmp.mkdir()
+        tmp = out / f".merge.tmp-{outdir.owner_tag()}"
         try:
+            remove_path(tmp, missing_ok=True)
+            tmp.mkdir()
             lay = plan.layout
             g = int(lay.gutter)
 
@@ -139,14 +158,26 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info) -> 
             for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, qa.REPORT_HTML]:
                 os.replace(tmp / name, out / name)
             os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
+        except OSError as exc:
+            if isinstance(exc, OutputError):
+                raise
+            raise write_error(getattr(exc, "filename", None) or out, exc, "cannot write the merged output") from exc
         finally:
             remove_path(tmp, missing_ok=True)
     finally:
         for z in npz:
             z.close()
 
+    written = ([OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, REPORT_FILE, qa.REPORT_HTML,
+                                                                                     qa.QA_FOLDER]
+               + (["facades"] if manifest.get("facade_pngs") else []))
+
     def done(m: dict) -> None:
         m["merged"] = merged
+        for chunk, info in zip(plan.chunks, infos):     # a concurrent run's chunk may not be recorded yet
+            m.setdefault("entries", {}).setdefault(chunk.name, {
+                "hash": info["hash"], "facades": len(chunk.facades), "photos": len(info["photos"]), "finished": None})
+        m["files"] = written        # what fxtex wrote here: --overwrite deletes these, nothing else
     update_manifest(out, done)
     say(f"merge: {len(plan.chunks)} chunks -> {out} ({len(lay.page_sizes)} atlas pages) in "
         f"{time.perf_counter() - t0:.1f} s")

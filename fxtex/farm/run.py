@@ -13,16 +13,18 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import FxtexError, OutputError
-from ..export import remove_path
+from .. import outdir
+from ..errors import FxtexError, OutputError, is_permanent, permanent_error, write_error
+from ..outdir import remove_path
 from ..scene import Scene
 from ..settings import BakeSettings
-from .chunks import (CHUNK_DIR, CHUNK_RETRIES, _read_chunk_info, bake_chunk, chunk_is_current, chunk_stats,
-                     solve_city_gains, stats_are_current)
+from .chunks import (BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, _read_chunk_info, bake_chunk, chunk_is_current,
+                     chunk_stats, solve_city_gains, stats_are_current)
 from .dask_runner import _bake_on_dask, _close_client, _dask_client
-from .manifest import _claim, _init_manifest, _record_chunk, update_manifest
+from .manifest import (LOCKS_DIR, _claim, _init_manifest, _record_chunk, claim, describe_holder, holder_of, live_runs,
+                       merge_lock, read_manifest, register_run, release, update_manifest)
 from .merge import merge
-from .plan import Plan, Progress, Say, plan_bake, scene_file_of
+from .plan import MANIFEST_FORMAT, Plan, Progress, Say, load_scene_lenient, plan_bake, scene_file_of
 
 log = logging.getLogger(__name__)
 
@@ -86,18 +88,21 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
     t0 = time.perf_counter()
     if not 1 <= k <= n:
         raise FxtexError(f"--chunk {k}/{n}: K must be between 1 and N")
-    out = Path(out)
+    out = _real_out(out)
+    if scene is None:
+        scene, load_skipped = load_scene_lenient(scene_path)
     scene_file = scene_file_of(scene_path)
-    state, manifest = _claim(out, scene_file, overwrite)
+    state, manifest = _claim(out, scene_file, overwrite, scene)
     same_scene = manifest is not None and manifest.get("scene") == str(scene_file)
     if same_scene and manifest.get("chunks") != n and not overwrite:
         raise OutputError(f"{out}: was split into {manifest.get('chunks')} chunks, not {n}; pass --overwrite "
                           "to start again with the new split")
     if state == "replace" and not same_scene:
-        remove_path(out)        # another scene's or a foreign OUT: give --overwrite to one task only
+        outdir.remove_fxtex_entries(out)    # another scene's fxtex OUT (_claim refused one with others' files)
     plan = plan_bake(scene_path, settings, n, facade_ids=facade_ids, photo_ids=photo_ids, scene=scene,
                      load_skipped=load_skipped)
-    update_manifest(out, _init_manifest(plan, facade_pngs))
+    update_manifest(out, _init_manifest(plan, facade_pngs), create=True)
+    _clean_work(out)
     if same_scene and manifest.get("chunks") != n:
         for old in (out / CHUNK_DIR).glob("*-of-*"):
             if not old.name.endswith(f"-of-{n}"):
@@ -151,16 +156,18 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     per Dask worker). A chunk that still fails after CHUNK_RETRIES retries is reported in
     ``failed``; the others complete, and OUT is not merged (a replaced OUT is left as it was)."""
     t0 = time.perf_counter()
-    out = Path(out)
+    out = _real_out(out)
+    if scene is None:
+        scene, load_skipped = load_scene_lenient(scene_path)
     scene_file = scene_file_of(scene_path)
-    state, manifest = _claim(out, scene_file, overwrite)
+    state, manifest = _claim(out, scene_file, overwrite, scene)
     work = out
-    if state == "replace":
-        work = out.parent / f".{out.name}.tmp-{os.getpid()}"
-        remove_path(work, missing_ok=True)
-    if chunks is None and state == "resume":
+    if state != "resume":       # a new or replaced OUT is built beside it and renamed at the end
+        work, manifest = _open_partial(out, scene_file)
+    if chunks is None and manifest is not None:
         chunks = manifest.get("chunks")
     client = cluster = None
+    run_name = register_run(work)
     try:
         slots = 1
         if scheduler:       # an existing cluster: at least one chunk per worker thread
@@ -171,10 +178,8 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         plan = plan_bake(scene_path, settings, chunks, facade_ids=facade_ids, photo_ids=photo_ids, scene=scene,
                          load_skipped=load_skipped, min_chunks=slots)
         n = len(plan.chunks)
-        update_manifest(work, _init_manifest(plan, facade_pngs))
-        for old in (work / CHUNK_DIR).glob("*") if (work / CHUNK_DIR).is_dir() else ():
-            if not old.name.endswith(f"-of-{n}") or old.name.startswith("."):
-                remove_path(old, missing_ok=True)       # another split's chunks, or left by a killed run
+        update_manifest(work, _init_manifest(plan, facade_pngs), create=True)
+        _clean_work(work, n)
         summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
         if plan.needs_gains:        # phase 1: every chunk's colour statistics, then the city's gains
             todo = [c.k for c in plan.chunks if not stats_are_current(plan, c.k, work)]
@@ -183,8 +188,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
                 client, cluster = _run_chunks(plan, todo, work, workers, scheduler, client, cluster,
                                               photo_cache_bytes, summary, progress, say, phase="stats")
             if summary.failed:
-                if work != out:
-                    remove_path(work, missing_ok=True)
+                _keep_partial(work, out, say)
                 summary.seconds = time.perf_counter() - t0
                 return summary
             solve_city_gains(plan, work)
@@ -200,23 +204,30 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         if stale:
             client, cluster = _run_chunks(plan, stale, work, workers, scheduler, client, cluster, photo_cache_bytes,
                                           summary, progress, say, phase="bake")
-        if summary.failed:      # not merged; the finished chunks stay for a rerun (unless OUT was to be replaced)
-            if work != out:
-                remove_path(work, missing_ok=True)
+        if summary.failed:      # not merged; the finished chunks stay for a rerun of the same command
+            _keep_partial(work, out, say)
             summary.seconds = time.perf_counter() - t0
             return summary
-        totals = merge(work, plan=plan, say=say)
+        totals = _merge_into(plan, work, out, say)
         summary.facades, summary.texels = totals["facades"], totals["texels"]
         summary.covered, summary.photos = totals["covered_texels"], totals["photos"]
         summary.skipped_photos = totals["skipped"]
         summary.merged = True
-        if work != out:
-            _replace(work, out)
-    except BaseException:
-        if work != out:
-            remove_path(work, missing_ok=True)
-        raise
+    except BaseException as exc:
+        if not (isinstance(exc, Exception) and _finished_elsewhere(work, out, scene_file)):
+            if work != out:
+                _abandon_partial(work, out, say)
+            raise
+        # another run of the same command completed the partial folder and renamed it to OUT under us
+        say(f"{out}: finished by another run of the same command")
+        totals = merge(out, say=say)
+        summary = FarmSummary(out, int(read_manifest(out)["chunks"]), facades=totals["facades"], texels=totals["texels"],
+                              covered=totals["covered_texels"], photos=totals["photos"], skipped_photos=totals["skipped"],
+                              merged=True)
     finally:
+        release(work, run_name)
+        if work != out:
+            release(out, run_name)      # the partial was renamed to OUT with our run's lock file in it
         if client is not None:
             _close_client(client, cluster)
     summary.seconds = time.perf_counter() - t0
@@ -225,26 +236,230 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
 
 def _run_chunks(plan, todo, work, workers, scheduler, client, cluster, cache_bytes, summary, progress, say, phase):
     """One phase ("stats" or "bake") of the chunks ``todo``, here or on Dask (a local cluster is
-    started only when there is work for it). Returns the client and cluster, for later phases."""
-    if workers or scheduler:
-        if client is None:
-            client, cluster = _dask_client(workers, scheduler, say)
-        _bake_on_dask(client, plan, todo, work, cache_bytes, summary, say, phase)
-    else:
-        _bake_here(plan, todo, work, cache_bytes, summary, progress, say, phase)
+    started only when there is work for it). Returns the client and cluster, for later phases.
+
+    Each chunk is claimed first (manifest.claim, a lock file per chunk): one that another live run
+    of the same OUT holds is left to it and waited for, one whose holder is gone is taken over, so
+    concurrent runs bake every chunk once between them."""
+    pending = list(todo)
+    told: set[int] = set()
+    while pending and Path(work).is_dir():
+        mine, theirs = [], {}
+        for k in pending:
+            name = _claim_name(plan, k, phase)
+            holder = None if _phase_done(plan, k, work, phase) else claim(work, name)
+            if holder is None and _phase_done(plan, k, work, phase):    # finished by another run meanwhile
+                release(work, name)
+                _done_elsewhere(plan, k, phase, summary, say)
+            elif holder is None:
+                mine.append(k)
+            else:
+                theirs[k] = holder
+        if mine:
+            try:
+                if workers or scheduler:
+                    if client is None:
+                        client, cluster = _dask_client(workers, scheduler, say)
+                    _bake_on_dask(client, plan, mine, work, cache_bytes, summary, say, phase)
+                else:
+                    _bake_here(plan, mine, work, cache_bytes, summary, progress, say, phase)
+            finally:
+                for k in mine:
+                    release(work, _claim_name(plan, k, phase))
+        for k, holder in theirs.items():
+            if k not in told:
+                told.add(k)
+                say(f"chunk {plan.chunks[k - 1].label}: {'baked' if phase == 'bake' else 'measured'} by another run "
+                    f"({describe_holder(holder)}); waiting for it")
+        pending = _wait_for_others(plan, sorted(theirs), work, phase, summary, say)
     return client, cluster
 
 
-def _replace(work: Path, out: Path) -> None:
-    aside = out.parent / f".{out.name}.old-{os.getpid()}"
-    remove_path(aside, missing_ok=True)
-    os.rename(out, aside)
+def _claim_name(plan: Plan, k: int, phase: str) -> str:
+    return f"{phase}-{plan.chunks[k - 1].name}"
+
+
+def _phase_done(plan: Plan, k: int, work: Path, phase: str) -> bool:
+    if phase == "stats":
+        return stats_are_current(plan, k, work)
+    return chunk_is_current(work, plan.chunks[k - 1], plan.digest(k))
+
+
+def _done_elsewhere(plan: Plan, k: int, phase: str, summary: FarmSummary, say: Say) -> None:
+    if phase == "bake":
+        say(f"chunk {plan.chunks[k - 1].label}: baked by another run")
+        summary.up_to_date.append(plan.chunks[k - 1].name)
+
+
+def _wait_for_others(plan: Plan, ks: list[int], work: Path, phase: str, summary: FarmSummary, say: Say,
+                     poll_s: float = 0.5) -> list[int]:
+    """Wait until each chunk of ``ks`` that another run claimed is done, or its claim is given up
+    or gone stale (then it is returned, for this run to take over)."""
+    left, again = list(ks), []
+    while left and work.is_dir():       # gone: another run finished and renamed it (run_bake sees to it)
+        for k in list(left):
+            if _phase_done(plan, k, work, phase):
+                _done_elsewhere(plan, k, phase, summary, say)
+                left.remove(k)
+            elif holder_of(work / LOCKS_DIR / f"{_claim_name(plan, k, phase)}.lock") is None:
+                left.remove(k)
+                again.append(k)
+        if left:
+            time.sleep(poll_s)
+    return again
+
+
+# --------------------------------------------------------------------------- OUT's folders
+
+
+PARTIAL_SUFFIX = ".fxtex-partial"
+
+
+def partial_path(out: Path) -> Path:
+    """Where a new or replaced OUT is built: ``.<OUT>.fxtex-partial`` beside it (one per OUT, so
+    the same command finds it again after a failure and resumes its finished chunks)."""
+    return out.parent / f".{out.name}{PARTIAL_SUFFIX}"
+
+
+def _real_out(out: str | Path) -> Path:
+    out = Path(out)
+    return Path(os.path.realpath(out)) if out.is_symlink() else out     # write where a link points
+
+
+def _open_partial(out: Path, scene_file: Path) -> tuple[Path, dict | None]:
+    """The partial folder of ``out``, created; with the manifest of an unfinished run of this
+    scene when there is one (resumed). Another scene's or an unreadable one, of no live run, is
+    removed (only fxtex's files); the leftovers of killed runs beside OUT are removed."""
+    work = partial_path(out)
     try:
-        os.rename(work, out)
-    except BaseException:
-        os.rename(aside, out)
-        raise
-    remove_path(aside, missing_ok=True)
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output's parent folder: {exc.strerror or exc}"
+        raise OutputError(f"{out.parent}: {why}") from exc
+    outdir.clean_leftovers(out.parent, base=out.name)
+    for _ in range(100):        # a partial another run has just made: its manifest comes next
+        if not (work.is_dir() and read_manifest(work) is None and time.time() - work.stat().st_mtime < 30):
+            break
+        time.sleep(0.05)
+    if work.exists() or work.is_symlink():
+        manifest = read_manifest(work) if work.is_dir() else None
+        if manifest is not None and manifest.get("scene") == str(scene_file):
+            log.info("resuming the unfinished run in %s", work)
+            return work, manifest
+        others = live_runs(work) if work.is_dir() else []
+        if others:
+            raise OutputError(f"{work}: another fxtex run ({describe_holder(others[0])}) is building {out} from "
+                              "another scene; wait for it to end")
+        if work.is_dir() and not work.is_symlink():
+            kept = outdir.remove_fxtex_entries(work)
+            if kept:
+                raise OutputError(f"{work}: holds files fxtex did not write ({outdir.describe(kept)}); "
+                                  "move them away")
+        else:
+            remove_path(work)
+    try:
+        work.mkdir()
+    except FileExistsError:     # a run of the same command started at the same time
+        pass
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot create the output folder: {exc.strerror or exc}") from exc
+
+    def mark(m: dict) -> None:  # at once: a run of the same command starting now joins instead of refusing
+        if not m:
+            m.update(format=MANIFEST_FORMAT, scene=str(scene_file))
+    return work, update_manifest(work, mark)
+
+
+def _clean_work(work: Path, n: int | None = None) -> None:
+    """Remove what killed runs left in ``work``: fxtex's temporary names whose owner is gone (a
+    merge's, the manifest's, chunks' and statistics'), and with ``n`` another split's chunks."""
+    outdir.clean_leftovers(work, whole=True)
+    for sub in (CHUNK_DIR, BALANCE_DIR):
+        if (work / sub).is_dir():
+            outdir.clean_leftovers(work / sub, whole=True)
+    if n is not None and (work / CHUNK_DIR).is_dir():
+        for old in (work / CHUNK_DIR).glob("*"):
+            if not old.name.startswith(".") and not old.name.endswith(f"-of-{n}"):
+                remove_path(old, missing_ok=True)       # another split's chunks
+
+
+def _finished_elsewhere(work: Path, out: Path, scene_file: Path) -> bool:
+    """The partial folder ``work`` is gone and OUT is a merged farm output of this scene."""
+    m = read_manifest(out) if work != out and not work.exists() else None
+    return m is not None and m.get("scene") == str(scene_file) and bool(m.get("merged"))
+
+
+def _resumable(work: Path) -> int:
+    """How many finished chunks (or colour statistics) ``work`` holds."""
+    m = read_manifest(work) or {}
+    return len(m.get("entries") or {}) + len(list((work / BALANCE_DIR).glob("*.npz")))
+
+
+def _keep_partial(work: Path, out: Path, say: Say) -> None:
+    if work != out and work.is_dir():
+        say(f"the finished chunks are kept in {work}; the same command resumes them")
+
+
+def _abandon_partial(work: Path, out: Path, say: Say) -> None:
+    """After an error or Ctrl-C: the partial folder goes unless it holds finished work (resumed by
+    the same command) or another live run uses it."""
+    if not work.is_dir() or live_runs(work):
+        return
+    n = _resumable(work)
+    if n:
+        say(f"stopped: {n} finished chunk{'s' * (n != 1)} kept in {work}; the same command resumes them")
+        return
+    try:
+        outdir.remove_fxtex_entries(work)
+    except OSError as exc:
+        log.warning("%s: could not remove the unfinished output: %s", work, exc)
+
+
+def _merge_into(plan: Plan, work: Path, out: Path, say: Say) -> dict:
+    """Merge ``work``; a partial folder is then renamed to OUT (replacing an old fxtex OUT), both
+    under the merge lock. When another run of the same command did it first, OUT is checked."""
+    if work == out:
+        return merge(out, plan=plan, say=say)
+    try:
+        with merge_lock(work):
+            if work.is_dir() and read_manifest(work) is not None:
+                totals = merge(work, plan=plan, say=lambda line: say(line.replace(str(work), str(out))), _locked=True)
+                _replace(work, out)
+                return totals
+    except OutputError:
+        if work.exists():
+            raise
+    say(f"{out}: finished by another run of the same command")
+    return merge(out, plan=plan, say=say)
+
+
+def _replace(work: Path, out: Path) -> None:
+    """Rename the finished ``work`` to ``out``; an existing fxtex ``out`` is set aside and only its
+    fxtex files deleted (a file fxtex did not write is never deleted)."""
+    try:
+        if not (out.exists() or out.is_symlink()) or (out.is_dir() and not os.listdir(out)):
+            os.rename(work, out)        # over an empty folder too
+            return
+        foreign = outdir.foreign_entries(out)
+        if foreign:
+            raise OutputError(f"{out}: files fxtex did not write appeared during the run "
+                              f"({outdir.describe(foreign)}); the new output is in {work}")
+        aside = out.parent / f".{out.name}.old-{outdir.owner_tag()}"
+        remove_path(aside, missing_ok=True)
+        os.rename(out, aside)
+        try:
+            os.rename(work, out)
+        except BaseException:
+            os.rename(aside, out)
+            raise
+    except OSError as exc:
+        if isinstance(exc, OutputError):
+            raise
+        raise write_error(out, exc, "cannot move the finished output into place") from exc
+    try:
+        outdir.remove_fxtex_entries(aside)
+    except OSError as exc:
+        log.warning("%s: could not delete the replaced output: %s", aside, exc)
 
 
 def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
@@ -273,6 +488,8 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
             except (KeyboardInterrupt, SystemExit):
                 raise
             except Exception as exc:        # noqa: BLE001 - reported, and the other chunks go on
+                if is_permanent(exc):       # a full disk, no permission, bad input: trying again cannot help
+                    raise permanent_error(exc, work / (BALANCE_DIR if phase == "stats" else CHUNK_DIR)) from exc
                 log.warning("chunk %s failed (try %d of %d): %s", chunk.label, attempt + 1, CHUNK_RETRIES + 1, exc,
                             exc_info=log.isEnabledFor(logging.DEBUG))
                 if attempt == CHUNK_RETRIES:
@@ -286,4 +503,5 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
             update_manifest(work, _record_chunk(s))
             summary.baked.append(s["chunk"])
             _add(summary, s)
+            say(f"chunk {chunk.label}: baked {s['facades']} facades from {s['photos']} photos in {s['seconds']:.1f} s")
         progress("chunks" if phase == "bake" else "colour statistics", i + 1, len(stale), chunk.label)
