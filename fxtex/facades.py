@@ -651,3 +651,73 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
                               v_axis=v[r].copy(), size=(int(width[r]), int(height[r])),
                               texel_size=ts, area=float(a[r])))
     return out
+
+
+#: a triangle whose bounding box has this many texels is rasterised on its own by ``texel_masks``
+MASK_BIG_TEXELS = 4096
+#: texels (triangle bounding-box texels) rasterised per batch by ``texel_masks`` (bounds memory)
+MASK_BATCH_TEXELS = 1 << 22
+
+
+def texel_masks(facades: list[Facade], vertices: list[np.ndarray], faces: list[np.ndarray]) -> list[np.ndarray]:
+    """(h, w) bool per facade: texels whose centre lies inside one of the facade's triangles
+    (edges included, 1e-9 texel slack) — ``pipeline.texel_mask`` of every facade, all triangles
+    rasterised together (no per-triangle Python), with the same arithmetic, so the same masks.
+
+    vertices[b], faces[b] : building b's (n, 3) float64 world vertices and (m, 3) int64 outward
+    faces (``orient_faces``), indexed by ``Facade.building``."""
+    masks = [np.zeros((f.size[1], f.size[0]), bool) for f in facades]
+    if not facades:
+        return masks
+    # per facade (not per triangle): the triangles' corners in texel coordinates
+    tri = [f.world_to_texel(vertices[f.building][faces[f.building][f.triangles]].reshape(-1, 3)).reshape(-1, 3, 2)
+           for f in facades]
+    owner = np.repeat(np.arange(len(facades)), [len(t) for t in tri])
+    tri = np.concatenate(tri)
+    w = np.array([f.size[0] for f in facades], np.int64)[owner]
+    h = np.array([f.size[1] for f in facades], np.int64)[owner]
+    lo = np.floor(tri.min(axis=1)).astype(np.int64)
+    hi = np.ceil(tri.max(axis=1)).astype(np.int64)
+    c0, r0 = np.maximum(lo[:, 0], 0), np.maximum(lo[:, 1], 0)
+    c1, r1 = np.minimum(hi[:, 0], w), np.minimum(hi[:, 1], h)
+    bw, bh = np.maximum(c1 - c0, 0), np.maximum(r1 - r0, 0)
+    area = bw * bh
+    offsets = np.cumsum([0] + [mk.size for mk in masks])
+    flat = np.zeros(int(offsets[-1]), bool)
+    base = offsets[:-1][owner]
+    # a triangle covering many texels is rasterised alone, broadcast over its box (the Python
+    # overhead is then per MASK_BIG_TEXELS texels or more, not per triangle); the many small
+    # ones together, in batches
+    for i in np.flatnonzero(area >= MASK_BIG_TEXELS).tolist():
+        cc, rr = np.meshgrid(np.arange(c0[i], c1[i]) + 0.5, np.arange(r0[i], r1[i]) + 0.5)
+        p = tri[i]
+        d = [(p[(j + 1) % 3, 0] - p[j, 0]) * (rr - p[j, 1]) - (p[(j + 1) % 3, 1] - p[j, 1]) * (cc - p[j, 0])
+             for j in range(3)]
+        eps = 1e-9
+        inside = (((d[0] >= -eps) & (d[1] >= -eps) & (d[2] >= -eps))
+                  | ((d[0] <= eps) & (d[1] <= eps) & (d[2] <= eps)))
+        o = owner[i]
+        masks[o][r0[i]:r1[i], c0[i]:c1[i]] |= inside
+    todo = np.flatnonzero((area > 0) & (area < MASK_BIG_TEXELS))
+    cum = np.cumsum(area[todo])
+    start = 0
+    while start < len(todo):
+        stop = max(start + 1, int(np.searchsorted(cum, cum[start] - area[todo[start]] + MASK_BATCH_TEXELS, "right")))
+        sel = todo[start:stop]
+        start = stop
+        n = area[sel]
+        t = np.repeat(np.arange(len(sel)), n)
+        k = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
+        col = c0[sel][t] + k % bw[sel][t]
+        row = r0[sel][t] + k // bw[sel][t]
+        cc, rr = col + 0.5, row + 0.5
+        p = tri[sel][t]                                               # (texels, 3, 2)
+        d = [(p[:, (i + 1) % 3, 0] - p[:, i, 0]) * (rr - p[:, i, 1])
+             - (p[:, (i + 1) % 3, 1] - p[:, i, 1]) * (cc - p[:, i, 0]) for i in range(3)]
+        eps = 1e-9
+        inside = (((d[0] >= -eps) & (d[1] >= -eps) & (d[2] >= -eps))
+                  | ((d[0] <= eps) & (d[1] <= eps) & (d[2] <= eps)))
+        flat[(base[sel][t] + row * w[sel][t] + col)[inside]] = True
+    for i, mk in enumerate(masks):
+        mk |= flat[offsets[i]:offsets[i + 1]].reshape(mk.shape)
+    return masks

@@ -221,3 +221,82 @@ def test_degenerate_triangle_is_a_scene_error_naming_the_building():
 def test_texel_size_must_be_positive(bad):
     with pytest.raises(ValueError, match="texel_size"):
         extract_facades([box().building()], bad)
+
+
+# ---- vectorised region growing and masks (issue 9, point 7) against the seed-by-seed reference
+
+
+def _regions_one_seed_at_a_time(local, faces, t1, t2):
+    """The definition of facades.planar_regions, triangle by triangle (the reference)."""
+    from collections import deque
+
+    from fxtex.facades import PLANE_ANGLE_TOLERANCE_DEG, triangle_vector_areas
+
+    m = len(faces)
+    vec = triangle_vector_areas(local, faces)
+    normal = vec / np.linalg.norm(vec, axis=1)[:, None]
+    centroid = local[faces].mean(axis=1)
+    nbrs = [[] for _ in range(m)]
+    for a, b in zip(t1.tolist(), t2.tolist()):
+        nbrs[a].append(b)
+        nbrs[b].append(a)
+    cos_tol = math.cos(math.radians(PLANE_ANGLE_TOLERANCE_DEG))
+    label = np.full(m, -1, np.int64)
+    n = 0
+    for seed in range(m):
+        if label[seed] >= 0:
+            continue
+        ns = normal[seed]
+        d0 = float(centroid[seed] @ ns)
+        label[seed] = n
+        queue = deque([seed])
+        while queue:
+            for u in nbrs[queue.popleft()]:
+                if label[u] < 0 and normal[u] @ ns > cos_tol and \
+                        np.abs(local[faces[u]] @ ns - d0).max() < PLANE_DISTANCE_TOLERANCE_M:
+                    label[u] = n
+                    queue.append(u)
+        n += 1
+    return label
+
+
+def _dome(rings=24, segments=40, radius=12.0):
+    """A lat-long dome (rings x segments quads, apex fan): curved, so regions chain and overlap."""
+    phi = np.arange(rings) / rings * (math.pi / 2)
+    th = 2 * math.pi * np.arange(segments) / segments
+    v = np.column_stack([(radius * np.cos(phi)[:, None] * np.cos(th)).ravel(),
+                         (radius * np.cos(phi)[:, None] * np.sin(th)).ravel(),
+                         (radius * 0.5 * np.sin(phi)[:, None] * np.ones(segments)).ravel()])
+    k, k2 = np.arange(segments), (np.arange(segments) + 1) % segments
+    f = []
+    for r in range(rings - 1):
+        a, b = r * segments + k, r * segments + k2
+        f += [np.column_stack([a, b, b + segments]), np.column_stack([a, b + segments, a + segments])]
+    last = (rings - 1) * segments
+    f.append(np.column_stack([last + k, last + k2, np.full(segments, len(v))]))
+    v = np.vstack([v, [[0.0, 0.0, radius * 0.5]]]) + np.array([LARGE_ORIGIN[0], LARGE_ORIGIN[1], 31.5])
+    return Building("dome", v, np.concatenate(f).astype(np.int64), "dome")
+
+
+@pytest.mark.parametrize("rings, segments", [(24, 40), (60, 240), (9, 370)])
+def test_planar_regions_equal_the_seed_by_seed_definition_on_a_curved_dome(rings, segments):
+    from fxtex.facades import _orient, planar_regions
+
+    faces, local, (t1, t2) = _orient(_dome(rings, segments))
+    got = planar_regions(local, faces, t1, t2)
+    want = _regions_one_seed_at_a_time(local, faces, t1, t2)
+    assert got.max() > 10 and np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_texel_masks_equal_the_per_facade_masks(name):
+    from fxtex.facades import texel_masks
+    from fxtex.pipeline import texel_mask
+
+    buildings = [CASES[name](ORIGINS["projected"]).building(), _dome(12, 30)]
+    facades = extract_facades(buildings, TEXEL)
+    oriented = [orient_faces(b) for b in buildings]
+    got = texel_masks(facades, [b.vertices for b in buildings], oriented)
+    for f, mask in zip(facades, got):
+        assert np.array_equal(mask, texel_mask(f, buildings[f.building].vertices, oriented[f.building])), f.id
+    assert sum(m.sum() for m in got) > 0
