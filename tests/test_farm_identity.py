@@ -125,3 +125,41 @@ def test_a_chunked_balanced_run_resamples_every_photo_once(city, tmp_path, monke
     assert len(resampled) == sum(len(p) for p in plan.chunk_photos)      # phase 1 only (was twice that)
     assert not list((four / "balance").glob("*.samples"))        # removed once each chunk was written
     assert_same_output(one, four)
+
+
+def test_a_photo_missing_during_the_bake_and_put_back_is_baked_on_the_next_run(city, tmp_path, monkeypatch, capsys):
+    """Issue 10 point 3: the photo is there when the run plans (so its size and mtime are in the
+    chunk's hash) but gone when the bake reaches it: exit 3. Put back (same size and mtime), the
+    same command must re-bake the chunk — not "up to date, skipped" — and the output has it."""
+    from fxtex import pipeline
+
+    clean, out = tmp_path / "clean", tmp_path / "out"
+    assert main(["bake", str(city), "-o", str(clean), "--no-balance"]) == 0
+    served = {p["id"]: p["facades_served"] for p in json.loads((clean / "report.json").read_text())["photos"]}
+    victim = max(served, key=served.get)
+    image = next((city / "images").glob(f"{victim}.*"))
+    aside = tmp_path / image.name
+    real = pipeline.resample_photos
+
+    def moving(*args, **kw):        # after the plan, before any photo is decoded
+        os.rename(image, aside)
+        return real(*args, **kw)
+
+    monkeypatch.setattr(pipeline, "resample_photos", moving)
+    try:
+        assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 3
+    finally:
+        monkeypatch.setattr(pipeline, "resample_photos", real)
+        if aside.exists():
+            os.rename(aside, image)
+    report = json.loads((out / "report.json").read_text())
+    assert [s["photo"] for s in report["skipped"]] == [victim]
+    capsys.readouterr()
+    assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 0
+    err = capsys.readouterr().err
+    assert "up to date, skipped" not in err
+    assert json.loads((out / "report.json").read_text())["skipped"] == []
+    assert_same_output(clean, out)
+    capsys.readouterr()
+    assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 0     # and now it is current
+    assert "up to date, skipped" in capsys.readouterr().err

@@ -34,9 +34,50 @@ CHUNK_RETRIES = 2
 
 
 def chunk_is_current(work: Path, chunk: Chunk, digest: str) -> bool:
-    """True when OUT/chunks/K-of-N holds a finished chunk baked from inputs of hash ``digest``."""
+    """True when OUT/chunks/K-of-N holds a finished chunk baked from inputs of hash ``digest``
+    and every photo it had to go without (chunk.json's "skipped_stamps": unreadable or missing
+    when the bake reached it) is still as it was then: a photo put back, or replaced, makes the
+    chunk stale, so the next run bakes it with that photo."""
     info = _read_chunk_info(Path(work) / CHUNK_DIR / chunk.name)
-    return info is not None and info.get("hash") == digest and (Path(work) / CHUNK_DIR / chunk.name / TEXTURES_FILE).is_file()
+    if info is None or info.get("hash") != digest or not (Path(work) / CHUNK_DIR / chunk.name / TEXTURES_FILE).is_file():
+        return False
+    return all(file_stamp(s.get("file")) == s.get("stamp") for s in info.get("skipped_stamps", {}).values())
+
+
+def file_stamp(path) -> list:
+    """What the resume trusts of a photo file: [size in bytes, modification time in ns], or
+    ["missing"] when it cannot be stat'ed (["array"] for an in-memory image: nothing to recheck)."""
+    if path is None or isinstance(path, np.ndarray):
+        return ["array"]
+    try:
+        st = os.stat(path)
+    except OSError:
+        return ["missing"]
+    return [int(st.st_size), int(st.st_mtime_ns)]
+
+
+class StampingLoader:
+    """``get(photo)`` as the photo cache's (or Photo.load), noting for every photo that cannot be
+    decoded the stamp (``file_stamp``) its file had just before the attempt — ["changed"] when it
+    changed during the attempt (it vanished or was replaced meanwhile): {photo id: {"file",
+    "stamp"}} in ``skipped``. A chunk records them, so that it is stale once the photo is back."""
+
+    def __init__(self, photo_cache=None):
+        self.cache = photo_cache
+        self.skipped: dict[str, dict] = {}
+
+    def get(self, photo):
+        from ..errors import SceneError
+
+        path = photo.image if not isinstance(photo.image, np.ndarray) else None
+        before = file_stamp(path)
+        try:
+            return self.cache.get(photo) if self.cache is not None else photo.load()
+        except SceneError:
+            after = file_stamp(path)
+            self.skipped[photo.id] = {"file": None if path is None else str(path),
+                                      "stamp": before if before == after else ["changed"]}
+            raise
 
 
 def _read_chunk_info(folder: Path) -> dict | None:
@@ -81,9 +122,12 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
         remove_path(stale)
     photos = plan.chunk_photos[k - 1]
     kept = load_samples(plan, k, work) if plan.needs_gains and chunk.facades else None
+    loader = StampingLoader(photo_cache)
+    if kept is not None:
+        kept, loader.skipped = kept
     if chunk.facades:
         result = bake(plan.scene, plan.settings, facade_ids=list(chunk.facades), photo_ids=photos,
-                      layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
+                      layout=plan.chunk_layout(chunk), photo_cache=loader, progress=progress, gl=gl,
                       prune_samples=True, gains=plan.gains, resampled=kept)
         del kept
         entries = [facade_report(result, plan.facades[fid], i) for i, fid in enumerate(chunk.facades)]
@@ -109,6 +153,10 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
         info = {"format": MANIFEST_FORMAT, "fxtex_version": _version(), "hash": digest, "summary": summary,
                 "buildings": list(chunk.buildings), "facades": list(chunk.facades), "photos": photos,
                 "facade_reports": entries, "photo_reports": photo_reports, "skipped": skipped,
+                # what this chunk went without, as the files were then (chunk_is_current rechecks)
+                "skipped_stamps": {s["photo"]: loader.skipped.get(s["photo"], {"file": s.get("file"),
+                                                                                "stamp": ["changed"]})
+                                   for s in skipped},
                 "timings": {k: float(v) for k, v in timings.items()},
                 "rankings": {str(fid): [result.textures[fid].ranking, result.textures[fid].scores]
                              for fid in chunk.facades}}
@@ -157,11 +205,12 @@ def samples_nbytes(samples: dict) -> int:
     return sum(int(x.rgba.nbytes) for v in samples.values() for x in v)
 
 
-def save_samples(path: Path, digest: str, kept) -> None:
+def save_samples(path: Path, digest: str, kept, skipped_stamps: dict | None = None) -> None:
     """Write ``kept`` (pipeline.Resampled, samples by scene facade id) to the folder ``path``:
     rgba.npy, every sample's rgba one after the other (uint8, plain .npy: written and read at disk
     speed), and samples.json (per sample: facade, photo, shape, offset, coverage, mean incidence,
-    mean GSD, score, in the kept order; the photo reports, skipped photos, timings; ``digest``).
+    mean GSD, score, in the kept order; the photo reports, skipped photos and their stamps
+    (StampingLoader.skipped), timings; ``digest``).
     Written under a temporary name and renamed: a folder at ``path`` is complete."""
     path = Path(path)
     tmp = path.parent / f".{path.name}.tmp-{socket.gethostname()}-{os.getpid()}"
@@ -184,6 +233,7 @@ def save_samples(path: Path, digest: str, kept) -> None:
         # floats through json's repr: every value read back is the one written
         (tmp / "samples.json").write_text(json.dumps({
             "format": SAMPLES_FORMAT, "hash": digest, "samples": rows, "photos": photos, "skipped": kept.skipped,
+            "skipped_stamps": skipped_stamps or {},
             "timings": {k: float(v) for k, v in kept.timings.items()}}) + "\n", encoding="utf-8")
         remove_path(path, missing_ok=True)
         os.rename(tmp, path)
@@ -193,8 +243,8 @@ def save_samples(path: Path, digest: str, kept) -> None:
 
 
 def read_samples(path: Path, digest: str):
-    """The pipeline.Resampled that ``save_samples`` wrote to ``path`` if it holds ``digest``, else
-    None. The rgba arrays are read-only views of the memory-mapped rgba.npy."""
+    """(pipeline.Resampled, skipped stamps) that ``save_samples`` wrote to ``path`` if it holds
+    ``digest``, else None. The rgba arrays are read-only views of the memory-mapped rgba.npy."""
     from ..mosaic import FacadeSample
     from ..pipeline import PhotoReport, Resampled
 
@@ -210,16 +260,17 @@ def read_samples(path: Path, digest: str):
     for fid, photo, h, w, offset, cov, inc, gsd, score in meta["samples"]:
         rgba = flat[offset:offset + h * w * 4].reshape(h, w, 4)
         samples.setdefault(int(fid), []).append(FacadeSample(int(photo), rgba, cov, inc, gsd, score))
-    return Resampled(samples, [PhotoReport(**p) for p in meta["photos"]], meta["skipped"], meta["timings"])
+    return (Resampled(samples, [PhotoReport(**p) for p in meta["photos"]], meta["skipped"], meta["timings"]),
+            meta.get("skipped_stamps", {}))
 
 
 def load_samples(plan: Plan, k: int, work: Path):
-    """Phase 1's samples of chunk ``k`` (pipeline.Resampled) when kept and current, else None.
-    Every facade of the chunk has its list (a facade no photo serves: an empty one)."""
+    """Phase 1's samples of chunk ``k`` when kept and current: (pipeline.Resampled, skipped
+    stamps), else None. Every facade of the chunk has its list (no photo serves it: an empty one)."""
     kept = read_samples(_samples_path(Path(work), plan.chunks[k - 1]), plan.hashes[k - 1])
     if kept is not None:
         for fid in plan.chunks[k - 1].facades:
-            kept.samples.setdefault(int(fid), [])
+            kept[0].samples.setdefault(int(fid), [])
     return kept
 
 
@@ -253,14 +304,15 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
         keep_bytes = photo_cache.budget if photo_cache is not None else parse_bytes(DEFAULT_BUDGET)
     if chunk.facades:
         before = dataclasses.replace(plan.settings, balance=False, consensus=False, blend=False)
+        loader = StampingLoader(photo_cache)
         result = bake(plan.scene, before, facade_ids=list(chunk.facades), photo_ids=plan.chunk_photos[k - 1],
-                      layout=plan.chunk_layout(chunk), photo_cache=photo_cache, progress=progress, gl=gl,
+                      layout=plan.chunk_layout(chunk), photo_cache=loader, progress=progress, gl=gl,
                       keep_samples=True)
         stats = overlap_statistics(result.samples, {fid: t.mask for fid, t in result.textures.items()})
         skipped = result.skipped_photos
         if samples_nbytes(result.samples) <= keep_bytes:
             save_samples(samples_path, plan.hashes[k - 1],
-                         Resampled(result.samples, result.photos, result.skipped_photos, result.timings))
+                         Resampled(result.samples, result.photos, result.skipped_photos, result.timings), loader.skipped)
             kept_bytes = samples_nbytes(result.samples)
         del result
     else:

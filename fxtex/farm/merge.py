@@ -80,7 +80,9 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     if problems:
         raise OutputError(f"{out}: cannot merge: {'; '.join(problems[:5])}"
                           f"{' ...' if len(problems) > 5 else ''} (bake them with --chunk K/N)")
-    merged = hashlib.sha256("".join(plan.digest(c.k) for c in plan.chunks).encode()).hexdigest()
+    # the chunks' inputs, and the photos each went without (a chunk re-baked once one is back)
+    merged = hashlib.sha256("".join(plan.digest(c.k) + json.dumps(i.get("skipped_stamps", {}), sort_keys=True)
+                                    for c, i in zip(plan.chunks, infos)).encode()).hexdigest()
     if manifest.get("merged") == merged and all((out / f).is_file() for f in (OBJ_FILE, GLB_FILE, REPORT_FILE,
                                                                                 qa.REPORT_HTML)):
         say("merge: up to date")
