@@ -633,12 +633,13 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
         d = local[faces.ravel()] - c[corner_region]
         du = np.einsum("ij,ij->i", d, u[corner_region])
         dv = np.einsum("ij,ij->i", d, v[corner_region])
-        lo_u, hi_u = np.full(k, np.inf), np.full(k, -np.inf)
-        lo_v, hi_v = np.full(k, np.inf), np.full(k, -np.inf)
-        np.minimum.at(lo_u, corner_region, du)
-        np.maximum.at(hi_u, corner_region, du)
-        np.minimum.at(lo_v, corner_region, dv)
-        np.maximum.at(hi_v, corner_region, dv)
+        # extents per region by segment reductions (ufunc.at is ~10x slower; min/max are exact
+        # in any order); every region has at least one triangle, so no segment is empty
+        by_region = np.argsort(corner_region, kind="stable")
+        starts = np.searchsorted(corner_region[by_region], np.arange(k))
+        du_s, dv_s = du[by_region], dv[by_region]
+        lo_u, hi_u = np.minimum.reduceat(du_s, starts), np.maximum.reduceat(du_s, starts)
+        lo_v, hi_v = np.minimum.reduceat(dv_s, starts), np.maximum.reduceat(dv_s, starts)
         width = np.maximum(1, np.ceil((hi_u - lo_u) / ts - TEXEL_COUNT_SLACK)).astype(int)
         height = np.maximum(1, np.ceil((hi_v - lo_v) / ts - TEXEL_COUNT_SLACK)).astype(int)
         origin = ref + (c + lo_u[:, None] * u + lo_v[:, None] * v)
