@@ -162,13 +162,14 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     scene_file = scene_file_of(scene_path)
     state, manifest = _claim(out, scene_file, overwrite, scene)
     work = out
-    if state != "resume":       # a new or replaced OUT is built beside it and renamed at the end
-        work, manifest = _open_partial(out, scene_file)
-    if chunks is None and manifest is not None:
-        chunks = manifest.get("chunks")
     client = cluster = None
-    run_name = register_run(work)
+    run_name = None
     try:
+        if state != "resume":   # a new or replaced OUT is built beside it and renamed at the end
+            work, manifest = _open_partial(out, scene_file)
+        if chunks is None and manifest is not None:
+            chunks = manifest.get("chunks")
+        run_name = register_run(work)
         slots = 1
         if scheduler:       # an existing cluster: at least one chunk per worker thread
             client, cluster = _dask_client(None, scheduler, say)
@@ -225,9 +226,10 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
                               covered=totals["covered_texels"], photos=totals["photos"], skipped_photos=totals["skipped"],
                               merged=True)
     finally:
-        release(work, run_name)
-        if work != out:
-            release(out, run_name)      # the partial was renamed to OUT with our run's lock file in it
+        if run_name is not None:
+            release(work, run_name)
+            if work != out:
+                release(out, run_name)      # the partial was renamed to OUT with our run's lock file in it
         if client is not None:
             _close_client(client, cluster)
     summary.seconds = time.perf_counter() - t0
@@ -357,8 +359,10 @@ def _open_partial(out: Path, scene_file: Path) -> tuple[Path, dict | None]:
                                   "move them away")
         else:
             remove_path(work)
+    made = False
     try:
         work.mkdir()
+        made = True
     except FileExistsError:     # a run of the same command started at the same time
         pass
     except OSError as exc:
@@ -367,7 +371,12 @@ def _open_partial(out: Path, scene_file: Path) -> tuple[Path, dict | None]:
     def mark(m: dict) -> None:  # at once: a run of the same command starting now joins instead of refusing
         if not m:
             m.update(format=MANIFEST_FORMAT, scene=str(scene_file))
-    return work, update_manifest(work, mark)
+    try:
+        return work, update_manifest(work, mark)
+    except BaseException:       # Ctrl-C right now: no empty partial left behind
+        if made:
+            outdir.remove_fxtex_entries(work)
+        raise
 
 
 def _clean_work(work: Path, n: int | None = None) -> None:
