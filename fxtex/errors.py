@@ -89,3 +89,13 @@ def _free_space(path) -> str:
         return f" ({shutil.disk_usage(p).free / 1e6:.1f} MB free there)"
     except OSError:
         return ""
+
+
+def create_error(path, exc: OSError) -> OutputError:
+    """The one-line error of failing to create the output folder ``path``: a full disk is a
+    WriteError (exit 1); anything else (no such parent, not a folder, no permission) a bad -o:
+    OutputError (exit 2)."""
+    if os_errno(exc) in (errno.ENOSPC, errno.EDQUOT):
+        return write_error(path, exc, "cannot create the output folder")
+    why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output folder: {exc.strerror or exc}"
+    return OutputError(f"{path}: {why}")

@@ -33,7 +33,7 @@ import numpy as np
 from . import qa
 from .atlas import build_pages
 from . import outdir
-from .errors import OutputError, write_error
+from .errors import OutputError, create_error, write_error
 from .facades import Facade, orient_faces, triangle_vector_areas
 from .mosaic import NO_PHOTO, FacadeTexture
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
@@ -94,7 +94,7 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
         try:
             tmp.mkdir()
         except OSError as exc:
-            raise OutputError(f"{out}: cannot create the output folder: {exc.strerror or exc}") from exc
+            raise create_error(out, exc) from exc
         _write_all(result, tmp, write_facade_pngs)
         qa.write_qa_report(tmp)
         _commit(tmp, out, replace)

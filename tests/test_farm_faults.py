@@ -239,6 +239,27 @@ def test_a_full_disk_at_the_merge_keeps_the_chunks_and_claims_nothing(scene_dir,
     assert sorted(os.listdir(tmp_path)) == ["out"]
 
 
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 1 MiB tmpfs (needs root; skipped otherwise)."""
+    mnt = tmp_path / "disk"
+    mnt.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(mnt)], capture_output=True).returncode:
+        pytest.skip("cannot mount a tmpfs here (needs root)")
+    yield mnt
+    subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
+
+
+@pytest.mark.parametrize("balance", [
+    False, pytest.param(True, marks=pytest.mark.xfail(reason="chunks.save_samples writes the kept samples through a "
+                                                            "memmap: SIGBUS on a full tmpfs (to fix in save_samples)"))])
+def test_a_real_full_disk_is_one_line_exit_1_and_nothing_complete(scene_dir, tiny_disk, balance):
+    run = fxtex("bake", scene_dir, "-o", tiny_disk / "out", "--chunks", "2", *([] if balance else ["--no-balance"]))
+    assert run.returncode == 1, run.stderr[-2000:]
+    assert "No space left on device" in one_error_line(run.stderr)
+    assert not (tiny_disk / "out").exists()
+
+
 # --------------------------------------------------------------------------- 10.4: concurrent runs
 
 

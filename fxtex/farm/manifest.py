@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 from .. import outdir
-from ..errors import OutputError, write_error
+from ..errors import OutputError, create_error, write_error
 from .plan import MANIFEST_FORMAT, Plan
 
 log = logging.getLogger(__name__)
@@ -78,8 +78,7 @@ def update_manifest(work: Path, change: Callable[[dict], None], create: bool = F
         try:
             work.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output folder: {exc.strerror or exc}"
-            raise OutputError(f"{work}: {why}") from exc
+            raise create_error(work, exc) from exc
     with _manifest_locked(work):
         m = read_manifest(work) or {}
         change(m)

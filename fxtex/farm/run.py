@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import outdir
-from ..errors import FxtexError, OutputError, is_permanent, permanent_error, write_error
+from ..errors import FxtexError, OutputError, create_error, is_permanent, permanent_error, write_error
 from ..outdir import remove_path
 from ..scene import Scene
 from ..settings import BakeSettings
@@ -366,7 +366,7 @@ def _open_partial(out: Path, scene_file: Path) -> tuple[Path, dict | None]:
     except FileExistsError:     # a run of the same command started at the same time
         pass
     except OSError as exc:
-        raise OutputError(f"{out}: cannot create the output folder: {exc.strerror or exc}") from exc
+        raise create_error(out, exc) from exc
 
     def mark(m: dict) -> None:  # at once: a run of the same command starting now joins instead of refusing
         if not m:
