@@ -186,9 +186,9 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             layout = pack_charts(sizes)
         elif len(layout.page) != len(local) or not (np.column_stack([layout.w, layout.h]) == sizes).all():
             raise ValueError(f"layout: expected {len(local)} charts of the baked facades' sizes, got {len(layout.page)}")
-        from .facades import orient_faces
+        from .facades import orient_faces, texel_masks
         oriented = [orient_faces(b) for b in scene.buildings]
-        masks = [texel_mask(f, scene.buildings[f.building].vertices, oriented[f.building]) for f in local]
+        masks = texel_masks(local, [b.vertices for b in scene.buildings], oriented)   # same masks as texel_mask, all at once
         corners = np.stack([facade_corners(f) for f in local]) if local else np.zeros((0, 5, 3))
         centres = [f.texel_centres(scene.origin).reshape(-1, 3) for f in local]
 
