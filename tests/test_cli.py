@@ -315,3 +315,16 @@ def test_bake_prints_the_scene_warnings_and_exits_3(tmp_path, capsys):
     warnings = [x for x in err.splitlines() if x.startswith("fxtex: warning: ")]
     assert len(warnings) == 1 and "LOOSE.jpg" in warnings[0] and "no orientation" in warnings[0]
     assert (tmp_path / "out" / "model.obj").exists()
+
+
+def test_a_bake_that_covers_nothing_warns_and_names_a_small_max_incidence(tmp_path, capsys):
+    from fxtex.scene import load_scene
+
+    root = write_scene(tmp_path / "s", 2)                  # nadir photos: walls seen edge-on
+    walls = [f.id for f in load_scene(root).facades if f.kind == "wall"]
+    rc, out, err = run(capsys, "bake", root, "-o", tmp_path / "out", "--texel-size", "0.5",
+                       "--max-incidence-deg", "5", "--facades", ",".join(map(str, walls)), "--no-trim",
+                       "--no-balance", "--no-consensus", "--no-blend")
+    assert rc == 3, err
+    line = next(x for x in err.splitlines() if x.startswith("fxtex: warning: no photo supplied a single texel"))
+    assert "max_incidence_deg = 5" in line and "(0 of " in line
