@@ -39,6 +39,9 @@ def register(sub) -> None:
     farm = p.add_argument_group("render farm")
     farm.add_argument("--chunk", default=None, metavar="K/N",
                       help="bake only chunk K of N into OUT/chunks/ (array jobs); then run `fxtex merge OUT`")
+    farm.add_argument("--stats-wait", type=float, default=None, metavar="SECONDS",
+                      help="--chunk with colour balance: wait at most this long for the other tasks' colour statistics, "
+                           "then leave this chunk's bake to `fxtex merge` (default: 1800)")
     farm.add_argument("--chunks", type=int, default=None, metavar="N",
                       help="split the city into N chunks of nearby buildings (default: the resumed OUT's, else "
                            "one per 16.8 M texels, at least one per Dask worker)")
@@ -145,6 +148,9 @@ def run(args) -> int:
             raise FxtexError("--chunk bakes one chunk here; it takes no --chunks, --workers or --scheduler")
     if args.workers is not None and args.scheduler:
         raise FxtexError("--workers starts a local cluster, --scheduler names an existing one: give one of them")
+    if args.stats_wait is not None and not (args.stats_wait >= 0 and args.chunk):
+        raise FxtexError("--stats-wait: expected seconds >= 0, with --chunk K/N" if args.chunk else
+                         "--stats-wait is for --chunk K/N (a whole run solves the gains itself)")
     for name in ("chunks", "workers"):
         if getattr(args, name) is not None and getattr(args, name) < 1:
             raise FxtexError(f"--{name}: expected a positive number, got {getattr(args, name)}")
@@ -157,15 +163,15 @@ def run(args) -> int:
             raise SceneError(f"--facades: expected comma-separated integers, got {args.facades!r}") from None
     scene, load_skipped = farm.load_scene_lenient(args.scene)
     settings = replace(scene.settings, **overrides)
-    check_size(scene, settings, facade_ids, "--max-texels" if "max_texels" in overrides else
-               ("--texel-size" if "texel_size" in overrides else scene.files.get("scene") or args.scene))
+    check_size(scene, settings, facade_ids, "--texel-size" if "texel_size" in overrides else
+               ("--max-texels" if "max_texels" in overrides else scene.files.get("scene") or args.scene))
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]
     common = dict(facade_ids=facade_ids, photo_ids=photo_ids, overwrite=args.overwrite, photo_cache_bytes=cache_bytes,
                   facade_pngs=args.facade_pngs, progress=_progress(), say=_say, scene=scene, load_skipped=load_skipped)
     if chunk is not None:
-        summary = farm.run_chunk(args.scene, args.out, *chunk, settings, **common)
+        summary = farm.run_chunk(args.scene, args.out, *chunk, settings, stats_wait=args.stats_wait, **common)
     else:
         summary = farm.run_bake(args.scene, args.out, settings, chunks=args.chunks, workers=args.workers,
                                 scheduler=args.scheduler, **common)
@@ -175,9 +181,18 @@ def run(args) -> int:
 def check_size(scene, settings: BakeSettings, facade_ids, source) -> None:
     """Refuse (SceneError) a bake whose texel estimate exceeds settings.max_texels, before any
     chunk is planned or anything written (fxtex.estimate)."""
-    from .estimate import check_estimate, estimate_bake
-    from .facades import extract_facades
+    import numpy as np
 
+    from .estimate import SURE_UNDER_FACTOR, check_estimate, estimate_bake
+    from .facades import extract_facades, triangle_vector_areas
+
+    # the surface area bounds the texels cheaply; only a bake that may come near the limit pays
+    # for the facades (the farm's planner extracts them again)
+    area = sum(float(np.linalg.norm(triangle_vector_areas(np.asarray(b.vertices, np.float64)
+                                                          - np.asarray(b.vertices).min(axis=0), b.faces), axis=1).sum())
+               for b in scene.buildings if len(b.faces))
+    if area / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
+        return
     facades = extract_facades(scene.buildings, settings.texel_size)
     if facade_ids is not None:
         wanted = set(facade_ids)

@@ -22,6 +22,10 @@ import numpy as np
 TEXEL_WORK_BYTES = 24 + 1 + 4 + 4
 #: bytes per texel of each photo's resampled sample kept for the passes
 SAMPLE_BYTES = 4
+#: a scene whose surface area / texel_size² times this is under max_texels is taken to be under
+#: it without extracting the facades (charts are bounding rectangles of planar polygons: a few
+#: times their area at most, for the gable triangles and L shapes of LOD2 models; unitless)
+SURE_UNDER_FACTOR = 16.0
 #: texels per chunk when fxtex picks the chunk count (fxtex.farm.plan.AUTO_CHUNK_TEXELS)
 CHUNK_TEXELS = 1 << 24
 

@@ -283,7 +283,7 @@ def test_a_unit_slip_in_texel_size_is_refused_before_planning(tmp_path, capsys, 
     assert not out.exists()
     # the flag raises the limit; the default limit (2e9) also refuses 0.1 mm
     rc, _, err = run(capsys, "bake", scene, "-o", out, "--texel-size", "0.0001", "--max-texels", "2e9")
-    assert rc == 2 and err.startswith("fxtex: error: --max-texels: the bake would need") and not out.exists()
+    assert rc == 2 and err.startswith("fxtex: error: --texel-size: the bake would need") and not out.exists()
 
 
 def test_info_prints_the_bake_estimate(tmp_path, capsys):
