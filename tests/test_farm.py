@@ -69,20 +69,18 @@ def test_unchunked_cli_bake_equals_the_api_bake(scene_dir, unchunked, tmp_path, 
 
 
 def test_chunks_then_merge_equal_one_unchunked_run(scene_dir, unchunked, tmp_path, capsys):
-    """With colour balance on, the array runs twice: the first round writes every chunk's colour
-    statistics (the last chunk then has them all and bakes), the second bakes with the city's gains."""
+    """With colour balance on, tasks run one after the other with no wait for the others' colour
+    statistics (--stats-wait 0) leave their bake to the merge (the last one has them all and
+    bakes); the merge bakes the others with the city's gains. (All at once: test_farm_identity.)"""
     out = tmp_path / "out"
     for k in (1, 2, 3):
-        assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", f"{k}/3"]) == 0
+        assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", f"{k}/3", "--stats-wait", "0"]) == 0
     err = capsys.readouterr().err
-    assert "chunk 1/3: waiting for the colour statistics of chunks 2/3, 3/3" in err
+    assert "chunk 1/3: no colour statistics of chunks 2/3, 3/3 after 0 s" in err
     assert not (out / "chunks" / "1-of-3").exists() and (out / "chunks" / "3-of-3" / "textures.npz").is_file()
-    for k in (1, 2, 3):
-        assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", f"{k}/3"]) == 0
-        assert (out / "chunks" / f"{k}-of-3" / "textures.npz").is_file()
-    assert "chunk 3/3: up to date, skipped" in capsys.readouterr().err
     assert not (out / "model.obj").exists()
     assert main(["merge", str(out)]) == 0
+    assert "merge: chunk 1/3 baked" in capsys.readouterr().err
     assert_same_output(unchunked, out)
     assert (out / "report.html").is_file()          # the QA page, from the merged report and pages
     report = json.loads((out / "report.json").read_text())
@@ -94,7 +92,7 @@ def test_chunks_then_merge_equal_one_unchunked_run(scene_dir, unchunked, tmp_pat
 
 def test_merge_refuses_an_incomplete_output(scene_dir, tmp_path, capsys):
     out = tmp_path / "out"
-    assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", "1/2"]) == 0
+    assert main(["bake", str(scene_dir), "-o", str(out), "--chunk", "1/2", "--stats-wait", "0"]) == 0
     capsys.readouterr()
     assert main(["merge", str(out)]) == 2
     err = capsys.readouterr().err

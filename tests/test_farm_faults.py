@@ -250,9 +250,7 @@ def tiny_disk(tmp_path):
     subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
 
 
-@pytest.mark.parametrize("balance", [
-    False, pytest.param(True, marks=pytest.mark.xfail(reason="chunks.save_samples writes the kept samples through a "
-                                                            "memmap: SIGBUS on a full tmpfs (to fix in save_samples)"))])
+@pytest.mark.parametrize("balance", [False, True])
 def test_a_real_full_disk_is_one_line_exit_1_and_nothing_complete(scene_dir, tiny_disk, balance):
     run = fxtex("bake", scene_dir, "-o", tiny_disk / "out", "--chunks", "2", *([] if balance else ["--no-balance"]))
     assert run.returncode == 1, run.stderr[-2000:]

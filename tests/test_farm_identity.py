@@ -32,6 +32,14 @@ def city(tmp_path_factory):
     return root
 
 
+@pytest.fixture(scope="module")
+def single(city, tmp_path_factory):
+    """`fxtex bake CITY -o OUT --chunks 1`, colour balance on."""
+    out = tmp_path_factory.mktemp("single") / "out"
+    assert main(["bake", str(city), "-o", str(out), "--chunks", "1"]) == 0
+    return out
+
+
 def model_files(out: Path) -> dict[str, bytes]:
     names = list(MODEL_FILES) + sorted(p.name for p in out.glob("atlas_*.png"))
     return {n: (out / n).read_bytes() for n in names}
@@ -86,10 +94,11 @@ def test_trim_does_not_depend_on_where_a_sample_lies_on_the_canvas(gl):
 
 
 @pytest.mark.parametrize("balance", [True, False], ids=["balance", "no-balance"])
-def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, tmp_path, balance):
+def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, single, tmp_path, balance):
     flags = [] if balance else ["--no-balance"]
-    one = tmp_path / "n1"
-    assert main(["bake", str(city), "-o", str(one), "--chunks", "1", *flags]) == 0
+    one = single if balance else tmp_path / "n1"
+    if not balance:
+        assert main(["bake", str(city), "-o", str(one), "--chunks", "1", *flags]) == 0
     for n in (2, 4):
         out = tmp_path / f"n{n}"
         assert main(["bake", str(city), "-o", str(out), "--chunks", str(n), *flags]) == 0
@@ -102,7 +111,7 @@ def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, tmp_
     assert_same_output(one, dask)
 
 
-def test_a_chunked_balanced_run_resamples_every_photo_once(city, tmp_path, monkeypatch):
+def test_a_chunked_balanced_run_resamples_every_photo_once(city, single, tmp_path, monkeypatch):
     """Phase 1 (colour statistics) keeps what it resampled, phase 2 bakes from it: the photos are
     resampled as often as the chunks' photo lists say (once per chunk that a photo sees), not
     twice as often, and the output is the single run's."""
@@ -116,26 +125,23 @@ def test_a_chunked_balanced_run_resamples_every_photo_once(city, tmp_path, monke
         return real(gl, scene, settings, photos, *args, **kw)
 
     monkeypatch.setattr(pipeline, "resample_photos", counting)
-    one, four = tmp_path / "one", tmp_path / "four"
-    assert main(["bake", str(city), "-o", str(one)]) == 0
-    assert len(resampled) == 12
-    resampled.clear()
+    four = tmp_path / "four"
     assert main(["bake", str(city), "-o", str(four), "--chunks", "4"]) == 0
     plan = farm.plan_bake(city, None, 4)
     assert len(resampled) == sum(len(p) for p in plan.chunk_photos)      # phase 1 only (was twice that)
     assert not list((four / "balance").glob("*.samples"))        # removed once each chunk was written
-    assert_same_output(one, four)
+    assert_same_output(single, four)
 
 
-def test_a_photo_missing_during_the_bake_and_put_back_is_baked_on_the_next_run(city, tmp_path, monkeypatch, capsys):
+def test_a_photo_missing_during_the_bake_and_put_back_is_baked_on_the_next_run(city, single, tmp_path, monkeypatch,
+                                                                              capsys):
     """Issue 10 point 3: the photo is there when the run plans (so its size and mtime are in the
     chunk's hash) but gone when the bake reaches it: exit 3. Put back (same size and mtime), the
     same command must re-bake the chunk — not "up to date, skipped" — and the output has it."""
     from fxtex import pipeline
 
-    clean, out = tmp_path / "clean", tmp_path / "out"
-    assert main(["bake", str(city), "-o", str(clean), "--no-balance"]) == 0
-    served = {p["id"]: p["facades_served"] for p in json.loads((clean / "report.json").read_text())["photos"]}
+    out = tmp_path / "out"
+    served = {p["id"]: p["facades_served"] for p in json.loads((single / "report.json").read_text())["photos"]}
     victim = max(served, key=served.get)
     image = next((city / "images").glob(f"{victim}.*"))
     aside = tmp_path / image.name
@@ -147,7 +153,7 @@ def test_a_photo_missing_during_the_bake_and_put_back_is_baked_on_the_next_run(c
 
     monkeypatch.setattr(pipeline, "resample_photos", moving)
     try:
-        assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 3
+        assert main(["bake", str(city), "-o", str(out), "--chunks", "1"]) == 3
     finally:
         monkeypatch.setattr(pipeline, "resample_photos", real)
         if aside.exists():
@@ -155,11 +161,32 @@ def test_a_photo_missing_during_the_bake_and_put_back_is_baked_on_the_next_run(c
     report = json.loads((out / "report.json").read_text())
     assert [s["photo"] for s in report["skipped"]] == [victim]
     capsys.readouterr()
-    assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 0
+    assert main(["bake", str(city), "-o", str(out)]) == 0
     err = capsys.readouterr().err
     assert "up to date, skipped" not in err
     assert json.loads((out / "report.json").read_text())["skipped"] == []
-    assert_same_output(clean, out)
+    assert_same_output(single, out)
     capsys.readouterr()
-    assert main(["bake", str(city), "-o", str(out), "--no-balance"]) == 0     # and now it is current
+    assert main(["bake", str(city), "-o", str(out)]) == 0     # and now it is current
     assert "up to date, skipped" in capsys.readouterr().err
+
+
+def test_an_array_job_of_concurrent_chunk_tasks_then_merge_needs_no_rerun(city, single, tmp_path):
+    """Issue 10 point 2, as `sbatch --array=1-3` then a dependent merge job: three `--chunk K/3`
+    processes started at once, colour balance on. Each writes its statistics, waits for the
+    others' on the shared folder, solves the city's gains and bakes: all exit 0 with their chunk
+    baked, and `fxtex merge` gives the single run's bytes."""
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    procs = [subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(city), "-o", str(out), "--chunk", f"{k}/3"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env) for k in (1, 2, 3)]
+    runs = [(p.wait(timeout=600), *p.communicate()) for p in procs]
+    for k, (rc, _, err) in enumerate(runs, 1):
+        assert rc == 0, err[-3000:]
+        assert "left to `fxtex merge" not in err
+        assert (out / "chunks" / f"{k}-of-3" / "textures.npz").is_file()
+    assert any("waiting for the colour statistics" in err for _, _, err in runs)
+    merge = run_cli("merge", out)
+    assert merge.returncode == 0, merge.stderr[-3000:]
+    assert "baked" not in merge.stderr          # nothing was left to the merge
+    assert_same_output(single, out)

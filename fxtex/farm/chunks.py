@@ -224,11 +224,13 @@ def save_samples(path: Path, digest: str, kept, skipped_stamps: dict | None = No
             rows.append([int(fid), int(x.photo), h, w, offset, float(x.coverage), float(x.mean_incidence_deg),
                          float(x.mean_gsd_m), float(x.score)])
             offset += h * w * 4
-        flat = np.lib.format.open_memmap(tmp / "rgba.npy", mode="w+", dtype=np.uint8, shape=(max(offset, 1),))
-        for (_, x), row in zip(order, rows):
-            flat[row[4]:row[4] + x.rgba.size] = np.ascontiguousarray(x.rgba).reshape(-1)
-        flat.flush()
-        del flat
+        # plain writes, not a memmap: a full disk is an OSError (ENOSPC) here, not a SIGBUS later
+        with open(tmp / "rgba.npy", "wb") as f:
+            np.lib.format.write_array_header_1_0(f, {"descr": "|u1", "fortran_order": False, "shape": (max(offset, 1),)})
+            for _, x in order:
+                f.write(np.ascontiguousarray(x.rgba).data)
+            if not offset:
+                f.write(b"\0")
         photos = [dataclasses.asdict(p) for p in kept.photos]
         # floats through json's repr: every value read back is the one written
         (tmp / "samples.json").write_text(json.dumps({
@@ -325,6 +327,53 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
     os.replace(tmp, path)
     return {"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)), "skipped_photos": skipped,
             "kept_bytes": kept_bytes, "seconds": time.perf_counter() - t0}
+
+
+#: default of ``--stats-wait``: how long a ``--chunk K/N`` task of a balanced city waits for the
+#: other tasks' colour statistics before it leaves its bake to ``fxtex merge`` (seconds)
+STATS_WAIT_S = 1800.0
+#: a waiting task logs what it waits for this often (seconds)
+STATS_WAIT_LOG_S = 60.0
+
+
+def wait_for_stats(plan: Plan, k: int, work: str | Path, timeout_s: float, say, poll_s: float = 1.0) -> list[str]:
+    """Wait, at most ``timeout_s`` seconds, until every chunk's colour statistics in ``work`` are
+    current (written by the other tasks of an array job), polling the shared folder every
+    ``poll_s`` and saying what it waits for at the start and every STATS_WAIT_LOG_S. Returns the
+    labels of the chunks still without them (empty: the city's gains can be solved)."""
+    t0 = time.monotonic()
+    last_log = None
+    while True:
+        missing = [c.label for c in plan.chunks if not stats_are_current(plan, c.k, work)]
+        waited = time.monotonic() - t0
+        if not missing or waited >= timeout_s:
+            return missing
+        if last_log is None or waited - last_log >= STATS_WAIT_LOG_S:
+            last_log = waited
+            say(f"chunk {plan.chunks[k - 1].label}: waiting for the colour statistics of "
+                f"chunk{'s' * (len(missing) > 1)} {', '.join(missing[:10])}{' ...' if len(missing) > 10 else ''} "
+                f"({waited:.0f} of {timeout_s:g} s, --stats-wait): the city's gains are solved from all of them")
+        time.sleep(max(0.0, min(poll_s, timeout_s - waited)))
+
+
+def bake_pending(plan: Plan, work: str | Path, say, photo_cache=None) -> list[dict]:
+    """The chunks whose ``--chunk K/N`` task wrote its colour statistics but gave up waiting for
+    the others' (``wait_for_stats``): baked now, with the city's gains (``plan.gains``), from the
+    samples their phase 1 kept (else from the photos). For ``fxtex merge``. Returns their
+    summaries (bake_chunk's), for the manifest."""
+    from ..cache import PhotoCache
+
+    out = []
+    for chunk in plan.chunks:
+        if chunk_is_current(Path(work), chunk, plan.digest(chunk.k)) or not stats_are_current(plan, chunk.k, work):
+            continue
+        if photo_cache is None:
+            photo_cache = PhotoCache()
+        s = bake_chunk(plan, chunk.k, work, photo_cache=photo_cache, force=True)
+        say(f"merge: chunk {chunk.label} baked ({s['facades']} facades from {s['photos']} photos in {s['seconds']:.1f} s):"
+            " its task left it to the merge")
+        out.append(s)
+    return out
 
 
 def solve_city_gains(plan: Plan, work: str | Path) -> np.ndarray:

@@ -19,8 +19,9 @@ from .. import outdir
 from ..errors import OutputError, write_error
 from ..outdir import remove_path
 from ..settings import BakeSettings
-from .chunks import CHUNK_DIR, TEXTURES_FILE, _read_chunk_info, chunk_is_current, solve_city_gains, stats_are_current
-from .manifest import MANIFEST_FILE, merge_lock, read_manifest, update_manifest
+from .chunks import (CHUNK_DIR, TEXTURES_FILE, _read_chunk_info, bake_pending, chunk_is_current, solve_city_gains,
+                     stats_are_current)
+from .manifest import MANIFEST_FILE, _record_chunk, merge_lock, read_manifest, update_manifest
 from .plan import Plan, Say, plan_bake
 
 log = logging.getLogger(__name__)
@@ -71,6 +72,9 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
             raise OutputError(f"{out}: cannot merge: no current colour statistics of chunk{'s' * (len(missing) > 1)} "
                               f"{', '.join(missing[:5])} (bake them with --chunk K/N)")
         solve_city_gains(plan, out)
+    if plan.needs_gains:        # chunks whose --chunk task gave up waiting for the others' statistics
+        for s in bake_pending(plan, out, say):
+            update_manifest(out, _record_chunk(s))
     for chunk in plan.chunks:
         digest = plan.digest(chunk.k)
         info = _read_chunk_info(out / CHUNK_DIR / chunk.name)

@@ -18,8 +18,8 @@ from ..errors import FxtexError, OutputError, create_error, is_permanent, perman
 from ..outdir import remove_path
 from ..scene import Scene
 from ..settings import BakeSettings
-from .chunks import (BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, _read_chunk_info, bake_chunk, chunk_is_current,
-                     chunk_stats, solve_city_gains, stats_are_current)
+from .chunks import (BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, STATS_WAIT_S, _read_chunk_info, bake_chunk,
+                     chunk_is_current, chunk_stats, solve_city_gains, stats_are_current, wait_for_stats)
 from .dask_runner import _bake_on_dask, _close_client, _dask_client
 from .manifest import (LOCKS_DIR, _claim, _init_manifest, _record_chunk, claim, describe_holder, holder_of, live_runs,
                        merge_lock, read_manifest, register_run, release, update_manifest)
@@ -80,9 +80,16 @@ class FarmSummary:
 def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings: BakeSettings | None = None, *,
               facade_ids=None, photo_ids=None, overwrite: bool = False, photo_cache_bytes: int | str = "2GB",
               facade_pngs: bool = False, progress: Progress | None = None, say: Say = log.info,
-              scene: Scene | None = None, load_skipped: list[dict] | None = None) -> FarmSummary:
+              scene: Scene | None = None, load_skipped: list[dict] | None = None,
+              stats_wait: float | None = None) -> FarmSummary:
     """``fxtex bake SCENE -o OUT --chunk K/N``: bake one chunk into OUT (for a scheduler's array
-    job); ``merge(OUT)`` once all are done. Resumes like a whole run: a current chunk is skipped."""
+    job); ``merge(OUT)`` once all are done. Resumes like a whole run: a current chunk is skipped.
+
+    With colour balance on (N > 1) the task writes its chunk's statistics (and keeps its samples),
+    waits for every other chunk's in OUT (the array's other tasks; at most ``stats_wait`` seconds,
+    default STATS_WAIT_S, logged), solves the city's gains and bakes. When the wait runs out it
+    returns with ``pending`` set (exit 0): ``fxtex merge`` bakes such chunks itself, from the kept
+    samples, once every chunk's statistics are there; no task needs to run twice."""
     from ..cache import PhotoCache
 
     t0 = time.perf_counter()
@@ -113,11 +120,12 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
         if overwrite or not stats_are_current(plan, k, out):
             st = chunk_stats(plan, k, out, photo_cache=cache, progress=progress)
             say(f"chunk {k}/{n}: colour statistics written ({st['rows']} overlaps)")
-        waiting = [c.label for c in plan.chunks if not stats_are_current(plan, c.k, out)]
+        waiting = wait_for_stats(plan, k, out, STATS_WAIT_S if stats_wait is None else float(stats_wait), say)
         if waiting:
-            say(f"chunk {k}/{n}: waiting for the colour statistics of chunk{'s' * (len(waiting) > 1)} "
-                f"{', '.join(waiting[:10])}{' ...' if len(waiting) > 10 else ''}: the city's gains are solved from "
-                "all of them; run this command again once every chunk has run once")
+            say(f"chunk {k}/{n}: no colour statistics of chunk{'s' * (len(waiting) > 1)} "
+                f"{', '.join(waiting[:10])}{' ...' if len(waiting) > 10 else ''} after "
+                f"{STATS_WAIT_S if stats_wait is None else float(stats_wait):g} s (--stats-wait); "
+                f"this chunk's bake is left to `fxtex merge {out}`, which bakes it from its kept samples")
             summary.seconds = time.perf_counter() - t0
             summary.pending = True
             return summary
