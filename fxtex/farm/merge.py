@@ -167,7 +167,8 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
         except OSError as exc:
             if isinstance(exc, OutputError):
                 raise
-            raise write_error(getattr(exc, "filename", None) or out, exc, "cannot write the merged output") from exc
+            raise write_error(getattr(exc, "filename", None) or _being_written(tmp, out), exc,
+                              "cannot write the merged output") from exc
         finally:
             remove_path(tmp, missing_ok=True)
     finally:
@@ -188,3 +189,13 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     say(f"merge: {len(plan.chunks)} chunks -> {out} ({len(lay.page_sizes)} atlas pages) in "
         f"{time.perf_counter() - t0:.1f} s")
     return dict(content["totals"], skipped=content["skipped"])
+
+
+def _being_written(tmp: Path, out: Path) -> Path:
+    """The file of OUT whose write failed: the newest in the merge's temporary folder (a write
+    error of a file object names no file), else OUT."""
+    try:
+        newest = max((p for p in tmp.rglob("*") if p.is_file()), key=lambda p: p.stat().st_mtime_ns, default=None)
+    except OSError:
+        newest = None
+    return out if newest is None else out / newest.relative_to(tmp)
