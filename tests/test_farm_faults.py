@@ -368,3 +368,30 @@ def test_a_dask_worker_with_its_default_threads_bakes(scene_dir, tmp_path):
                 p.kill()
         for f in logs:
             f.close()
+
+
+def test_a_killed_worker_is_reported_with_the_true_number_of_tries(scene_dir, tmp_path):
+    """A worker that dies on its first try (allowed-failures 0): 'failed after 1 try', not the retry setting's 3."""
+    dask = pytest.importorskip("dask")
+    distributed = pytest.importorskip("distributed")
+    from fxtex.farm.dask_runner import _bake_on_dask
+
+    plan = farm.plan_bake(scene_dir, n_chunks=1)
+    work = tmp_path / "work"
+    (work / ".locks").mkdir(parents=True)
+    said = []
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        cluster = distributed.LocalCluster(n_workers=1, processes=True, threads_per_worker=1, dashboard_address=":0")
+    try:
+        with distributed.Client(cluster) as client:
+            def die_on_bake():
+                import fxtex.farm.dask_runner as runner
+                runner._run_task = lambda spec: os._exit(1)
+
+            client.run(die_on_bake)
+            summary = farm.FarmSummary(work, 1)
+            _bake_on_dask(client, plan, [1], work, "64MB", summary, said.append)
+    finally:
+        cluster.close()
+    assert [name for name, _ in summary.failed] == ["1-of-1"]
+    assert any("chunk 1/1: failed after 1 try: KilledWorker" in s for s in said), said
