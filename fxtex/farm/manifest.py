@@ -5,8 +5,8 @@ summaries. Gives:
     manifest.json           scene, N, settings, filters, per finished chunk the hash of its inputs,
                             the hash of the last merge and the files it wrote; rewritten atomically
                             under an exclusive flock of OUT/.manifest.lock
-    .locks/<phase>-K-of-N.lock  a chunk's claim: {"host", "pid", "time"}, created with O_EXCL under
-                            the manifest lock; one process bakes a chunk at a time; a claim whose
+    .locks/<phase>-K-of-N.lock  a chunk's claim: {"host", "pid", "time"}, written in full and renamed
+                            into place under the manifest lock; one process bakes a chunk at a time; a claim whose
                             holder is dead (this host) or silent for STALE_S (another host: the
                             holder touches it every HEARTBEAT_S) is taken over
     .locks/run-HOST-PID.lock    one per live run of the folder (so nobody deletes it under a run)
@@ -134,7 +134,7 @@ def holder_of(path: Path) -> dict | None:
     holder is gone (dead process of this host, or silent for STALE_S)."""
     h = _read_holder(path)
     if h is None:
-        try:        # being written (O_EXCL then write): young means held
+        try:        # unreadable (not one of ours: they appear whole): young means held
             return {"host": "?", "pid": -1} if time.time() - os.stat(path).st_mtime < STALE_S else None
         except OSError:
             return None
@@ -169,16 +169,25 @@ def claim(work: Path, name: str) -> dict | None:
         if h is not None and not _is_mine(h):
             return h
         old = _read_holder(path)
+        tmp = path.parent / f".{path.name}.tmp-{outdir.owner_tag()}"
         try:
             if path.exists():
                 if old is not None and not _is_mine(old):
                     log.info("%s: taking over the claim of %s (gone)", path, describe_holder(old))
                 path.unlink()
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            # written in full, then renamed into place (exclusive: under the manifest's flock, the
+            # claim checked free just above): never seen empty, even if this process stops halfway
+            fd = os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
             with os.fdopen(fd, "w") as f:
                 f.write(me + "\n")
+            os.rename(tmp, path)
         except OSError as exc:
             raise write_error(path, exc) from exc
+        finally:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
     _hold(path)
     return None
 

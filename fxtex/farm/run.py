@@ -172,6 +172,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     work = out
     client = cluster = None
     run_name = None
+    partial = partial_path(out) if state != "resume" else None     # cleaned up however early the run stops
     try:
         if state != "resume":   # a new or replaced OUT is built beside it and renamed at the end
             work, manifest = _open_partial(out, scene_file)
@@ -223,9 +224,9 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         summary.skipped_photos = totals["skipped"]
         summary.merged = True
     except BaseException as exc:
-        if not (isinstance(exc, Exception) and _finished_elsewhere(work, out, scene_file)):
-            if work != out:
-                _abandon_partial(work, out, say)
+        if not (isinstance(exc, Exception) and _finished_elsewhere(partial or out, out, scene_file)):
+            if partial is not None:
+                _abandon_partial(partial, out, say)
             raise
         # another run of the same command completed the partial folder and renamed it to OUT under us
         say(f"{out}: finished by another run of the same command")
