@@ -41,6 +41,15 @@ log = logging.getLogger(__name__)
 #: texels per (facade, photo) sampled for the mean incidence and ground sampling distance
 STATS_TEXELS = 256
 
+#: points per edge of a chart's rectangle projected for the depth pass's scissor box (_depth_box)
+BOX_EDGE_POINTS = 33
+#: pixels the depth pass's scissor box extends past the projected rectangles: the resample reads
+#: the depth at floor(p) and floor(p - 0.5) + (0|1), and GPU and CPU projections differ by far
+#: less than a pixel
+BOX_MARGIN_PX = 8
+#: a scissor box above this share of the frame is not worth it: the whole frame is drawn
+BOX_MAX_SHARE = 0.75
+
 #: progress(stage, done, total, detail) — called by bake() as it goes
 Progress = Callable[[str, int, int, str], None]
 
@@ -291,7 +300,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
             rep.facades_visible = int(len(vis))
             if len(vis):
                 with timer.stage("depth + id"):
-                    renderer.render(cam, scene.origin)
+                    _render_depth(renderer, cam, scene.origin, _depth_box(cam, charts.corners[vis]))
                 with timer.stage("resample"):
                     resampler.upload_photo(image)
                     tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
@@ -311,6 +320,49 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
             if obj is not None:
                 obj.release()
     return samples, reports, skipped
+
+
+def _depth_box(camera, corners: np.ndarray) -> tuple[int, int, int, int] | None:
+    """(x, y, w, h) pixels of the frame that the resample of these charts can read from the depth
+    + id buffers: the box of their texture rectangles' projected edges (BOX_EDGE_POINTS a side;
+    a rectangle's image lies within that of its edges), grown by BOX_MARGIN_PX and clipped to the
+    frame. None (the whole frame) when a point is not projectable or the box is most of the frame.
+    corners : (n, 5, 3) float64 world (visibility.facade_corners)."""
+    from .camera import project
+
+    cal = camera.calibration
+    t = np.linspace(0.0, 1.0, BOX_EDGE_POINTS)[None, None, :, None]
+    a = corners[:, :4, None, :]
+    b = np.roll(corners[:, :4], -1, axis=1)[:, :, None, :]
+    uv = project((a + t * (b - a)).reshape(-1, 3), camera)
+    if not len(uv) or not np.isfinite(uv).all():
+        return None
+    x0, y0 = np.floor(uv.min(axis=0)).astype(np.int64) - BOX_MARGIN_PX
+    x1, y1 = np.floor(uv.max(axis=0)).astype(np.int64) + BOX_MARGIN_PX + 1
+    x0, y0 = max(int(x0), 0), max(int(y0), 0)
+    x1, y1 = min(int(x1), cal.width), min(int(y1), cal.height)
+    if x1 <= x0 or y1 <= y0:
+        return 0, 0, 1, 1      # wholly off the frame: the resample reads no depth
+    if (x1 - x0) * (y1 - y0) > BOX_MAX_SHARE * cal.width * cal.height:
+        return None
+    return x0, y0, x1 - x0, y1 - y0
+
+
+def _render_depth(renderer: DepthIdRenderer, camera, origin: np.ndarray, box) -> None:
+    """The depth + id pass of ``camera``, rasterised only inside ``box`` (a scissor; None: the
+    whole frame). Its pixels are those of the whole frame's render (rasterisation is per pixel);
+    outside it the buffers hold stale values that the resample of these charts never reads. A
+    chunk's charts cover part of each photo: most of the pass's cost is per pixel."""
+    if box is None:
+        renderer.render(camera, origin)
+        return
+    cal = camera.calibration
+    renderer._targets((cal.width, cal.height))
+    renderer.fbo.scissor = box          # texel (x, y) of the buffers = image pixel (x, y)
+    try:
+        renderer.render(camera, origin)
+    finally:
+        renderer.fbo.scissor = None
 
 
 def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],

@@ -89,7 +89,7 @@ class Resampler:
         self._photo = None
         self._photo_size = None
 
-    def _bind_target(self, size):
+    def _bind_target(self, size, box=None):
         if self._target_size != size:
             self.gl.home()
             for obj in (self._fbo, self._target):
@@ -100,7 +100,8 @@ class Resampler:
             self._target_size = size
         self._fbo.use()
         self._fbo.viewport = (0, 0, *size)
-        self._fbo.clear(0.0, 0.0, 0.0, 0.0)
+        # only the box that is read back: a chunk's charts are a part of the city's pages
+        self._fbo.clear(0.0, 0.0, 0.0, 0.0, viewport=box)
 
     def upload_photo(self, image: np.ndarray) -> None:
         """image : (h, w, 3) uint8 RGB, row 0 at the top; mipmapped, anisotropic."""
@@ -145,16 +146,16 @@ class Resampler:
             try:
                 size = self.layout.page_sizes[page]
                 set_uniforms(prog, {"page_size": (float(size[0]), float(size[1]))})
-                self._bind_target(size)
-                vao.render(self.gl.mgl.TRIANGLES)
-                # read back only the rows that hold these charts
+                # cleared and read back: only the box that holds these charts
                 lay = self.layout
-                y0 = int(lay.y[ids].min())
-                y1 = int((lay.y[ids] + lay.h[ids]).max())
-                data = self._fbo.read(viewport=(0, y0, size[0], y1 - y0), components=4)
-                band = np.frombuffer(data, np.uint8).reshape(y1 - y0, size[0], 4)
+                y0, y1 = int(lay.y[ids].min()), int((lay.y[ids] + lay.h[ids]).max())
+                x0, x1 = int(lay.x[ids].min()), int((lay.x[ids] + lay.w[ids]).max())
+                self._bind_target(size, (x0, y0, x1 - x0, y1 - y0))
+                vao.render(self.gl.mgl.TRIANGLES)
+                data = self._fbo.read(viewport=(x0, y0, x1 - x0, y1 - y0), components=4)
+                band = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)
                 for i in ids:
-                    ys, xs = int(lay.y[i]) - y0, int(lay.x[i])
+                    ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
                     out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
             finally:
                 vao.release()
