@@ -49,20 +49,23 @@ def chunk_cost(cache: Path, counts: list[int], repeat: int) -> None:
     scene = cached_scene(cache / "city-16-48-seed1", CITY)
     runs = ["1"] + [str(n) for n in counts]
     best = {n: float("inf") for n in runs}
+    cpu = {n: float("inf") for n in runs}
     for _ in range(repeat):
         for n in runs:
             wall, _, rc = run_bake(scene, cache / f"out-{n}", "--chunks", n)
             if rc != 0:
                 raise SystemExit(f"--chunks {n}: exit {rc}")
             best[n] = min(best[n], wall)
+            cpu[n] = min(cpu[n], LAST_CPU[0])
     ref = sorted(p.name for p in (cache / "out-1").glob("atlas_*.png")) + ["model.obj", "model.glb"]
     print(f"{os.cpu_count()} CPUs; {CITY.n_buildings} buildings, {len(CITY.directions) * CITY.photos_per_direction} "
           f"photos {CITY.width} x {CITY.height}; every pass on (colour balance solved over the city); best of {repeat}")
-    print("| chunks | wall (s) | x single | output |")
-    print("|---|---|---|---|")
+    print("| chunks | wall (s) | x single | CPU (s) | x single | output |")
+    print("|---|---|---|---|---|---|")
     for n in runs:
         same = all((cache / f"out-{n}" / f).read_bytes() == (cache / "out-1" / f).read_bytes() for f in ref)
-        print(f"| {n} | {best[n]:.1f} | {best[n] / best['1']:.2f} | {'identical' if same else 'DIFFERS'} |", flush=True)
+        print(f"| {n} | {best[n]:.1f} | {best[n] / best['1']:.2f} | {cpu[n]:.1f} | {cpu[n] / cpu['1']:.2f} | "
+              f"{'identical' if same else 'DIFFERS'} |", flush=True)
 
 
 def base_scene(cache: Path) -> Path:
@@ -92,6 +95,11 @@ def scene_with(n: int, cache: Path) -> Path:
     return root
 
 
+#: CPU seconds (user + system, all threads) of the last run_bake's child: steadier than wall time
+#: on a shared machine
+LAST_CPU = [0.0]
+
+
 def run_bake(scene: Path, out: Path, *args: str) -> tuple[float, float, int]:
     """(wall s, peak RSS MiB of the child, exit status) of one `fxtex bake` in a fresh process."""
     shutil.rmtree(out, ignore_errors=True)
@@ -101,6 +109,7 @@ def run_bake(scene: Path, out: Path, *args: str) -> tuple[float, float, int]:
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t
+    LAST_CPU[0] = usage.ru_utime + usage.ru_stime
     err = proc.stderr.read().decode(errors="replace")
     proc.returncode = os.waitstatus_to_exitcode(status)
     if proc.returncode not in (0, 3):
