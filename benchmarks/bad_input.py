@@ -20,8 +20,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))            # this checkout's fxtex, not an installed copy
 sys.path.insert(0, str(ROOT / "tests"))
 
-from fxtex.cli import main  # noqa: E402
 from scenefiles import SMALL_CAL, calibration_xml, write_scene  # noqa: E402
+
+from fxtex.cli.main import main  # noqa: E402
 
 
 def billion_laughs() -> str:

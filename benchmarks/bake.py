@@ -16,12 +16,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from common import cached_scene  # noqa: E402
+
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
-from fxtex.scene import decode_image, load_scene  # noqa: E402
+from fxtex.scene.images import decode_image
+from fxtex.scene.load import load_scene  # noqa: E402
 from fxtex.synth import SynthSpec  # noqa: E402
-
-from common import cached_scene  # noqa: E402
 
 # buildings x photos (4 directions x stations), 2000 x 1500 photos (3 MP)
 SIZES = {

@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from fxtex.scene import Building  # noqa: E402
+from fxtex.scene.load import Building  # noqa: E402
 
 #: world offset of the building (projected coordinates, as real exports have)
 ORIGIN = np.array([500_000.0, 4_400_000.0, 30.0])
@@ -128,8 +128,8 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-info", action="store_true", help="time only the in-memory stages")
     args = ap.parse_args(argv)
 
-    from fxtex.atlas import pack_charts
-    from fxtex.facades import extract_facades, orient_faces
+    from fxtex.scene.facades import extract_facades, orient_faces
+    from fxtex.stages.atlas import pack_charts
 
     vertices, faces = rotunda(args.triangles, args.sides)
     b = Building("rotunda", vertices, faces, "rotunda")
@@ -153,7 +153,7 @@ def main(argv=None) -> int:
     # the bake's "layout" stage (pipeline.bake): packing, outward faces, per-facade texel masks,
     # corners and texel centres, as pipeline.bake computes them
     from fxtex.pipeline import texel_mask
-    from fxtex.visibility import facade_corners
+    from fxtex.stages.visibility import facade_corners
 
     baked = [f for f in facades if f.kind != "floor"]
 
@@ -165,7 +165,7 @@ def main(argv=None) -> int:
         centres = [f.texel_centres(ORIGIN).reshape(-1, 3) for f in baked]
         return masks, corners, centres
     def layout_stage_vectorised():
-        from fxtex.facades import texel_masks
+        from fxtex.scene.facades import texel_masks
 
         pack_charts(sizes)
         oriented = orient_faces(b)
@@ -180,14 +180,14 @@ def main(argv=None) -> int:
     if not args.skip_info:
         with tempfile.TemporaryDirectory() as tmp:
             folder = write_info_scene(Path(tmp) / "scene", vertices, faces, args.texel_size)
-            from fxtex.cli import main as fxtex_main
+            from fxtex.cli.main import main as fxtex_main
 
             def info():
                 with contextlib.redirect_stdout(io.StringIO()) as buf:
                     rc = fxtex_main(["info", str(folder)])
                 assert rc == 0, buf.getvalue()
                 return buf.getvalue()
-            from fxtex.scene import load_scene
+            from fxtex.scene.load import load_scene
             t_load, _ = best(lambda: load_scene(folder), args.repeat)
             rows.append(("load_scene (OBJ read)", t_load))
             t_info, text = best(info, args.repeat)

@@ -29,10 +29,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from fxtex.cache import parse_bytes  # noqa: E402
-from fxtex.synth import SynthSpec  # noqa: E402
-
 from common import cached_scene  # noqa: E402
+
+from fxtex.farm.cache import parse_bytes  # noqa: E402
+from fxtex.synth import SynthSpec  # noqa: E402
 
 #: photos actually rendered: 4 directions x 12 stations
 BASE = SynthSpec(n_buildings=9, width=640, height=480, photos_per_direction=12, supersample=1, seed=5)

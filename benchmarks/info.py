@@ -28,12 +28,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from fxtex.camera import Calibration  # noqa: E402
-from fxtex.cli import main  # noqa: E402
-from fxtex.formats.opk import read_opk  # noqa: E402
-from fxtex.scene import load_scene, read_image_size  # noqa: E402
+from scenefiles import nadir_positions, opk_line, scene_toml, write_calibration, write_obj, write_opk  # noqa: E402
 
-from scenefiles import opk_line, scene_toml, write_calibration, write_obj, write_opk, nadir_positions  # noqa: E402
+from fxtex.camera import Calibration  # noqa: E402
+from fxtex.cli.main import main  # noqa: E402
+from fxtex.scene.formats.opk import read_opk  # noqa: E402
+from fxtex.scene.images import read_image_size  # noqa: E402
+from fxtex.scene.load import load_scene
 
 LARGE_CAL = Calibration(width=6000, height=4000, f=8000.0, cx=12.5, cy=-7.25, k1=-0.08, k2=0.02)
 SMALL_CAL = Calibration(width=64, height=48, f=80.0)
@@ -106,8 +107,8 @@ def bench(root: Path, n: int, repeat: int) -> None:
         subprocess.run([sys.executable, *args], check=True, env=env, stdout=subprocess.DEVNULL)
         return time.perf_counter() - t
 
-    t_bare = min(sub(["-c", "import fxtex.cli, fxtex.scene, fxtex.formats.mesh, fxtex.formats.opk, "
-                            "fxtex.formats.metashape_xml, PIL.Image"]) for _ in range(repeat))
+    t_bare = min(sub(["-c", "import fxtex.cli, fxtex.scene, fxtex.scene.formats.mesh, fxtex.scene.formats.opk, "
+                            "fxtex.scene.formats.metashape_xml, PIL.Image"]) for _ in range(repeat))
     t_sub = min(sub(["-m", "fxtex", "info", str(root)]) for _ in range(repeat))
     per_k = 1000.0 / n
     print(f"  read_opk ({n} lines)           {t_opk * 1e3:8.1f} ms   ({t_opk * per_k * 1e3:6.1f} ms / 1000)")

@@ -11,8 +11,8 @@ sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from buildings import LARGE_ORIGIN, box, obj_text  # noqa: E402
 
-from fxtex.facades import extract_facades  # noqa: E402
-from fxtex.formats.mesh import read_buildings  # noqa: E402
+from fxtex.scene.facades import extract_facades  # noqa: E402
+from fxtex.scene.formats.mesh import read_buildings  # noqa: E402
 
 
 def main():

@@ -5,7 +5,7 @@ occluders that buildings.obj and the texture truth do not hold (SynthSpec.occlud
     .venv/bin/python benchmarks/occluder_quality.py [--seeds 11,12,13] [--occluders 40] [--stations 5]
                                                     [--width 800] [--stride 1] [--cache DIR]
 
-Texels behind an occluder (fxtex.consensus.occluder_leak): polygon texels whose ray to the plain
+Texels behind an occluder (fxtex.synth.evaluate.occluder_leak): polygon texels whose ray to the plain
 bake's master photo of the facade crosses an occluder triangle of truth.json and no building or
 ground triangle (fxtex.synth's ray-cast oracle Truth.visible, with and without the occluders).
 Two subsets: 'seen by 3+' (three or more photos see the wall texel itself, occluders included:
@@ -26,15 +26,17 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from fxtex.consensus import occluder_leak  # noqa: E402
+from common import cached_scene  # noqa: E402
+
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
-from fxtex.resample import STATUS_REJECTED, STATUS_USABLE  # noqa: E402
-from fxtex.scene import load_scene  # noqa: E402
+from fxtex.scene.load import load_scene  # noqa: E402
+from fxtex.stages.resample import STATUS_REJECTED, STATUS_USABLE  # noqa: E402
 from fxtex.synth import SynthSpec, load_truth  # noqa: E402
-from fxtex.synth.evaluate import evaluate_bake  # noqa: E402
-
-from common import cached_scene  # noqa: E402
+from fxtex.synth.evaluate import (
+    evaluate_bake,  # noqa: E402
+    occluder_leak,  # noqa: E402
+)
 
 
 def spec_for(seed: int, occluders: int, stations: int, width: int) -> SynthSpec:

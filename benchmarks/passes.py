@@ -18,14 +18,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bake import scene_for  # noqa: E402  (benchmarks/bake.py: the same cached scenes)
 
-from fxtex.balance import balance_samples, overlap_statistics, solve_gains  # noqa: E402
-from fxtex.blend import blend_facades  # noqa: E402
-from fxtex.consensus import consensus_samples  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
-from fxtex.mosaic import mosaic_facade  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
-from fxtex.scene import load_scene  # noqa: E402
-from fxtex.trim import trim_samples  # noqa: E402
+from fxtex.scene.load import load_scene  # noqa: E402
+from fxtex.stages.balance import balance_samples, overlap_statistics, solve_gains  # noqa: E402
+from fxtex.stages.blend import blend_facades  # noqa: E402
+from fxtex.stages.consensus import consensus_samples  # noqa: E402
+from fxtex.stages.mosaic import mosaic_facade  # noqa: E402
+from fxtex.stages.trim import trim_samples  # noqa: E402
 
 
 def resampled_stack(scene, gl):

@@ -6,7 +6,7 @@ cost.
     .venv/bin/python benchmarks/seam_quality.py [--jitter 0.15] [--seed 11] [--size small] [--cache DIR]
 
 Seam step: mean |dL_bake - dL_truth| over 4-neighbour texel pairs whose source photos differ
-(luminance, 8-bit levels; fxtex.blend.seam_step), each variant at its own seams; and, so that all
+(luminance, 8-bit levels; fxtex.stages.blend.seam_step), each variant at its own seams; and, so that all
 variants are compared on the same pairs, at the seams of the direct fill. PSNR: fxtex.evaluate.
 Scenes are generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
 from __future__ import annotations
@@ -22,15 +22,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
+from common import cached_scene  # noqa: E402
 
-from fxtex.blend import seam_step  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
-from fxtex.scene import load_scene  # noqa: E402
+from fxtex.scene.load import load_scene  # noqa: E402
+from fxtex.stages.blend import seam_step  # noqa: E402
 from fxtex.synth import SynthSpec, load_truth  # noqa: E402
 from fxtex.synth.evaluate import evaluate_bake  # noqa: E402
-
-from common import cached_scene  # noqa: E402
 
 VARIANTS = {"direct fill": (False, False), "blend only": (False, True),
             "balance only": (True, False), "balance + blend": (True, True)}
@@ -89,9 +88,9 @@ def main() -> None:
 
 def pass_times(gl, scene, repeats: int = 3) -> None:
     """The passes alone on the samples of one bake, best of ``repeats``."""
-    from fxtex.balance import apply_gains, overlap_statistics, solve_gains
-    from fxtex.blend import blend_facade, blend_facades
-    from fxtex.mosaic import mosaic_facade
+    from fxtex.stages.balance import apply_gains, overlap_statistics, solve_gains
+    from fxtex.stages.blend import blend_facade, blend_facades
+    from fxtex.stages.mosaic import mosaic_facade
 
     r = bake(scene, replace(scene.settings, balance=False, blend=False), gl=gl, keep_samples=True)
     samples = r.samples

@@ -39,10 +39,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from fxtex.camera import Camera, ExteriorOrientation, pixel_to_ray, project  # noqa: E402
-from fxtex.distance import distance_to_area_reference  # noqa: E402
-from fxtex.mosaic import NO_PHOTO  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
-from fxtex.resample import STATUS_OCCLUDED  # noqa: E402
+from fxtex.stages.distance import distance_to_area_reference  # noqa: E402
+from fxtex.stages.mosaic import NO_PHOTO  # noqa: E402
+from fxtex.stages.resample import STATUS_OCCLUDED  # noqa: E402
 from fxtex.synth.evaluate import LEAK_LUMINANCE, evaluate_bake  # noqa: E402
 
 #: width of the border band that is scored, texels
@@ -166,10 +166,11 @@ def main() -> None:
     ap.add_argument("--size", default="small", choices=sorted(SIZES))
     ap.add_argument("--seed", type=int, default=11)
     args = ap.parse_args()
-    from fxtex.gl import GLContext
-    from fxtex.scene import load_scene
-    from fxtex.synth import load_truth
     from common import cached_scene
+
+    from fxtex.gl import GLContext
+    from fxtex.scene.load import load_scene
+    from fxtex.synth import load_truth
 
     root = cached_scene(Path(args.cache) / f"trim-{args.size}-seed{args.seed}", spec_for(args.size, args.seed))
     gl = GLContext.shared()

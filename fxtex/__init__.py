@@ -4,8 +4,9 @@
     result = fxtex.bake(scene, out="out")           # textures as numpy arrays; OUT written if asked
 """
 from .errors import FxtexError, GLError, OutputError, SceneError
-from .pipeline import BakeResult, bake
-from .scene import load_scene, make_scene
+from .output.result import BakeResult
+from .pipeline import bake
+from .scene.load import load_scene, make_scene
 from .settings import BakeSettings
 
 __version__ = "0.1.0"

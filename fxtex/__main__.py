@@ -1,5 +1,6 @@
+"""``python -m fxtex``: the ``fxtex`` command (fxtex.cli) without the installed entry point."""
 import sys
 
-from .cli import main
+from .cli.main import main
 
 sys.exit(main())

@@ -18,6 +18,10 @@ from typing import Sequence
 
 import numpy as np
 
+from .errors import SceneError
+from .settings import BakeSettings
+from .stages.atlas import PAGE_SIZE, pack_charts
+
 #: bytes per texel held by a bake besides the photo samples (see the module docstring)
 TEXEL_WORK_BYTES = 24 + 1 + 4 + 4
 #: bytes per texel of each photo's resampled sample kept for the passes
@@ -66,12 +70,10 @@ def format_bytes(n: float) -> str:
 
 
 def estimate_bake(facades: Sequence, settings=None, *, layout: bool = True, floors: bool = False) -> BakeEstimate:
-    """The estimate for baking ``facades`` (fxtex.facades.Facade, sizes at the bake's texel size;
+    """The estimate for baking ``facades`` (fxtex.scene.facades.Facade, sizes at the bake's texel size;
     floors are left out, as the bake does, unless ``floors``: facades chosen by id). settings : BakeSettings (max_photos_per_facade;
     default BakeSettings()). layout : pack the charts for the page count (cheap: the same
     packing the bake does, no pixels); False gives a lower bound of pages from the texel count."""
-    from .atlas import PAGE_SIZE, pack_charts
-    from .settings import BakeSettings
 
     settings = settings or BakeSettings()
     baked = [f for f in facades if floors or f.kind != "floor"]
@@ -95,7 +97,6 @@ def estimate_bake(facades: Sequence, settings=None, *, layout: bool = True, floo
 def check_estimate(est: BakeEstimate, settings, source: str = "max_texels") -> None:
     """Raise SceneError when ``est.texels`` exceeds ``settings.max_texels``: the figure, the memory
     it implies and the likely cause (a texel size given in mm or cm instead of metres)."""
-    from .errors import SceneError
 
     if est.texels <= settings.max_texels:
         return

@@ -7,13 +7,13 @@ left to right, each with a small caption above (Pillow's default font):
                   occluded ones included): what the photo shows
   B  occluded     the same with the texels it cannot supply painted black (occluded by the
                   building model, outside the frame, grazing; paper 2.4)
-  C  trimmed      after NCC border trimming (fxtex.trim; paper 2.5): removed texels red, the rest
-                  as in B; "trim: n/a" when fxtex.trim is missing or fails
+  C  trimmed      after NCC border trimming (fxtex.stages.trim; paper 2.5): removed texels red, the rest
+                  as in B; "trim: n/a" when trimming fails
   D  slave        the photo that fills most of the master's holes, its own unusable texels black
-  E  direct fill  master + fill in score order (fxtex.mosaic, no blending); texels no photo
+  E  direct fill  master + fill in score order (fxtex.stages.mosaic, no blending); texels no photo
                   supplies black
-  F  blended      the same with distance-weighted buffer zones (fxtex.blend; paper 2.6);
-                  "blend: n/a" when fxtex.blend is missing or fails
+  F  blended      the same with distance-weighted buffer zones (fxtex.stages.blend; paper 2.6);
+                  "blend: n/a" when blending fails
 
 Texels outside the facade polygon are grey in every panel. The samples must be the photos'
 samples before trimming, i.e. from ``bake(..., keep_samples=True)`` with trim, consensus and blend
@@ -30,11 +30,15 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 
-from .errors import FxtexError, OutputError
+from .errors import OutputError
 from .gl.context import GLContext
-from .mosaic import NO_PHOTO, mosaic_facade, photo_score
-from .resample import STATUS_NONE, STATUS_OUTSIDE, STATUS_TRIMMED, STATUS_USABLE
+from .pipeline import bake
+from .stages.blend import blend_facade
+from .stages.mosaic import NO_PHOTO, mosaic_facade, photo_score
+from .stages.resample import STATUS_NONE, STATUS_OUTSIDE, STATUS_TRIMMED, STATUS_USABLE
+from .stages.trim import trim_samples
 
 log = logging.getLogger(__name__)
 
@@ -91,7 +95,6 @@ def _blank(mask: np.ndarray) -> np.ndarray:
 
 def _caption(text: str, width: int) -> np.ndarray:
     """(CAPTION_PX, width, 3) uint8: ``text`` in Pillow's default font, clipped to the width."""
-    from PIL import Image, ImageDraw, ImageFont
 
     img = Image.new("RGB", (max(width, 1), CAPTION_PX), BACKGROUND_RGB)
     ImageDraw.Draw(img).text((1, 1), text, fill=CAPTION_RGB, font=ImageFont.load_default())
@@ -99,11 +102,7 @@ def _caption(text: str, width: int) -> np.ndarray:
 
 
 def _trimmed(gl, samples, mask, settings):
-    """Trimmed samples, or None when fxtex.trim is missing or fails."""
-    try:
-        from .trim import trim_samples
-    except ImportError:
-        return None
+    """Trimmed samples, or None when trimming fails."""
     try:
         return trim_samples(gl, {0: samples}, {0: mask}, settings)[0]
     except Exception as exc:  # noqa: BLE001 -- another engineer's pass: the figure shows n/a instead
@@ -112,10 +111,6 @@ def _trimmed(gl, samples, mask, settings):
 
 
 def _blended(gl, samples, mask, settings):
-    try:
-        from .blend import blend_facade
-    except ImportError:
-        return None
     try:
         return blend_facade(gl, samples, mask, settings)
     except Exception as exc:  # noqa: BLE001 -- as _trimmed
@@ -195,7 +190,6 @@ def figure14_strip(result_or_samples, facade_id: int, gl: GLContext, settings, *
 
 def write_png(path: str | Path, image: np.ndarray, overwrite: bool = False) -> Path:
     """Write an (h, w, 3) uint8 image as PNG; refuses to replace a file unless ``overwrite``."""
-    from PIL import Image
 
     path = Path(path)
     if path.exists() and not overwrite:
@@ -204,43 +198,11 @@ def write_png(path: str | Path, image: np.ndarray, overwrite: bool = False) -> P
     return path
 
 
-# ------------------------------------------------------------------------------------------------
-# CLI: fxtex figure SCENE FACADE_ID -o strip.png
-# ------------------------------------------------------------------------------------------------
-def register_cli(sub) -> None:
-    """Adds ``fxtex figure``."""
-    p = sub.add_parser("figure", help="write the paper's Figure-14 sequence for one facade as a PNG strip",
-                       description="Bake one facade (trimming, consensus and blending off) and write master, "
-                                   "occlusions marked, trimmed, slave, direct fill and blended fill side by side.")
-    p.add_argument("scene", help="scene folder (scene.toml)")
-    p.add_argument("facade", type=int, help="facade id (as `fxtex info` and report.json number them)")
-    p.add_argument("-o", "--out", required=True, help="PNG file to write")
-    p.add_argument("--scale", type=int, default=2, help="pixels per texel (default: 2)")
-    p.add_argument("--overwrite", action="store_true", help="replace OUT if it exists")
-    p.set_defaults(func=_cli_figure)
-
-
 def strip_for_scene(scene, facade_id: int, gl: GLContext | None = None, scale: int = 1, settings=None) -> np.ndarray:
     """Bake one facade of a loaded scene and return its ``figure14_strip``."""
-    from .pipeline import bake
 
     settings = settings or scene.settings
     gl = gl or GLContext.shared()
     result = bake(scene, replace(settings, trim=False, consensus=False, blend=False), facade_ids=[facade_id],
                   keep_samples=True, gl=gl)
     return figure14_strip(result, facade_id, gl, settings, scale=scale)
-
-
-def _cli_figure(args) -> int:
-    from .scene import load_scene
-
-    out = Path(args.out)
-    if out.exists() and not args.overwrite:
-        raise OutputError(f"{out}: exists; pass --overwrite to replace it")
-    try:
-        image = strip_for_scene(load_scene(args.scene), args.facade, scale=args.scale)
-    except ValueError as exc:
-        raise FxtexError(str(exc)) from None
-    write_png(out, image, overwrite=args.overwrite)
-    print(f"{out}: {image.shape[1]} x {image.shape[0]} pixels, facade {args.facade}")
-    return 0

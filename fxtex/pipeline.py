@@ -18,23 +18,30 @@ import logging
 import time
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
 
-from .atlas import AtlasLayout, pack_charts
-from .camera import ground_sampling_distance, incidence_angle
+from .camera import ground_sampling_distance, incidence_angle, project
 from .errors import OutputError, SceneError
-from .facades import Facade, extract_facades
 from .gl.context import GLContext
-from .mosaic import FacadeSample, FacadeTexture, mosaic_facade, photo_score
-from .render import DepthIdRenderer, facade_mesh
-from .resample import STATUS_USABLE, Resampler
-from .scene import Photo, Scene
+from .output.export import write_output
+from .output.result import BakeResult, PhotoReport
+from .scene.facades import Facade, extract_facades, texel_masks
+from .scene.model import Photo, Scene
+from .scene.topology import orient_faces
 from .settings import BakeSettings
-from .visibility import facade_corners, visible_facades
+from .stages.atlas import AtlasLayout, pack_charts
+from .stages.balance import balance_samples
+from .stages.blend import blend_facades
+from .stages.consensus import consensus_samples
+from .stages.mosaic import FacadeSample, mosaic_facade, photo_score
+from .stages.render import DepthIdRenderer, facade_mesh
+from .stages.resample import STATUS_USABLE, Resampler
+from .stages.trim import trim_samples
+from .stages.visibility import facade_corners, visible_facades
 
 log = logging.getLogger(__name__)
 
@@ -52,42 +59,6 @@ BOX_MAX_SHARE = 0.75
 
 #: progress(stage, done, total, detail) — called by bake() as it goes
 Progress = Callable[[str, int, int, str], None]
-
-
-@dataclass
-class PhotoReport:
-    id: str
-    facades_served: int = 0
-    facades_visible: int = 0
-    seconds: float = 0.0
-
-
-@dataclass
-class BakeResult:
-    """What bake() made, as plain arrays.
-
-    facades : the scene's facades (all of them; ``textures`` holds the baked subset).
-    textures : {facade id: FacadeTexture} (rgba (h, w, 4) uint8, source photo per texel, mask).
-    samples : {facade id: [FacadeSample]} every photo's resampled texture, when keep_samples.
-    layout : the atlas layout of the baked facades (chart i = facade ``atlas_facades[i]``)."""
-
-    scene: Scene
-    settings: BakeSettings
-    facades: list[Facade]
-    textures: dict[int, FacadeTexture]
-    layout: AtlasLayout
-    atlas_facades: list[int]
-    photos: list[PhotoReport]
-    timings: dict[str, float] = field(default_factory=dict)
-    samples: dict[int, list[FacadeSample]] | None = None
-    #: {facade id: {photo index: (mean incidence deg, mean GSD m)}} over the texels each photo
-    #: could supply (FacadeSample's means, kept without the textures; report.json uses them)
-    photo_means: dict[int, dict[int, tuple[float, float]]] = field(default_factory=dict)
-    #: what the bake skipped and went on without: one line each ("<file>: <reason>")
-    warnings: list[str] = field(default_factory=list)
-    #: photos that could not be decoded: {"photo": id, "file": path, "reason": why}; the facades
-    #: they would have served were filled from the other photos
-    skipped_photos: list[dict] = field(default_factory=list)
 
 
 @dataclass
@@ -195,7 +166,6 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             layout = pack_charts(sizes)
         elif len(layout.page) != len(local) or not (np.column_stack([layout.w, layout.h]) == sizes).all():
             raise ValueError(f"layout: expected {len(local)} charts of the baked facades' sizes, got {len(layout.page)}")
-        from .facades import orient_faces, texel_masks
         oriented = [orient_faces(b) for b in scene.buildings]
         masks = texel_masks(local, [b.vertices for b in scene.buildings], oriented)   # same masks as texel_mask, all at once
         corners = np.stack([facade_corners(f) for f in local]) if local else np.zeros((0, 5, 3))
@@ -225,7 +195,6 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         samples = post_passes(gl, samples, masks, replace(settings, trim=False), len(scene.photos), gains, timer)
     with timer.stage("mosaic"):
         if settings.blend:
-            from .blend import blend_facades
             # all facades at once: two batched distance passes and one blend dispatch per group
             # (a facade's texture does not depend on the others: chunked bakes stay identical)
             textures = blend_facades(gl, {f.id: samples[f.id] for f in local}, masks, settings)
@@ -239,7 +208,6 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                          for i in range(len(local))},
                         [f"{s['file']}: {s['reason']}" for s in skipped], skipped)
     if out is not None:
-        from .export import write_output
 
         with timer.stage("export"):
             write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
@@ -328,7 +296,6 @@ def _depth_box(camera, corners: np.ndarray) -> tuple[int, int, int, int] | None:
     a rectangle's image lies within that of its edges), grown by BOX_MARGIN_PX and clipped to the
     frame. None (the whole frame) when a point is not projectable or the box is most of the frame.
     corners : (n, 5, 3) float64 world (visibility.facade_corners)."""
-    from .camera import project
 
     cal = camera.calibration
     t = np.linspace(0.0, 1.0, BOX_EDGE_POINTS)[None, None, :, None]
@@ -372,16 +339,13 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
     (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself."""
     if settings.trim:
         with timer.stage("trim"):
-            from .trim import trim_samples
             samples = trim_samples(gl, samples, masks, settings)
     if settings.balance:
         with timer.stage("balance"):
-            from .balance import balance_samples
             samples = balance_samples(gl, samples, masks, settings, n_photos=n_photos,
                                       **({"gains": gains} if gains is not None else {}))
     if settings.consensus:
         with timer.stage("consensus"):
-            from .consensus import consensus_samples
             samples = consensus_samples(gl, samples, masks, settings)
     return samples
 
@@ -457,9 +421,3 @@ def _samples(photo_index: int, textures: dict[int, np.ndarray], masks: list, cen
     return [(fid, FacadeSample(photo_index, rgba, cov, float(mi), float(mg)))
             for (fid, rgba, cov, _), mi, mg in zip(order, mean_inc, mean_gsd)]
 
-
-def register_cli(sub) -> None:
-    """Adds ``fxtex bake`` (see cli_bake.py)."""
-    from . import cli_bake
-
-    cli_bake.register(sub)

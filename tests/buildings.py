@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fxtex.scene import Building
+from fxtex.scene.load import Building
 
 LARGE_ORIGIN = (500000.0, 4400000.0, 0.0)   # a realistic projected origin (E, N, H), metres
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fxtex.atlas import EMPTY_CHART_RGB, build_pages, fill_chart, pack_charts
+from fxtex.stages.atlas import EMPTY_CHART_RGB, build_pages, fill_chart, pack_charts
 
 
 def solid(w, h, rgb, alpha=255):

@@ -7,14 +7,21 @@ from contextlib import contextmanager
 
 import numpy as np
 import pytest
+from scenefiles import (
+    SMALL_CAL,
+    box,
+    calibration_xml,
+    opk_line,
+    write_calibration,
+    write_image,
+    write_obj,
+    write_opk,
+    write_scene,
+)
 
 from fxtex.camera import Calibration, frame_projectability
-from fxtex.cli import main
-from fxtex.scene import load_scene
-
-from scenefiles import (
-    SMALL_CAL, box, calibration_xml, opk_line, write_calibration, write_image, write_obj, write_opk, write_scene,
-)
+from fxtex.cli.main import main
+from fxtex.scene.load import load_scene
 
 
 @contextmanager

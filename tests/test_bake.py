@@ -8,10 +8,10 @@ import re
 import numpy as np
 import pytest
 
-from fxtex.cli import main
+from fxtex.cli.main import main
 from fxtex.pipeline import bake
-from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene
 from fxtex.synth.evaluate import evaluate_bake
 

@@ -1,13 +1,21 @@
-"""Colour balancing (fxtex.balance): the joint solve recovers known per-photo gains from synthetic
+"""Colour balancing (fxtex.stages.balance): the joint solve recovers known per-photo gains from synthetic
 overlaps, also with occluder outliers; the GPU apply pass equals its numpy twin."""
 import numpy as np
 import pytest
 
-from fxtex.balance import (OverlapStats, apply_gains, apply_gains_reference, balance_samples, linear_to_srgb,
-                           overlap_statistics, solve_gains, srgb_to_linear)
-from fxtex.mosaic import FacadeSample
-from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.settings import BakeSettings
+from fxtex.stages.balance import (
+    OverlapStats,
+    apply_gains,
+    apply_gains_reference,
+    balance_samples,
+    linear_to_srgb,
+    overlap_statistics,
+    solve_gains,
+    srgb_to_linear,
+)
+from fxtex.stages.mosaic import FacadeSample
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_USABLE
 
 #: stated tolerances
 GAIN_REL_TOL = 0.01          # recovered gains within 1 % of the truth

@@ -1,4 +1,4 @@
-"""Seamless mosaicking (fxtex.blend): the GPU pass equals its numpy twin, reduces to master + fill
+"""Seamless mosaicking (fxtex.stages.blend): the GPU pass equals its numpy twin, reduces to master + fill
 where there is nothing to blend, ramps across a seam; and on a synthetic scene with +-15 % photo
 gains, balancing + blending cut the colour step across seams by >= 60 % and raise the PSNR."""
 from dataclasses import replace
@@ -6,13 +6,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fxtex.blend import blend_facade, blend_reference, seam_pairs, seam_step
-from fxtex.distance import distance_to_areas
-from fxtex.mosaic import NO_PHOTO, FacadeSample, mosaic_facade
 from fxtex.pipeline import bake
-from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
 from fxtex.settings import BakeSettings
+from fxtex.stages.blend import blend_facade, blend_reference, seam_pairs, seam_step
+from fxtex.stages.distance import distance_to_areas
+from fxtex.stages.mosaic import NO_PHOTO, FacadeSample, mosaic_facade
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene
 from fxtex.synth.evaluate import evaluate_bake
 
@@ -76,7 +76,7 @@ def test_gpu_blend_with_jump_flooding_matches_the_exact_reference(gl_clean):
 def test_a_facades_texture_does_not_depend_on_the_facades_batched_with_it(gl_clean):
     """blend_facades (as bake() calls it, every facade at once) gives each facade, bit for bit, the
     texture blend_facade gives it alone; small batches (MAX_BATCH_TEXEL_STEPS) change nothing."""
-    import fxtex.blend as blend
+    import fxtex.stages.blend as blend
 
     facades = {f: _random_facade(10 + f, n_photos=2 + f, shape=(30 + 7 * f, 50 - 5 * f)) for f in range(5)}
     facades[5] = (facades[0][0][:1], facades[0][1])  # one photo: nothing to blend
@@ -132,7 +132,7 @@ def test_the_colour_ramps_across_the_seam_on_the_masters_side(gl_clean):
     tex = blend_facade(gl_clean, [master, slave], mask, replace(SETTINGS, blend_band_texels=B))
     row = tex.rgba[h // 2, :, 0].astype(float)
     assert np.all(row[:30] == 200) and np.all(row[30 + B:] == 100)
-    from fxtex.balance import linear_to_srgb, srgb_to_linear
+    from fxtex.stages.balance import linear_to_srgb, srgb_to_linear
 
     d = np.arange(1, B + 1)
     a = (B + 1 - d) / (B + 1)

@@ -1,4 +1,4 @@
-"""The photo cache (fxtex.cache): byte budget, LRU order, one decode per photo across threads."""
+"""The photo cache (fxtex.farm.cache): byte budget, LRU order, one decode per photo across threads."""
 import threading
 import time
 from pathlib import Path
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fxtex.cache import PhotoCache, parse_bytes
 from fxtex.errors import FxtexError, SceneError
-from fxtex.scene import Photo
+from fxtex.farm.cache import PhotoCache, parse_bytes
+from fxtex.scene.load import Photo
 
 
 class CountingPhoto:
@@ -24,7 +24,7 @@ class CountingPhoto:
     def load(self):
         self.loads += 1
         time.sleep(self.delay)
-        from fxtex.scene import decode_image
+        from fxtex.scene.images import decode_image
         return decode_image(self.image)
 
 

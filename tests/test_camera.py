@@ -1,14 +1,32 @@
 """The float64 camera model against conventions.md §6 and against OpenCV (an independent code path)."""
 import numpy as np
 import pytest
-
-from fxtex.camera import (
-    Calibration, Camera, ground_sampling_distance, incidence_angle, opk_from_rotation,
-    pixel_to_ray, project, rotation_from_opk, world_to_camera_cv,
+from camera_vectors import (
+    CAL,
+    CAMERA,
+    CAMERA_B,
+    EO,
+    LOCAL_ORIGIN,
+    NOT_PROJECTABLE,
+    OPK,
+    POINTS,
+    UV,
+    UV_B,
+    XC_CV,
+    C,
+    M,
 )
 
-from camera_vectors import (
-    CAL, CAMERA, CAMERA_B, C, EO, LOCAL_ORIGIN, M, NOT_PROJECTABLE, OPK, POINTS, UV, UV_B, XC_CV,
+from fxtex.camera import (
+    Calibration,
+    Camera,
+    ground_sampling_distance,
+    incidence_angle,
+    opk_from_rotation,
+    pixel_to_ray,
+    project,
+    rotation_from_opk,
+    world_to_camera_cv,
 )
 
 cv2 = pytest.importorskip("cv2")

@@ -1,11 +1,10 @@
 """The GLSL twin (shaders/include/camera.glsl), run through a real EGL context, equals the numpy model."""
 import numpy as np
+from camera_vectors import CAMERA, CAMERA_B, EO, LOCAL_ORIGIN, NOT_PROJECTABLE, POINTS, UV
+from test_camera import random_frame_points  # noqa: F401  (reuses the OpenCV-built frame points)
 
 from fxtex.camera import Calibration, Camera, project
 from fxtex.gl.check import project_on_gpu
-
-from camera_vectors import CAMERA, CAMERA_B, EO, LOCAL_ORIGIN, NOT_PROJECTABLE, POINTS, UV
-from test_camera import random_frame_points  # noqa: F401  (reuses the OpenCV-built frame points)
 
 
 def test_glsl_camera_matches_the_test_vectors(gl_clean):

@@ -1,11 +1,10 @@
 """The fxtex command: info, project, and one-line errors (exit 2, no traceback) for bad input."""
 import numpy as np
 import pytest
-
-from fxtex.cli import main
-
 from camera_vectors import CAL, CAMERA, NOT_PROJECTABLE, POINTS, UV
 from scenefiles import TEST_CAMERA_OPK_LINE, box, image_bytes, obj_text, write_calibration, write_opk, write_scene
+
+from fxtex.cli.main import main
 
 _BIG_JPEG = {}
 
@@ -253,7 +252,7 @@ def test_bad_bake_flags_exit_2_with_one_line_and_write_nothing(tmp_path, capsys,
 
 def test_toml_and_api_settings_go_through_the_same_checks(tmp_path):
     from fxtex.errors import SceneError
-    from fxtex.scene import load_scene, make_scene
+    from fxtex.scene.load import load_scene, make_scene
     from fxtex.settings import BakeSettings
 
     # trim_window_texels = 40 was accepted by [bake] and failed later in every chunk
@@ -287,9 +286,9 @@ def test_a_unit_slip_in_texel_size_is_refused_before_planning(tmp_path, capsys, 
 
 
 def test_info_prints_the_bake_estimate(tmp_path, capsys):
-    from fxtex.atlas import pack_charts
     from fxtex.estimate import estimate_bake
-    from fxtex.scene import load_scene
+    from fxtex.scene.load import load_scene
+    from fxtex.stages.atlas import pack_charts
 
     scene = write_scene(tmp_path, 1, bake={"texel_size": 0.001, "max_texels": 1e8})
     rc, out, err = run(capsys, "info", scene)
@@ -318,7 +317,7 @@ def test_bake_prints_the_scene_warnings_and_exits_3(tmp_path, capsys):
 
 
 def test_a_bake_that_covers_nothing_warns_and_names_a_small_max_incidence(tmp_path, capsys):
-    from fxtex.scene import load_scene
+    from fxtex.scene.load import load_scene
 
     root = write_scene(tmp_path / "s", 2)                  # nadir photos: walls seen edge-on
     walls = [f.id for f in load_scene(root).facades if f.kind == "wall"]

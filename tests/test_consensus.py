@@ -6,14 +6,20 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fxtex.consensus import (GPU_TOLERANCE_DELTA_E, consensus_gpu, consensus_reference, consensus_samples,
-                             occluder_leak, srgb_to_lab)
-from fxtex.mosaic import FacadeSample
 from fxtex.pipeline import bake
-from fxtex.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
 from fxtex.settings import BakeSettings
+from fxtex.stages.consensus import (
+    GPU_TOLERANCE_DELTA_E,
+    consensus_gpu,
+    consensus_reference,
+    consensus_samples,
+    srgb_to_lab,
+)
+from fxtex.stages.mosaic import FacadeSample
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE
 from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene
+from fxtex.synth.evaluate import occluder_leak
 
 #: issue 4 "Done when": leak behind occluders, where 3+ photos see the facade, falls by at least this
 MIN_LEAK_REDUCTION = 0.70
@@ -89,7 +95,7 @@ def test_gpu_pass_equals_numpy_reference(gl_clean, k):
 
 
 def test_a_facade_too_large_for_one_dispatch_goes_in_bands_with_the_same_result(gl_clean, monkeypatch):
-    import fxtex.consensus as consensus
+    import fxtex.stages.consensus as consensus
 
     rng = np.random.default_rng(7)
     wall = _wall(rng, 61, 37)
@@ -110,7 +116,7 @@ def test_a_facade_too_large_for_one_dispatch_goes_in_bands_with_the_same_result(
 
 def test_the_sorting_network_sorts():
     """0-1 principle: a comparator network sorts every input iff it sorts every 0/1 input."""
-    from fxtex.consensus import sorting_network
+    from fxtex.stages.consensus import sorting_network
 
     for n in range(1, 13):
         x = ((np.arange(2 ** n)[:, None] >> np.arange(n)) & 1).astype(np.int8)

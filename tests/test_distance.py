@@ -1,9 +1,15 @@
-"""Distance index (fxtex.distance): the GPU jump flooding against the exact numpy reference."""
+"""Distance index (fxtex.stages.distance): the GPU jump flooding against the exact numpy reference."""
 import numpy as np
 import pytest
 
-from fxtex.distance import (EXACT_MAX_CAP, JFA_TOLERANCE, distance_to_area, distance_to_area_reference,
-                            distance_to_areas, jfa_steps)
+from fxtex.stages.distance import (
+    EXACT_MAX_CAP,
+    JFA_TOLERANCE,
+    distance_to_area,
+    distance_to_area_reference,
+    distance_to_areas,
+    jfa_steps,
+)
 
 
 def random_blobs(rng, h, w, n):
@@ -94,7 +100,7 @@ def test_bad_inputs_are_named(gl_clean):
 
 
 def test_tiles_are_packed_without_overlap():
-    from fxtex.distance import CANVAS_WIDTH, MAX_CANVAS_TEXELS, pack_tiles
+    from fxtex.stages.distance import CANVAS_WIDTH, MAX_CANVAS_TEXELS, pack_tiles
 
     rng = np.random.default_rng(2)
     shapes = [(int(rng.integers(1, 400)), int(rng.integers(1, 400))) for _ in range(80)]

@@ -3,15 +3,18 @@ import math
 
 import numpy as np
 import pytest
+from buildings import LARGE_ORIGIN, box, flip_some, gable_house, invert, l_shape
 
 from fxtex.errors import SceneError
-from fxtex.facades import (
-    PLANE_DISTANCE_TOLERANCE_M, WALL_MAX_TILT_DEG, extract_facades, facade_kind, orient_faces,
+from fxtex.scene.facades import (
+    PLANE_DISTANCE_TOLERANCE_M,
+    WALL_MAX_TILT_DEG,
+    extract_facades,
+    facade_kind,
+    orient_faces,
     texture_frame,
 )
-from fxtex.scene import Building
-
-from buildings import LARGE_ORIGIN, box, flip_some, gable_house, invert, l_shape
+from fxtex.scene.load import Building
 
 TEXEL = 0.1
 CASES = {
@@ -230,7 +233,7 @@ def _regions_one_seed_at_a_time(local, faces, t1, t2):
     """The definition of facades.planar_regions, triangle by triangle (the reference)."""
     from collections import deque
 
-    from fxtex.facades import PLANE_ANGLE_TOLERANCE_DEG, triangle_vector_areas
+    from fxtex.scene.facades import PLANE_ANGLE_TOLERANCE_DEG, triangle_vector_areas
 
     m = len(faces)
     vec = triangle_vector_areas(local, faces)
@@ -280,9 +283,10 @@ def _dome(rings=24, segments=40, radius=12.0):
 
 @pytest.mark.parametrize("rings, segments", [(24, 40), (60, 240), (9, 370)])
 def test_planar_regions_equal_the_seed_by_seed_definition_on_a_curved_dome(rings, segments):
-    from fxtex.facades import _orient, planar_regions
+    from fxtex.scene.facades import planar_regions
+    from fxtex.scene.topology import orient_patches
 
-    faces, local, (t1, t2) = _orient(_dome(rings, segments))
+    faces, local, (t1, t2) = orient_patches(_dome(rings, segments))
     got = planar_regions(local, faces, t1, t2)
     want = _regions_one_seed_at_a_time(local, faces, t1, t2)
     assert got.max() > 10 and np.array_equal(got, want)
@@ -290,8 +294,8 @@ def test_planar_regions_equal_the_seed_by_seed_definition_on_a_curved_dome(rings
 
 @pytest.mark.parametrize("name", CASES)
 def test_texel_masks_equal_the_per_facade_masks(name):
-    from fxtex.facades import texel_masks
     from fxtex.pipeline import texel_mask
+    from fxtex.scene.facades import texel_masks
 
     buildings = [CASES[name](ORIGINS["projected"]).building(), _dome(12, 30)]
     facades = extract_facades(buildings, TEXEL)

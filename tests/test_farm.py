@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 from fxtex import farm
-from fxtex.cli import main
+from fxtex.cli.main import main
 from fxtex.pipeline import bake
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
 REPO = Path(__file__).resolve().parent.parent

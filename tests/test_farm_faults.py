@@ -2,6 +2,7 @@
 its inputs nor deletes what it did not write, a failed or interrupted run leaves nothing that claims to
 be complete, a full disk is not retried, concurrent runs and merges of one OUT bake each chunk once,
 and a Dask worker with several threads works."""
+import importlib
 import errno
 import hashlib
 import json
@@ -19,7 +20,7 @@ import numpy as np
 import pytest
 
 from fxtex import farm
-from fxtex.cli import main
+from fxtex.cli.main import main
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
 REPO = Path(__file__).resolve().parent.parent
@@ -220,13 +221,13 @@ def test_a_full_disk_is_not_retried_names_the_file_and_leaves_nothing(scene_dir,
 
 
 def test_a_full_disk_at_the_merge_keeps_the_chunks_and_claims_nothing(scene_dir, tmp_path, monkeypatch, capsys):
-    from fxtex import export
+    merge_module = importlib.import_module("fxtex.farm.merge")   # the package exports merge(), the function
 
     def full(rgba):
         raise OSError(errno.ENOSPC, "No space left on device")
 
     out = tmp_path / "out"
-    monkeypatch.setattr(export, "_png_bytes", full)
+    monkeypatch.setattr(merge_module, "png_bytes", full)
     assert main(["bake", str(scene_dir), "-o", str(out), "--chunks", "2", "--no-balance"]) == 1
     err = capsys.readouterr().err
     assert "No space left on device" in one_error_line(err) and "kept in" in err

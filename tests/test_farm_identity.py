@@ -11,10 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fxtex import farm, trim
-from fxtex.cli import main
-from fxtex.resample import STATUS_OCCLUDED, STATUS_USABLE
+from fxtex import farm
+from fxtex.cli.main import main
 from fxtex.settings import BakeSettings
+from fxtex.stages import trim
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_USABLE
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
 REPO = Path(__file__).resolve().parent.parent

@@ -1,19 +1,19 @@
 """The Figure-14 strip (fxtex/figures.py): six panels of the facade's size under captions, the panels
 showing what each step did, deterministic; the demo scene's strip and the ``fxtex figure`` command."""
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from fxtex import figures
+from fxtex.cli.commands import register_figure
 from fxtex.errors import OutputError
-from fxtex.figures import (CAPTION_PX, GAP_PX, HOLE_RGB, OUTSIDE_RGB, figure14_panels, figure14_strip,
-                           register_cli, strip_for_scene)
-from fxtex.mosaic import FacadeSample
-from fxtex.resample import STATUS_OCCLUDED, STATUS_OUTSIDE, STATUS_USABLE
-from fxtex.scene import load_scene
+from fxtex.figures import CAPTION_PX, GAP_PX, HOLE_RGB, OUTSIDE_RGB, figure14_panels, figure14_strip, strip_for_scene
+from fxtex.scene.load import load_scene
 from fxtex.settings import BakeSettings
+from fxtex.stages.mosaic import FacadeSample
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_OUTSIDE, STATUS_USABLE
 
 DEMO = Path(__file__).resolve().parent.parent / "scenes" / "demo"
 #: a facade of the demo scene that a neighbour's roof partly hides from its master photo
@@ -90,9 +90,12 @@ def test_strip_is_deterministic(gl_clean):
     np.testing.assert_array_equal(one, two)
 
 
-def test_missing_trim_and_blend_show_not_available(gl_clean, monkeypatch):
-    monkeypatch.setitem(sys.modules, "fxtex.trim", None)   # import fails
-    monkeypatch.setitem(sys.modules, "fxtex.blend", None)
+def test_failing_trim_and_blend_show_not_available(gl_clean, monkeypatch):
+    def fail(*args, **kwargs):
+        raise RuntimeError("injected")
+
+    monkeypatch.setattr(figures, "trim_samples", fail)
+    monkeypatch.setattr(figures, "blend_facade", fail)
     samples, mask, _ = _facade()
     names = [c for c, _ in figure14_panels(samples, 0, gl_clean, SETTINGS, mask=mask)]
     assert names[2] == "trim: n/a" and names[5] == "blend: n/a"
@@ -113,7 +116,7 @@ def test_bad_input_is_refused(gl_clean):
 def test_demo_strip_comes_from_a_bake_of_the_facade(gl_clean):
     scene = load_scene(DEMO)
     img = strip_for_scene(scene, DEMO_FACADE, gl_clean)
-    from fxtex.facades import extract_facades
+    from fxtex.scene.facades import extract_facades
 
     fa = next(f for f in extract_facades(scene.buildings, scene.settings.texel_size) if f.id == DEMO_FACADE)
     w, h = fa.size
@@ -124,7 +127,7 @@ def test_demo_strip_comes_from_a_bake_of_the_facade(gl_clean):
 
 def _cli(argv):
     parser = argparse.ArgumentParser(prog="fxtex")
-    register_cli(parser.add_subparsers(dest="command", required=True))
+    register_figure(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
     return args.func(args)
 

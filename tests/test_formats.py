@@ -3,16 +3,21 @@ import re
 
 import numpy as np
 import pytest
+from camera_vectors import CAL, OPK, C, M
+from scenefiles import (
+    OPK_HEADER,
+    TEST_CAMERA_OPK_LINE,
+    calibration_xml,
+    cameras_xml,
+    old_calibration_xml,
+    opk_line,
+    write_opk,
+)
 
 from fxtex.camera import Calibration, rotation_from_opk
 from fxtex.errors import SceneError
-from fxtex.formats.metashape_xml import read_calibration
-from fxtex.formats.opk import _rotations_from_opk, read_opk
-
-from camera_vectors import C, CAL, M, OPK
-from scenefiles import (
-    OPK_HEADER, TEST_CAMERA_OPK_LINE, calibration_xml, cameras_xml, old_calibration_xml, opk_line, write_opk,
-)
+from fxtex.scene.formats.metashape_xml import read_calibration
+from fxtex.scene.formats.opk import _rotations_from_opk, read_opk
 
 CONVENTIONS_XML = """<?xml version="1.0" encoding="UTF-8"?>
 <calibration>

@@ -7,7 +7,8 @@ import sys
 import pytest
 
 from fxtex.errors import GLError
-from fxtex.gl import GLContext, context as context_module
+from fxtex.gl import GLContext
+from fxtex.gl import context as context_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -19,7 +19,7 @@ import pytest
 from PIL import Image
 
 from fxtex.pipeline import bake
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 DEMO = ROOT / "scenes" / "demo"

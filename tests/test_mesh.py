@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
+from buildings import LARGE_ORIGIN, box, l_shape, obj_text
 
 from fxtex.errors import SceneError
-from fxtex.formats.mesh import read_buildings
-
-from buildings import LARGE_ORIGIN, box, l_shape, obj_text
+from fxtex.scene.formats.mesh import read_buildings
 
 
 def write(tmp_path, text, name="b.obj"):

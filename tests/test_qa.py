@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fxtex import qa
 from fxtex.errors import OutputError
+from fxtex.output import qa
 from fxtex.pipeline import bake
-from fxtex.scene import load_scene
+from fxtex.scene.load import load_scene
 
 DEMO = Path(__file__).resolve().parent.parent / "scenes" / "demo"
 CHROMIUM = Path("/usr/bin/chromium")

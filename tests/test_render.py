@@ -1,13 +1,18 @@
 """Depth + facade-ID pass: curved edges within the stated bound, nearest surface wins, distances exact."""
 import numpy as np
+from camera_vectors import CAMERA, LOCAL_ORIGIN
 
 from fxtex.camera import project
 from fxtex.gl.uniforms import camera_uniforms, set_uniforms
-from fxtex.render import (
-    DEPTH_RANGE_M, EDGE_TOLERANCE_PX, MAX_WORLD_EDGE_M, DepthIdRenderer, FacadeMesh, raster_r2_clamp, split_long_edges,
+from fxtex.stages.render import (
+    DEPTH_RANGE_M,
+    EDGE_TOLERANCE_PX,
+    MAX_WORLD_EDGE_M,
+    DepthIdRenderer,
+    FacadeMesh,
+    raster_r2_clamp,
+    split_long_edges,
 )
-
-from camera_vectors import CAMERA, LOCAL_ORIGIN
 
 #: the bound this pass promises for a straight edge's image (issue: < 0.5 px)
 EDGE_BOUND_PX = 0.5

@@ -3,12 +3,11 @@ when a photo pixel covers many texels; texels map to the right photo pixels (ori
 columns, half-pixel convention)."""
 
 import numpy as np
+from buildings import box
 
 from fxtex.camera import Calibration, ExteriorOrientation, project
 from fxtex.pipeline import bake
-from fxtex.scene import make_scene
-
-from buildings import box
+from fxtex.scene.load import make_scene
 
 E0, N0 = 500000.0, 4400000.0
 CAL = Calibration(width=400, height=300, f=400.0)

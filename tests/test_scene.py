@@ -3,15 +3,20 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scenefiles import (
+    SMALL_CAL,
+    image_bytes,
+    opk_line,
+    scene_toml,
+    write_calibration,
+    write_image,
+    write_scene,
+)
 
 from fxtex.camera import Calibration, ExteriorOrientation
 from fxtex.errors import SceneError
-from fxtex.scene import Building, Photo, local_origin, load_scene, make_scene
+from fxtex.scene.load import Building, load_scene, local_origin, make_scene
 from fxtex.settings import BakeSettings
-
-from scenefiles import (
-    SMALL_CAL, image_bytes, opk_line, scene_toml, write_calibration, write_image, write_opk, write_scene,
-)
 
 
 def error_of(fn, *args, **kw) -> str:
@@ -305,14 +310,14 @@ def _png_header_only(path, width, height):
 
 
 def test_aerial_frames_beyond_pils_bomb_limit_are_read(tmp_path, recwarn):
-    from fxtex.scene import read_image_size
+    from fxtex.scene.images import read_image_size
 
     assert read_image_size(_png_header_only(tmp_path / "big.png", 26460, 17004)) == (26460, 17004)  # 450 MP
     assert not [w for w in recwarn if "decompression" in str(w.message).lower()]
 
 
 def test_absurd_image_header_is_refused(tmp_path):
-    from fxtex.scene import read_image_size
+    from fxtex.scene.images import read_image_size
 
     path = _png_header_only(tmp_path / "huge.png", 100000, 100000)
     msg = error_of(read_image_size, path)

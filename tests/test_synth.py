@@ -19,9 +19,10 @@ import pytest
 
 cv2 = pytest.importorskip("cv2")
 
+from fxtex.cli import commands as cli_commands  # noqa: E402
 from fxtex.errors import FxtexError, OutputError  # noqa: E402
-from fxtex.synth import SynthSpec, load_truth, write_synthetic_scene  # noqa: E402
-from fxtex.synth import cli as synth_cli, city as synth_city, photographer, scene_files  # noqa: E402
+from fxtex.synth import SynthSpec, load_truth, photographer, scene_files, write_synthetic_scene  # noqa: E402
+from fxtex.synth import city as synth_city  # noqa: E402
 
 TINY = SynthSpec(n_buildings=4, width=480, height=360, gsd_m=0.25, truth_texel_m=0.05, photos_per_direction=2, seed=5)
 
@@ -337,10 +338,10 @@ def test_refuses_a_non_empty_folder_and_replaces_it_atomically(tmp_path, monkeyp
 
 def test_cli_builds_the_spec(tmp_path, monkeypatch, capsys):
     seen = {}
-    monkeypatch.setattr(synth_cli, "write_synthetic_scene", lambda out, spec, overwrite=False: seen.update(out=out, spec=spec, ow=overwrite) or out)
+    monkeypatch.setattr(cli_commands, "write_synthetic_scene", lambda out, spec, overwrite=False: seen.update(out=out, spec=spec, ow=overwrite) or out)
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
-    synth_cli.register_cli(sub)
+    cli_commands.register_synth(sub)
     args = parser.parse_args(["synth", str(tmp_path / "x"), "--size", "medium", "--buildings", "5", "--photos-per-direction", "3",
                               "--seed", "7", "--overwrite"])
     assert args.func(args) == 0
@@ -371,10 +372,11 @@ SYNTH_DIR = Path(__file__).resolve().parent.parent / "fxtex" / "synth"
 
 def test_synth_shares_no_code_with_the_pipeline():
     """The oracle stays independent: fxtex.synth's modules import only fxtex.errors and fxtex.gl's
-    context (its own GL program) from fxtex; evaluate.py, which scores a bake, is the one exception."""
+    context (its own GL program) from fxtex; evaluate.py, which scores a bake, and __main__.py, the
+    ``python -m fxtex.synth`` entry point into the CLI, are the exceptions."""
     outside = {}
     for path in sorted(SYNTH_DIR.glob("*.py")):
-        if path.name == "evaluate.py":
+        if path.name in ("evaluate.py", "__main__.py"):
             continue
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom) and node.level >= 2:

@@ -1,4 +1,4 @@
-"""NCC border trimming (fxtex.trim): the rule on crafted borders, the GPU pass against its numpy
+"""NCC border trimming (fxtex.stages.trim): the rule on crafted borders, the GPU pass against its numpy
 twin, the pipeline stage, and the issue-4 experiment against the ground truth."""
 import importlib.util
 from dataclasses import replace
@@ -7,11 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fxtex.mosaic import FacadeSample
-from fxtex.resample import STATUS_OCCLUDED, STATUS_OUTSIDE, STATUS_TRIMMED, STATUS_USABLE
 from fxtex.settings import BakeSettings
-from fxtex.trim import (TWIN_TOLERANCE, border_stability, check_settings, trim_masks, trim_reference,
-                        trim_samples)
+from fxtex.stages.mosaic import FacadeSample
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_OUTSIDE, STATUS_TRIMMED, STATUS_USABLE
+from fxtex.stages.trim import TWIN_TOLERANCE, border_stability, check_settings, trim_masks, trim_reference, trim_samples
 
 SETTINGS = BakeSettings()
 FACADE_RGB = np.array([200.0, 180.0, 150.0])
@@ -207,7 +206,7 @@ def test_trimming_halves_the_border_leak_with_orientation_errors(noisy_scene, gl
     """Positions off by 0.3 m and angles by 0.02 degrees in exterior.txt: in the 10-texel band
     along occluded areas, the leak (benchmarks/trim_quality.py: luminance off by > 0.25 from the
     truth at the point the photo really shows) falls by half or more, at <= 2 points of coverage."""
-    from fxtex.scene import load_scene
+    from fxtex.scene.load import load_scene
     from fxtex.synth import load_truth
 
     tq = _trim_quality()

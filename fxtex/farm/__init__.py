@@ -34,23 +34,39 @@ Modules (each depends only on those above it):
 """
 from __future__ import annotations
 
-from .chunks import (BALANCE_DIR, CHUNK_DIR, CHUNK_FILE, CHUNK_RETRIES, TEXTURES_FILE, bake_chunk, chart_block,
-                     chunk_is_current, chunk_stats, solve_city_gains, stats_are_current)
+from .chunks import (
+                     BALANCE_DIR,
+                     CHUNK_DIR,
+                     CHUNK_FILE,
+                     CHUNK_RETRIES,
+                     TEXTURES_FILE,
+                     bake_chunk,
+                     chart_block,
+                     chunk_is_current,
+                     chunk_stats,
+                     solve_city_gains,
+                     stats_are_current,
+)
 from .manifest import LOCK_FILE, MANIFEST_FILE, read_manifest, update_manifest
 from .merge import merge
-from .plan import (AUTO_CHUNK_TEXELS, MANIFEST_FORMAT, MORTON_BITS, Chunk, Plan, load_scene_lenient, morton_keys,
-                   partition, plan_bake, scene_file_of)
-from .run import FarmSummary, run_bake, run_chunk
+from .plan import (
+                     AUTO_CHUNK_TEXELS,
+                     MANIFEST_FORMAT,
+                     MORTON_BITS,
+                     Chunk,
+                     Plan,
+                     load_scene_lenient,
+                     morton_keys,
+                     partition,
+                     plan_bake,
+                     scene_file_of,
+)
+from .run import run_bake, run_chunk
+from .summary import FarmSummary
 
 __all__ = ["AUTO_CHUNK_TEXELS", "BALANCE_DIR", "CHUNK_DIR", "CHUNK_FILE", "CHUNK_RETRIES", "LOCK_FILE",
            "MANIFEST_FILE", "MANIFEST_FORMAT", "MORTON_BITS", "TEXTURES_FILE", "Chunk", "FarmSummary", "Plan",
            "bake_chunk", "chart_block", "chunk_is_current", "chunk_stats", "load_scene_lenient", "merge",
-           "morton_keys", "partition", "plan_bake", "read_manifest", "register_cli", "run_bake", "run_chunk",
+           "morton_keys", "partition", "plan_bake", "read_manifest", "run_bake", "run_chunk",
            "scene_file_of", "solve_city_gains", "stats_are_current", "update_manifest"]
 
-
-def register_cli(sub) -> None:
-    """Adds ``fxtex merge`` (see cli_bake.py)."""
-    from .. import cli_bake
-
-    cli_bake.register_merge(sub)

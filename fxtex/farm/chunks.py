@@ -18,9 +18,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atlas import AtlasLayout, build_pages
-from ..errors import OutputError
-from ..export import remove_path
+from ..errors import OutputError, SceneError
+from ..output.export import fxtex_version, facade_report
+from ..output.outdir import remove_path
+from ..output.result import PhotoReport
+from ..pipeline import Resampled, bake
+from ..stages.atlas import AtlasLayout, build_pages
+from ..stages.balance import OverlapStats, overlap_statistics, solve_gains
+from ..stages.mosaic import FacadeSample
+from .cache import DEFAULT_BUDGET, PhotoCache, parse_bytes
 from .plan import MANIFEST_FORMAT, Chunk, Plan, Progress
 
 CHUNK_DIR = "chunks"
@@ -67,7 +73,6 @@ class StampingLoader:
         self.skipped: dict[str, dict] = {}
 
     def get(self, photo):
-        from ..errors import SceneError
 
         path = photo.image if not isinstance(photo.image, np.ndarray) else None
         before = file_stamp(path)
@@ -105,8 +110,6 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
     photo opened; removed once the chunk is written), else from the photos. Returns the chunk's
     summary (status "baked" or "skipped", facades, texels, covered, photos, skipped photos,
     seconds)."""
-    from ..export import _version, facade_report
-    from ..pipeline import bake
 
     chunk = plan.chunks[k - 1]
     digest = plan.digest(k)
@@ -150,7 +153,7 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
                    "texels": sum(e["polygon_texels"] for e in entries),
                    "covered": sum(e["covered_texels"] for e in entries), "photos": len(photos),
                    "skipped_photos": skipped, "seconds": time.perf_counter() - t0}
-        info = {"format": MANIFEST_FORMAT, "fxtex_version": _version(), "hash": digest, "summary": summary,
+        info = {"format": MANIFEST_FORMAT, "fxtex_version": fxtex_version(), "hash": digest, "summary": summary,
                 "buildings": list(chunk.buildings), "facades": list(chunk.facades), "photos": photos,
                 "facade_reports": entries, "photo_reports": photo_reports, "skipped": skipped,
                 # what this chunk went without, as the files were then (chunk_is_current rechecks)
@@ -247,8 +250,6 @@ def save_samples(path: Path, digest: str, kept, skipped_stamps: dict | None = No
 def read_samples(path: Path, digest: str):
     """(pipeline.Resampled, skipped stamps) that ``save_samples`` wrote to ``path`` if it holds
     ``digest``, else None. The rgba arrays are read-only views of the memory-mapped rgba.npy."""
-    from ..mosaic import FacadeSample
-    from ..pipeline import PhotoReport, Resampled
 
     path = Path(path)
     try:
@@ -292,9 +293,6 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
     ``keep_bytes`` (default: the photo cache's budget), so that phase 2 need not resample.
     The samples are written before the statistics: current statistics come with current samples
     (unless they did not fit)."""
-    from ..balance import OverlapStats, overlap_statistics
-    from ..cache import DEFAULT_BUDGET, parse_bytes
-    from ..pipeline import Resampled, bake
 
     chunk = plan.chunks[k - 1]
     t0 = time.perf_counter()
@@ -361,7 +359,6 @@ def bake_pending(plan: Plan, work: str | Path, say, photo_cache=None) -> list[di
     the others' (``wait_for_stats``): baked now, with the city's gains (``plan.gains``), from the
     samples their phase 1 kept (else from the photos). For ``fxtex merge``. Returns their
     summaries (bake_chunk's), for the manifest."""
-    from ..cache import PhotoCache
 
     out = []
     for chunk in plan.chunks:
@@ -379,7 +376,6 @@ def bake_pending(plan: Plan, work: str | Path, say, photo_cache=None) -> list[di
 def solve_city_gains(plan: Plan, work: str | Path) -> np.ndarray:
     """The gains of one unchunked bake, from every chunk's statistics: rows in facade order as
     overlap_statistics gives them for the whole scene, then balance.solve_gains. Sets plan.gains."""
-    from ..balance import OverlapStats, solve_gains
 
     parts = []
     for chunk in plan.chunks:

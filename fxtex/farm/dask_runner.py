@@ -15,26 +15,24 @@ import socket
 import threading
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import FxtexError, GLError, OutputError, SceneError, WriteError, is_permanent, permanent_error
 from ..settings import BakeSettings
+from .cache import PhotoCache, parse_bytes
 from .chunks import BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, bake_chunk, chunk_stats
 from .manifest import LOCKS_DIR, _record_chunk, update_manifest
 from .plan import Plan, Say, plan_bake
-
-if TYPE_CHECKING:
-    from .run import FarmSummary
+from .summary import FarmSummary
 
 log = logging.getLogger(__name__)
 
 
 def _dask():
     try:
-        import dask
-        import distributed
+        import dask  # optional dependency: fxtex[farm]
+        import distributed  # optional dependency: fxtex[farm]
     except ImportError as exc:
         raise FxtexError(f'--workers and --scheduler need Dask ({exc.name} is not installed): '
                          'pip install "fxtex[farm]"') from None
@@ -137,7 +135,7 @@ def _gl_thread() -> ThreadPoolExecutor:
         if _GL_POOL is None:
             _GL_POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-gl")
             try:
-                from distributed import get_worker
+                from distributed import get_worker  # optional dependency: fxtex[farm]
 
                 threads = int(get_worker().state.nthreads)
             except Exception:       # noqa: BLE001 - not in a worker, or another distributed version
@@ -170,7 +168,6 @@ def _chunk_task(spec: dict) -> dict:
 
 
 def _run_task(spec: dict) -> dict:
-    from ..cache import PhotoCache, parse_bytes
 
     key = json.dumps({k: spec[k] for k in ("scene", "settings", "n", "facades", "photos")}, sort_keys=True)
     for fresh in (False, True):

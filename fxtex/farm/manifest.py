@@ -26,8 +26,9 @@ import time
 from pathlib import Path
 from typing import Callable, Iterator
 
-from .. import outdir
 from ..errors import OutputError, create_error, write_error
+from ..output import outdir
+from ..output.export import fxtex_version
 from .plan import MANIFEST_FORMAT, Plan
 
 log = logging.getLogger(__name__)
@@ -240,11 +241,10 @@ def merge_lock(work: Path) -> Iterator[None]:
 
 
 def _init_manifest(plan: Plan, facade_pngs: bool) -> Callable[[dict], None]:
-    from ..export import _version
 
     def change(m: dict) -> None:
         same = m.get("chunks") == len(plan.chunks)
-        m.update({"format": MANIFEST_FORMAT, "fxtex_version": _version(), "scene": str(plan.scene_file),
+        m.update({"format": MANIFEST_FORMAT, "fxtex_version": fxtex_version(), "scene": str(plan.scene_file),
                   "chunks": len(plan.chunks), "settings": dataclasses.asdict(plan.settings),
                   "facades": plan.facade_filter, "photos": plan.photo_filter, "facade_pngs": bool(facade_pngs)})
         m["entries"] = m.get("entries", {}) if same else {}

@@ -15,12 +15,31 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import outdir
 from ..errors import OutputError, write_error
-from ..outdir import remove_path
+from ..output import outdir, qa
+from ..output.export import (
+    GLB_FILE,
+    MTL_FILE,
+    OBJ_FILE,
+    REPORT_FILE,
+    png_bytes,
+    facade_report,
+    report_from_entries,
+    write_model_files,
+    write_report,
+)
+from ..output.outdir import remove_path
+from ..output.result import BakeResult, PhotoReport
 from ..settings import BakeSettings
-from .chunks import (CHUNK_DIR, TEXTURES_FILE, _read_chunk_info, bake_pending, chunk_is_current, solve_city_gains,
-                     stats_are_current)
+from .chunks import (
+    CHUNK_DIR,
+    TEXTURES_FILE,
+    _read_chunk_info,
+    bake_pending,
+    chunk_is_current,
+    solve_city_gains,
+    stats_are_current,
+)
 from .manifest import MANIFEST_FILE, _record_chunk, merge_lock, read_manifest, update_manifest
 from .plan import Plan, Say, plan_bake
 
@@ -49,10 +68,6 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info, _lo
 
 
 def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
-    from .. import qa
-    from ..export import (GLB_FILE, MTL_FILE, OBJ_FILE, REPORT_FILE, _png_bytes, facade_report,
-                         report_from_entries, write_model_files, write_report)
-    from ..pipeline import BakeResult, PhotoReport
 
     out = Path(out)
     t0 = time.perf_counter()
@@ -137,13 +152,13 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                         py1, px1 = min(y0 + block.shape[0], img.shape[0]), min(x0 + block.shape[1], img.shape[1])
                         if py1 > py0 and px1 > px0:     # clipped to the page, as build_pages does
                             img[py0:py1, px0:px1] = block[py0 - y0:py1 - y0, px0 - x0:px1 - x0]
-                    yield _png_bytes(img)
+                    yield png_bytes(img)
 
             write_model_files(result, tmp, pages())
             if manifest.get("facade_pngs"):
                 (tmp / "facades").mkdir()
                 for fid in plan.targets:
-                    (tmp / "facades" / f"{fid}.png").write_bytes(_png_bytes(npz[where[fid]][f"rgba_{fid}"]))
+                    (tmp / "facades" / f"{fid}.png").write_bytes(png_bytes(npz[where[fid]][f"rgba_{fid}"]))
             timings["merge"] = time.perf_counter() - t0
             content = report_from_entries(result, facade_entries, photos, sorted(skipped.values(), key=lambda s: s["photo"]))
             content["chunks"] = {"n": len(plan.chunks), "hashes": [plan.digest(c.k) for c in plan.chunks],

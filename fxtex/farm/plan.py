@@ -19,12 +19,14 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..atlas import AtlasLayout, pack_charts
 from ..errors import FxtexError, SceneError
-from ..facades import Facade, extract_facades
-from ..scene import SCENE_FILE, Scene, load_scene
+from ..output.export import fxtex_version
+from ..scene.facades import Facade, extract_facades
+from ..scene.load import SCENE_FILE, load_scene
+from ..scene.model import Scene
 from ..settings import BakeSettings
-from ..visibility import facade_corners, visible_facades
+from ..stages.atlas import AtlasLayout, pack_charts
+from ..stages.visibility import facade_corners, visible_facades
 
 log = logging.getLogger(__name__)
 
@@ -264,13 +266,12 @@ def _photo_digest(photo) -> bytes:
 
 
 def _chunk_hashes(plan: Plan, occluders: list[set[int]]) -> list[str]:
-    from ..export import _version
 
     buildings = {}
     photos = {p.id: p for p in plan.scene.photos}
     chart_of = {fid: i for i, fid in enumerate(plan.targets)}
     lay = plan.layout
-    common = json.dumps({"format": MANIFEST_FORMAT, "fxtex": _version(), "settings": dataclasses.asdict(plan.settings),
+    common = json.dumps({"format": MANIFEST_FORMAT, "fxtex": fxtex_version(), "settings": dataclasses.asdict(plan.settings),
                          "origin": [float(x) for x in plan.scene.origin]}, sort_keys=True).encode("utf-8")
     out = []
     for chunk, names, occ in zip(plan.chunks, plan.chunk_photos, occluders):

@@ -10,71 +10,48 @@ from __future__ import annotations
 import logging
 import os
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import outdir
 from ..errors import FxtexError, OutputError, create_error, is_permanent, permanent_error, write_error
-from ..outdir import remove_path
-from ..scene import Scene
+from ..output import outdir
+from ..output.outdir import remove_path
+from ..scene.model import Scene
 from ..settings import BakeSettings
-from .chunks import (BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, STATS_WAIT_S, _read_chunk_info, bake_chunk,
-                     chunk_is_current, chunk_stats, solve_city_gains, stats_are_current, wait_for_stats)
+from .cache import PhotoCache
+from .chunks import (
+    BALANCE_DIR,
+    CHUNK_DIR,
+    CHUNK_RETRIES,
+    STATS_WAIT_S,
+    _read_chunk_info,
+    bake_chunk,
+    chunk_is_current,
+    chunk_stats,
+    solve_city_gains,
+    stats_are_current,
+    wait_for_stats,
+)
 from .dask_runner import _bake_on_dask, _close_client, _dask_client
-from .manifest import (LOCKS_DIR, _claim, _init_manifest, _record_chunk, claim, describe_holder, holder_of, live_runs,
-                       merge_lock, read_manifest, register_run, release, update_manifest)
+from .manifest import (
+    LOCKS_DIR,
+    _claim,
+    _init_manifest,
+    _record_chunk,
+    claim,
+    describe_holder,
+    holder_of,
+    live_runs,
+    merge_lock,
+    read_manifest,
+    register_run,
+    release,
+    update_manifest,
+)
 from .merge import merge
 from .plan import MANIFEST_FORMAT, Plan, Progress, Say, load_scene_lenient, plan_bake, scene_file_of
+from .summary import FarmSummary
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class FarmSummary:
-    """The outcome of a farm command, for its summary line and exit status."""
-
-    out: Path
-    chunks: int
-    baked: list[str] = field(default_factory=list)
-    up_to_date: list[str] = field(default_factory=list)
-    failed: list[tuple[str, str]] = field(default_factory=list)
-    facades: int = 0
-    texels: int = 0
-    covered: int = 0
-    photos: int = 0
-    skipped_photos: list[dict] = field(default_factory=list)
-    seconds: float = 0.0
-    merged: bool = False
-    #: a --chunk run of a balanced city that wrote its statistics and waits for the others'
-    pending: bool = False
-
-    @property
-    def coverage(self) -> float:
-        return self.covered / self.texels if self.texels else 0.0
-
-    @property
-    def warnings(self) -> list[str]:
-        return [f"{s['file']}: {s['reason']} (photo {s['photo']} skipped)" for s in self.skipped_photos]
-
-    def add(self, s: dict) -> None:
-        """Count a baked or skipped chunk's summary ``s`` (bake_chunk's) in."""
-        self.facades += s["facades"]
-        self.texels += s["texels"]
-        self.covered += s["covered"]
-        self.photos += s["photos"]
-        self.add_skipped(s)
-
-    def add_skipped(self, s: dict) -> None:
-        """Add the photos a chunk skipped (``s["skipped_photos"]``), each photo once."""
-        seen = {x["photo"] for x in self.skipped_photos}
-        self.skipped_photos += [x for x in s["skipped_photos"] if x["photo"] not in seen]
-
-    def line(self) -> str:
-        """The final summary line."""
-        n_warn = len(self.skipped_photos) + len(self.failed)
-        return (f"baked {self.facades} facades from {self.photos} photos: {self.covered}/{self.texels} texels covered "
-                f"({100.0 * self.coverage:.1f}%) in {self.seconds:.1f} s, {n_warn} warning{'s' * (n_warn != 1)}"
-                f" -> {self.out}")
 
 
 def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings: BakeSettings | None = None, *,
@@ -90,7 +67,6 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
     default STATS_WAIT_S, logged), solves the city's gains and bakes. When the wait runs out it
     returns with ``pending`` set (exit 0): ``fxtex merge`` bakes such chunks itself, from the kept
     samples, once every chunk's statistics are there; no task needs to run twice."""
-    from ..cache import PhotoCache
 
     t0 = time.perf_counter()
     if not 1 <= k <= n:
@@ -483,7 +459,6 @@ def _replace(work: Path, out: Path) -> None:
 def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
                progress: Progress | None, say: Say, phase: str = "bake") -> None:
     """The stale chunks one after the other in this process (its one GL context, one photo cache)."""
-    from ..cache import PhotoCache
 
     cache = PhotoCache(cache_bytes)
     progress = progress or (lambda *a: None)

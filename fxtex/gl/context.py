@@ -13,6 +13,7 @@ import os
 import moderngl
 
 from ..errors import GLError
+from .osmesa import OSMesaLoader
 from .programs import build_program
 
 log = logging.getLogger(__name__)
@@ -118,7 +119,6 @@ def _create(backend: str | None):
             errors.append(f"EGL: {exc}{missing}")
     if backend in (None, "osmesa"):
         try:
-            from .osmesa import OSMesaLoader
 
             loader = OSMesaLoader(REQUIRED_GL_VERSION // 100, REQUIRED_GL_VERSION % 100 // 10)
             moderngl.init_context(loader=loader)

@@ -25,17 +25,15 @@ Modules, in the order a scene is made:
   photographer  camera placement, GL pinhole render + OpenCV distortion, JPEG photos
   truth         truth.json and Truth (texture, projection and visibility oracles)
   scene_files   write_synthetic_scene: the scene folder, written atomically
-  cli           the ``fxtex synth`` subcommand (register_cli)
+  __main__      python -m fxtex.synth: the ``fxtex synth`` subcommand (fxtex.cli.commands)
   evaluate      evaluate_bake: a BakeResult scored against a Truth (coverage, PSNR, leaks)
 """
 from __future__ import annotations
 
-from .cli import register_cli
 from .scene_files import write_synthetic_scene
 from .spec import PRESETS, SynthSpec
 from .truth import Truth, TruthCamera, TruthFace, load_truth
 
 __all__ = [
     "SynthSpec", "PRESETS", "write_synthetic_scene", "load_truth", "Truth", "TruthFace", "TruthCamera",
-    "register_cli",
 ]

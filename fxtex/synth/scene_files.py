@@ -24,10 +24,20 @@ import numpy as np
 
 from ..errors import FxtexError, OutputError
 from .city import _City, _far_ground, _frame, _make_city, _make_occluders
-from .photographer import _Cam, _calibration, _DrawItem, _make_cameras, _opk_from_m, _photograph, _textured_triangles
+from .photographer import _calibration, _Cam, _DrawItem, _make_cameras, _opk_from_m, _photograph, _textured_triangles
 from .spec import SynthSpec, _cv2, _rng
-from .textures import (GROUND_TEXEL_M, GROUND_TILE_TEXELS, TEXTURE_LEVEL_STEP, _flat_roof_texture, _ground_textures,
-                       _occluder_textures, _occluder_uv, _pitched_roof_texture, _to_u8, _wall_texture)
+from .textures import (
+    GROUND_TEXEL_M,
+    GROUND_TILE_TEXELS,
+    TEXTURE_LEVEL_STEP,
+    _flat_roof_texture,
+    _ground_textures,
+    _occluder_textures,
+    _occluder_uv,
+    _pitched_roof_texture,
+    _to_u8,
+    _wall_texture,
+)
 from .truth import Truth, _face_records, _truth_dict
 
 log = logging.getLogger(__name__)

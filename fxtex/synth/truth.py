@@ -10,7 +10,7 @@ fxtex's renderer or camera code.
 truth.json also records, per face, the photos that see it (``seen_by``: share of its samples
 visible at under COVERAGE_MAX_INCIDENCE_DEG incidence).
 
-Texture frames follow fxtex.facades: ``u = normalize(z x n)`` (east when the face is horizontal),
+Texture frames follow fxtex.scene.facades: ``u = normalize(z x n)`` (east when the face is horizontal),
 ``v = n x u``; texel (row, col) has its centre at
 ``origin + (col + 0.5) * texel_size * u + (height - row - 0.5) * texel_size * v``, row 0 at the top
 of the PNG."""

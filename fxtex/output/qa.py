@@ -30,10 +30,13 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+from PIL import Image
 
-from .errors import OutputError
+from ..errors import OutputError
+from .qa_page import PAGE_CSS, PAGE_HTML, PAGE_JS
 
 log = logging.getLogger(__name__)
+
 
 REPORT_JSON = "report.json"      # export.REPORT_FILE (not imported: export calls this module)
 REPORT_HTML = "report.html"
@@ -56,7 +59,6 @@ COVERAGE_WARN = 0.95
 COVERAGE_BAD = 0.80
 #: Keys of report.json that list problems of the run (strings or objects), shown as warnings.
 WARNING_KEYS = ("warnings", "skipped")
-
 #: One building of the embedded table, in this order (the script indexes rows by these names).
 BUILDING_FIELDS = ("index", "name", "facades", "baked", "texels", "covered", "coverage", "worst_coverage",
                    "worst_facade", "worst_kind", "worst_thumb", "photos", "incidence_deg", "gsd_m", "chunk")
@@ -119,9 +121,6 @@ def _write_qa_report(out: Path) -> Path:
     return page
 
 
-# --------------------------------------------------------------------------- thumbnails
-
-
 def chart_rgba(page: np.ndarray, chart: dict) -> np.ndarray:
     """The texels of one chart, (h, w, 4) uint8 RGBA (a copy), cut from its atlas page.
 
@@ -139,7 +138,6 @@ def thumbnail(rgba: np.ndarray, max_px: int = THUMB_MAX_PX) -> np.ndarray:
     rgba : (h, w, 4) uint8. Resampled with premultiplied alpha (a texel's colour does not bleed
     into holes), so a partly covered thumbnail pixel keeps partial alpha; RGB is 0 where alpha is 0.
     Returns (h', w', 4) uint8."""
-    from PIL import Image
 
     h, w = rgba.shape[:2]
     scale = min(1.0, max_px / max(h, w))
@@ -163,7 +161,6 @@ def write_thumbnails(out: Path, report: dict, facades: list[dict], problems: lis
     Charts are cut from their atlas page (report["files"]["atlas"][page]["file"]), one page decoded
     at a time; a baked facade without a chart uses facades/<id>.png when it exists. Pages or charts
     that cannot be read are appended to ``problems`` and skipped."""
-    from PIL import Image
 
     pages = (report.get("files") or {}).get("atlas") or []
     by_page: dict[int, list[dict]] = {}
@@ -218,9 +215,6 @@ def write_thumbnails(out: Path, report: dict, facades: list[dict], problems: lis
     for p in problems:
         log.warning("%s", p)
     return written
-
-
-# --------------------------------------------------------------------------- table data
 
 
 def _num(x, digits: int):
@@ -298,9 +292,6 @@ def _write_details(out: Path, facades: list[dict], buildings: list[list], thumbs
         (out / DETAIL_FOLDER / f"{k}.js").write_text(f"fxtexQA.detail({k},{text});\n", encoding="utf-8")
 
 
-# --------------------------------------------------------------------------- page
-
-
 def _script_json(data) -> str:
     """JSON safe inside <script type="application/json">: no '<', '>' or '&' can end the element."""
     text = json.dumps(data, separators=(",", ":"), allow_nan=False, ensure_ascii=True)
@@ -373,276 +364,7 @@ def report_html(report: dict, buildings: list[list], photo_ids: list[str], probl
         "coverage_warn": COVERAGE_WARN, "coverage_bad": COVERAGE_BAD,
     }
     version = html.escape(str(report.get("fxtex_version", "unknown")))
-    return (_PAGE.replace("@VERSION@", version).replace("@CSS@", _CSS).replace("@CARDS@", cards_html)
+    return (PAGE_HTML.replace("@VERSION@", version).replace("@CSS@", PAGE_CSS).replace("@CARDS@", cards_html)
             .replace("@WARNINGS@", warn_html).replace("@TIMINGS@", timing_html).replace("@SETTINGS@", settings_html)
             .replace("@ATLAS@", atlas_html).replace("@THUMB@", str(THUMB_MAX_PX))
-            .replace("@ROWS@", str(ROWS_PER_PAGE)).replace("@JS@", _JS).replace("@DATA@", _script_json(data)))
-
-
-_PAGE = """<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>fxtex QA report</title>
-<style>@CSS@</style>
-</head>
-<body>
-<header><h1>fxtex QA report</h1><span class="muted">fxtex @VERSION@ · report.json, atlas pages and model files in this folder</span></header>
-<section id="summary" class="cards">@CARDS@</section>
-@WARNINGS@
-<section id="buildings-section">
-<h2>Buildings</h2>
-<p class="muted">Click a column title to sort (again to reverse), a row to show its facades.
-Thumbnails (at most @THUMB@ px) show
-<span class="legend"></span> where no photo supplied a texel: holes, and the parts of a facade's
-rectangle outside its polygon. @ROWS@ rows at a time.</p>
-<div id="buildings"></div>
-</section>
-<section id="photos-section"><h2>Photos</h2><div id="photos"></div></section>
-<section class="cols">
-<details open><summary>Timings</summary>@TIMINGS@</details>
-<details><summary>Settings</summary>@SETTINGS@</details>
-<details><summary>Atlas pages</summary><ul>@ATLAS@</ul></details>
-</section>
-<noscript><p class="warn">The building and photo tables need JavaScript (inline, no network).</p></noscript>
-<script type="application/json" id="qa-data">@DATA@</script>
-<script>@JS@</script>
-</body>
-</html>
-"""
-
-_CSS = """
-body{font:14px/1.4 system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:0 24px 40px;color:#1d2329;background:#fff}
-header{display:flex;align-items:baseline;gap:16px;flex-wrap:wrap}h1{font-size:22px;margin:18px 0 8px}
-h2{font-size:17px;margin:22px 0 6px}.muted{color:#667}
-.cards{display:flex;flex-wrap:wrap;gap:10px}.card{border:1px solid #d5dae0;border-radius:6px;padding:8px 14px;min-width:120px}
-.card .v{font-size:20px;font-weight:600}.card .k{color:#667;font-size:12px}.card.warn{border-color:#d08a00;background:#fff6e0}
-#warnings ul{margin:4px 0;padding-left:20px}#warnings li{color:#8a4b00}
-.legend,.thumb{background:repeating-conic-gradient(#ff00ff 0 25%,#a000a0 0 50%) 0 0/10px 10px}
-.legend{display:inline-block;width:20px;height:12px;vertical-align:middle;border:1px solid #888}
-.thumb{display:block;image-rendering:pixelated;border:1px solid #999}
-.nothumb{display:inline-block;color:#778;font-size:11px;padding:2px 6px;border:1px dashed #bbb}
-table.grid{border-collapse:collapse;width:100%;margin-top:6px}
-.grid th,.grid td{border-bottom:1px solid #e3e6ea;padding:3px 8px;text-align:right;vertical-align:middle;white-space:nowrap}
-.grid th{background:#f3f5f7;position:sticky;top:0;z-index:1}.grid .l{text-align:left}
-.grid th.sortable{cursor:pointer;user-select:none}.grid th.sortable:hover{background:#e4e9ee}
-.grid th[data-sort=asc]::after{content:" \\25B2"}.grid th[data-sort=desc]::after{content:" \\25BC"}
-.grid tr.row{cursor:pointer;scroll-margin-top:32px}.grid tr.row:hover{background:#f6f9fc}.grid tr.open{background:#eef4fb}
-.grid td.detail{background:#fafbfc;padding:6px 8px 10px 28px}.grid td.detail table{width:auto}
-.detail-wrap{overflow-x:auto;max-width:calc(100vw - 110px)}
-.cov-ok{color:#116d2a}.cov-warn{color:#9a6200;font-weight:600}.cov-bad{color:#b3001b;font-weight:700}.cov-none{color:#999}
-.bar{display:inline-block;width:50px;height:7px;background:#e6e6e6;margin-left:6px;vertical-align:middle}
-.bar i{display:block;height:100%;background:currentColor}
-.pager{display:flex;gap:8px;align-items:center;margin:6px 0}.pager input{width:220px}
-.grid td.photos-used{white-space:normal;text-align:left;min-width:200px;max-width:320px}
-.cols{display:flex;gap:24px;flex-wrap:wrap;align-items:flex-start}.kv th{text-align:left;padding-right:12px;font-weight:500}
-.kv td{text-align:right}details{margin-top:18px}summary{font-weight:600;cursor:pointer}.warn{color:#b3001b}
-"""
-
-_JS = r"""
-"use strict";
-(function () {
-  var D = JSON.parse(document.getElementById("qa-data").textContent);
-  function index(names) { var m = {}; names.forEach(function (n, i) { m[n] = i; }); return m; }
-  var B = index(D.building_fields), F = index(D.facade_fields), P = index(D.photo_fields);
-  function el(tag, cls, text) {
-    var e = document.createElement(tag);
-    if (cls) e.className = cls;
-    if (text != null) e.textContent = String(text);
-    return e;
-  }
-  function fmt(x, d) {
-    return x == null ? "\u2013" : Number(x).toLocaleString("en-US", {minimumFractionDigits: d, maximumFractionDigits: d});
-  }
-  function covClass(x) {
-    return x == null ? "cov-none" : x < D.coverage_bad ? "cov-bad" : x < D.coverage_warn ? "cov-warn" : "cov-ok";
-  }
-  function coverage(td, x) {
-    td.className = covClass(x);
-    td.textContent = x == null ? "\u2013" : (100 * x).toFixed(1) + " %";
-    if (x != null) { var bar = el("span", "bar"), fill = el("i"); fill.style.width = (100 * x) + "%"; bar.appendChild(fill); td.appendChild(bar); }
-  }
-  function thumb(fid, wh, boxW, boxH) {
-    if (!wh) return el("span", "nothumb", "no texture");
-    var s = Math.min(boxW / wh[0], boxH / wh[1]);
-    var img = el("img", "thumb");
-    img.loading = "lazy";
-    img.alt = "facade " + fid;
-    img.width = Math.max(1, Math.round(wh[0] * s));
-    img.height = Math.max(1, Math.round(wh[1] * s));
-    img.src = D.thumb_folder + "/" + Math.floor(fid / D.thumbs_per_folder) + "/" + fid + ".png";
-    return img;
-  }
-
-  // A table over rows (arrays): sortable columns, a name filter, ROWS_PER_PAGE rows rendered at a time.
-  function makeTable(root, o) {
-    var order = o.rows.map(function (_, i) { return i; }), view = order, page = 0;
-    var sortCol = o.sort, asc = o.asc, open = {};
-    var pager = el("div", "pager"), filter = el("input"), info = el("span", "muted");
-    var first = el("button", null, "\u00ab"), prev = el("button", null, "\u2039 prev"), next = el("button", null, "next \u203a"), last = el("button", null, "\u00bb");
-    filter.type = "search"; filter.placeholder = o.filterHint;
-    [filter, first, prev, info, next, last].forEach(function (e) { pager.appendChild(e); });
-    var table = el("table", "grid " + o.cls), head = el("tr"), body = el("tbody"), thead = el("thead");
-    var ths = o.columns.map(function (c, ci) {
-      var th = el("th", (c.key ? "sortable " : "") + (c.left ? "l" : ""), c.title);
-      if (c.tip) th.title = c.tip;
-      if (c.key) th.addEventListener("click", function () {
-        if (sortCol === ci) asc = !asc; else { sortCol = ci; asc = c.asc !== false; }
-        sort(); page = 0; render();
-      });
-      head.appendChild(th);
-      return th;
-    });
-    thead.appendChild(head); table.appendChild(thead); table.appendChild(body);
-    root.appendChild(pager); root.appendChild(table);
-    function sort() {
-      var k = o.rows.map(o.columns[sortCol].key), dir = asc ? 1 : -1;
-      order.sort(function (a, b) {
-        var x = k[a], y = k[b];
-        if (x == null || y == null) return ((x == null) - (y == null)) || a - b;   // unknown values last
-        return x < y ? -dir : x > y ? dir : a - b;
-      });
-      applyFilter();
-    }
-    function applyFilter() {
-      var t = filter.value.trim().toLowerCase();
-      view = t ? order.filter(function (i) { return o.text(o.rows[i]).toLowerCase().indexOf(t) >= 0; }) : order;
-    }
-    function pages() { return Math.max(1, Math.ceil(view.length / D.rows_per_page)); }
-    function render() {
-      ths.forEach(function (th, ci) { if (ci === sortCol) th.dataset.sort = asc ? "asc" : "desc"; else delete th.dataset.sort; });
-      page = Math.min(page, pages() - 1);
-      var a = page * D.rows_per_page, b = Math.min(view.length, a + D.rows_per_page);
-      info.textContent = view.length ? "rows " + (a + 1).toLocaleString("en-US") + "\u2013" + b.toLocaleString("en-US") +
-        " of " + view.length.toLocaleString("en-US") : "no rows";
-      first.disabled = prev.disabled = page === 0; next.disabled = last.disabled = page >= pages() - 1;
-      var frag = document.createDocumentFragment();
-      view.slice(a, b).forEach(function (i) {
-        var row = o.rows[i], tr = el("tr", "row");
-        o.columns.forEach(function (c) { var td = el("td", c.left ? "l" : ""); c.cell(row, td); tr.appendChild(td); });
-        frag.appendChild(tr);
-        if (o.detail) {
-          var key = o.id(row);
-          tr.dataset.key = key;
-          tr.addEventListener("click", function () { toggle(tr, row, key); });
-          if (open[key]) showDetail(tr, row);
-        }
-      });
-      body.textContent = "";
-      body.appendChild(frag);
-    }
-    function showDetail(tr, row) {
-      var d = el("tr", "detail-row"), td = el("td", "detail");
-      td.colSpan = o.columns.length; d.appendChild(td);
-      tr.classList.add("open"); tr.after(d);
-      o.detail(row, td);
-    }
-    function toggle(tr, row, key) {
-      if (open[key]) { delete open[key]; tr.classList.remove("open"); if (tr.nextSibling && tr.nextSibling.className === "detail-row") tr.nextSibling.remove(); }
-      else { open[key] = true; showDetail(tr, row); }
-    }
-    filter.addEventListener("input", function () { applyFilter(); page = 0; render(); });
-    first.onclick = function () { page = 0; render(); };
-    prev.onclick = function () { page = Math.max(0, page - 1); render(); };
-    next.onclick = function () { page = Math.min(pages() - 1, page + 1); render(); };
-    last.onclick = function () { page = pages() - 1; render(); };
-    sort(); render();
-    return { reveal: function (key) {   // open the row with this key and scroll to it
-      var at = view.findIndex(function (i) { return String(o.id(o.rows[i])) === String(key); });
-      if (at < 0) return;
-      open[key] = true; page = Math.floor(at / D.rows_per_page); render();
-      var tr = body.querySelector("tr[data-key='" + CSS.escape(String(key)) + "']");
-      if (tr) tr.scrollIntoView();
-    } };
-  }
-
-  // A building's facades live in qa/detail/<chunk>.js, loaded the first time one of them is opened.
-  var chunks = {}, waiting = {};
-  window.fxtexQA = { detail: function (k, rows) { chunks[k] = rows; (waiting[k] || []).forEach(function (f) { f(); }); delete waiting[k]; } };
-  function withChunk(k, done, failed) {
-    if (chunks[k]) return done(chunks[k]);
-    if (!waiting[k]) {
-      waiting[k] = [];
-      var s = document.createElement("script");
-      s.src = D.detail_folder + "/" + k + ".js";
-      s.onerror = function () { delete waiting[k]; failed(s.src); };
-      document.head.appendChild(s);
-    }
-    waiting[k].push(function () { done(chunks[k]); });
-  }
-  var photoName = function (p) { return p == null ? "\u2013" : D.photo_ids[p]; };
-  var facadeColumns = [
-    {title: "texture", cell: function (f, td) { td.appendChild(thumb(f[F.id], f[F.thumb], D.thumb_max_px, D.thumb_max_px)); }},
-    {title: "facade", cell: function (f, td) { td.textContent = f[F.id]; }},
-    {title: "kind", left: true, cell: function (f, td) { td.textContent = f[F.kind] + (f[F.baked] ? "" : " (not baked)"); }},
-    {title: "area m\u00b2", cell: function (f, td) { td.textContent = fmt(f[F.area_m2], 1); }},
-    {title: "texels", cell: function (f, td) { var s = f[F.size_texels]; td.textContent = s.length ? s[0] + " \u00d7 " + s[1] + " @ " + fmt(100 * f[F.texel_size_m], 1) + " cm" : "\u2013"; }},
-    {title: "coverage", cell: function (f, td) { if (f[F.baked]) { coverage(td, f[F.coverage]); td.title = fmt(f[F.covered_texels], 0) + " of " + fmt(f[F.polygon_texels], 0) + " polygon texels"; } else td.textContent = "\u2013"; }},
-    {title: "master photo", left: true, cell: function (f, td) { td.textContent = photoName(f[F.master_photo]); }},
-    {title: "incidence", cell: function (f, td) { td.textContent = f[F.incidence_deg] == null ? "\u2013" : fmt(f[F.incidence_deg], 1) + "\u00b0"; }},
-    {title: "GSD", cell: function (f, td) { td.textContent = f[F.gsd_m] == null ? "\u2013" : fmt(100 * f[F.gsd_m], 1) + " cm"; }},
-    {title: "photos used (texels)", left: true, cell: function (f, td) {
-      td.className = "photos-used";
-      td.textContent = f[F.photos_used].map(function (u) { return photoName(u[0]) + " " + fmt(u[1], 0); }).join(" \u00b7 ") || "none";
-    }},
-    {title: "chart", left: true, cell: function (f, td) { var c = f[F.chart]; td.textContent = c ? "p" + c[0] + " " + c[1] + "," + c[2] : "\u2013"; if (c) td.title = "atlas page " + c[0] + ", top-left texel (x, y) " + c[1] + "," + c[2] + ", " + c[3] + " \u00d7 " + c[4]; }}
-  ];
-  function facadeTable(facades, td) {
-    var t = el("table", "grid facades"), h = el("tr");
-    facadeColumns.forEach(function (c) { h.appendChild(el("th", c.left ? "l" : "", c.title)); });
-    t.appendChild(h);
-    facades.forEach(function (f) {
-      var tr = el("tr");
-      facadeColumns.forEach(function (c) { var cell = el("td", c.left ? "l" : ""); c.cell(f, cell); tr.appendChild(cell); });
-      t.appendChild(tr);
-    });
-    var wrap = el("div", "detail-wrap");
-    wrap.appendChild(t);
-    td.appendChild(wrap);
-  }
-  var buildingTable = makeTable(document.getElementById("buildings"), {
-    cls: "buildings", rows: D.buildings, sort: 5, asc: true, filterHint: "filter by building name or index",
-    id: function (b) { return b[B.index]; },
-    text: function (b) { return b[B.name] + " #" + b[B.index]; },
-    columns: [
-      {title: "#", key: function (b) { return b[B.index]; }, cell: function (b, td) { td.textContent = b[B.index]; }},
-      {title: "building", left: true, key: function (b) { return b[B.name]; }, cell: function (b, td) { td.textContent = b[B.name]; }},
-      {title: "facades", tip: "baked / in the model", key: function (b) { return b[B.baked]; }, cell: function (b, td) { td.textContent = b[B.baked] + " / " + b[B.facades]; }},
-      {title: "texels", key: function (b) { return b[B.texels]; }, asc: false, cell: function (b, td) { td.textContent = fmt(b[B.texels], 0); }},
-      {title: "coverage", tip: "covered / polygon texels of the baked facades", key: function (b) { return b[B.coverage]; },
-       cell: function (b, td) { coverage(td, b[B.coverage]); }},
-      {title: "worst facade", tip: "the baked facade with the lowest coverage", key: function (b) { return b[B.worst_coverage]; },
-       cell: function (b, td) {
-         coverage(td, b[B.worst_coverage]);
-         if (b[B.worst_facade] != null) td.insertBefore(document.createTextNode(b[B.worst_kind] + " " + b[B.worst_facade] + ": "), td.firstChild);
-       }},
-      {title: "worst texture", cell: function (b, td) { if (b[B.worst_facade] != null) td.appendChild(thumb(b[B.worst_facade], b[B.worst_thumb], 128, 56)); }},
-      {title: "photos", key: function (b) { return b[B.photos]; }, cell: function (b, td) { td.textContent = b[B.photos]; }},
-      {title: "incidence", tip: "mean over covered texels", key: function (b) { return b[B.incidence_deg]; }, asc: false,
-       cell: function (b, td) { td.textContent = b[B.incidence_deg] == null ? "\u2013" : fmt(b[B.incidence_deg], 1) + "\u00b0"; }},
-      {title: "GSD", tip: "mean ground sampling distance over covered texels", key: function (b) { return b[B.gsd_m]; }, asc: false,
-       cell: function (b, td) { td.textContent = b[B.gsd_m] == null ? "\u2013" : fmt(100 * b[B.gsd_m], 1) + " cm"; }}
-    ],
-    detail: function (b, td) {
-      td.textContent = "loading\u2026";
-      withChunk(b[B.chunk], function (rows) { td.textContent = ""; facadeTable(rows[String(b[B.index])] || [], td); },
-                function (src) { td.textContent = "cannot load " + src; });
-    }
-  });
-  makeTable(document.getElementById("photos"), {
-    cls: "photos", rows: D.photos, sort: 4, asc: false, filterHint: "filter by photo id",
-    id: function (p) { return p[P.id]; }, text: function (p) { return p[P.id]; },
-    columns: [
-      {title: "photo", left: true, key: function (p) { return p[P.id]; }, cell: function (p, td) { td.textContent = p[P.id]; }},
-      {title: "facades visible", key: function (p) { return p[P.facades_visible]; }, asc: false, cell: function (p, td) { td.textContent = fmt(p[P.facades_visible], 0); }},
-      {title: "served", key: function (p) { return p[P.facades_served]; }, asc: false, cell: function (p, td) { td.textContent = fmt(p[P.facades_served], 0); }},
-      {title: "used", key: function (p) { return p[P.facades_used]; }, asc: false, cell: function (p, td) { td.textContent = fmt(p[P.facades_used], 0); }},
-      {title: "texels supplied", key: function (p) { return p[P.texels_supplied]; }, asc: false, cell: function (p, td) { td.textContent = fmt(p[P.texels_supplied], 0); }},
-      {title: "seconds", key: function (p) { return p[P.seconds]; }, asc: false, cell: function (p, td) { td.textContent = fmt(p[P.seconds], 2); }}
-    ]
-  });
-  var m = /^#building=(.+)$/.exec(decodeURIComponent(location.hash));   // report.html#building=<index> opens one
-  if (m) buildingTable.reveal(m[1]);
-}());
-"""
+            .replace("@ROWS@", str(ROWS_PER_PAGE)).replace("@JS@", PAGE_JS).replace("@DATA@", _script_json(data)))

@@ -25,8 +25,8 @@ import xml.parsers.expat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..camera import Calibration
-from ..errors import SceneError
+from ...camera import Calibration
+from ...errors import SceneError
 
 log = logging.getLogger(__name__)
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .camera import Camera, incidence_angle, project
-from .facades import Facade
+from ..camera import Camera, incidence_angle, project
+from ..scene.facades import Facade
 
 
 def facade_corners(facade: Facade) -> np.ndarray:

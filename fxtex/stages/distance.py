@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .gl.context import GLContext
+from ..gl.context import GLContext
 
 #: compute work group (shaders/distance_jfa.glsl, distance_exact.glsl: local_size 8 x 8)
 _GROUP = 8

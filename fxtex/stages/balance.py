@@ -35,7 +35,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .gl.context import GLContext
+from ..gl.context import GLContext
 from .mosaic import FacadeSample
 from .resample import STATUS_USABLE
 

@@ -10,9 +10,20 @@ from __future__ import annotations
 
 import re
 import sys
+import time
 from dataclasses import fields, replace
+from pathlib import Path
 
-from .settings import BakeSettings, help_of
+import numpy as np
+
+from .. import farm
+from ..errors import FxtexError, SceneError
+from ..estimate import SURE_UNDER_FACTOR, check_estimate, estimate_bake
+from ..farm.cache import parse_bytes
+from ..progress import ProgressPrinter
+from ..scene.facades import extract_facades
+from ..scene.topology import triangle_vector_areas
+from ..settings import BakeSettings, help_of, validate_settings
 
 #: exit status of a run that completed but skipped input (cli.EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT: 0, 1, 2)
 EXIT_WARNINGS = 3
@@ -68,7 +79,6 @@ def _say(line: str) -> None:
 
 def _progress():
     """One ProgressPrinter per stage (photos, chunks), each with its own ETA."""
-    from .progress import ProgressPrinter
 
     printers = {}
 
@@ -111,8 +121,6 @@ def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, B
     """The bake settings given on the command line: ({field: value}, ``base`` with them applied).
     Each is checked by the validator of every source (settings.check_setting); a bad one raises
     SceneError "--texel-size: ...". Checked before the scene is read: a typo fails at once."""
-    from .errors import SceneError
-    from .settings import validate_settings
 
     values = {}
     for f in fields(BakeSettings):
@@ -133,9 +141,6 @@ def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, B
 
 
 def run(args) -> int:
-    from . import farm
-    from .cache import parse_bytes
-    from .errors import FxtexError, SceneError
 
     cache_bytes = parse_bytes(args.photo_cache)
     chunk = None
@@ -181,10 +186,7 @@ def run(args) -> int:
 def check_size(scene, settings: BakeSettings, facade_ids, source) -> None:
     """Refuse (SceneError) a bake whose texel estimate exceeds settings.max_texels, before any
     chunk is planned or anything written (fxtex.estimate)."""
-    import numpy as np
 
-    from .estimate import SURE_UNDER_FACTOR, check_estimate, estimate_bake
-    from .facades import extract_facades, triangle_vector_areas
 
     # the surface area bounds the texels cheaply; only a bake that may come near the limit pays
     # for the facades (the farm's planner extracts them again)
@@ -204,10 +206,7 @@ def check_size(scene, settings: BakeSettings, facade_ids, source) -> None:
 
 
 def run_merge(args) -> int:
-    import time
-    from pathlib import Path
 
-    from . import farm
 
     t0 = time.perf_counter()
     totals = farm.merge(args.out, say=_say)

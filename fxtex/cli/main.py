@@ -8,7 +8,8 @@ import argparse
 import logging
 import sys
 
-from .errors import FxtexError
+from ..errors import FxtexError
+from . import bake, commands
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -19,9 +20,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fxtex", description="Facade and roof textures for city models from oblique photos.")
     parser.add_argument("-v", "--verbose", action="store_true", help="log details to stderr")
     sub = parser.add_subparsers(dest="command", required=True)
-    from . import cli_commands
-
-    cli_commands.register(sub)
+    commands.register(sub)
+    bake.register(sub)
+    bake.register_merge(sub)
     return parser
 
 

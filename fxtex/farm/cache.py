@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import FxtexError
+from ..errors import FxtexError
 
 log = logging.getLogger(__name__)
 

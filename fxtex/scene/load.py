@@ -1,4 +1,5 @@
-"""The scene: buildings, sensors, photos with exterior orientations, and the local origin.
+"""Loading a scene: ``load_scene`` and ``make_scene`` -> ``Scene`` (fxtex.scene.model): buildings, sensors,
+photos with exterior orientations, and the local origin.
 
 ``load_scene(path)`` reads a scene folder (shared/scene-format.md); ``make_scene(...)`` builds the
 same ``Scene`` in Python from arrays, meshes and images, for users baking inside their own code.
@@ -16,266 +17,29 @@ import logging
 import math
 import os
 import re
-import threading
 import tomllib
-import warnings as _pywarnings
-from contextlib import contextmanager
-from dataclasses import dataclass, field, fields
-from functools import cached_property
+from dataclasses import fields
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .camera import Calibration, Camera, ExteriorOrientation
-from .errors import SceneError
-from .settings import BakeSettings, validate_settings
+from ..camera import Calibration, ExteriorOrientation
+from ..errors import SceneError
+from ..settings import BakeSettings, validate_settings
+from .building import Building
+from .checks import WARNING_NAME_LIMIT, distortion_warnings, far_building_warning
+from .images import _check_image_size
+from .model import Photo, Scene, Sensor, local_origin
 
 log = logging.getLogger(__name__)
 
+
 SCENE_FILE = "scene.toml"
-#: EXIF tag 0x0112: 1 = the stored pixel grid is upright. Anything else means viewers rotate or
-#: mirror the photo, and its grid may not match the calibration (conventions.md P14).
-EXIF_ORIENTATION_TAG = 0x0112
 #: max |M M^T - I| for an orientation given to make_scene to count as a rotation.
 ROTATION_TOLERANCE = 1e-6
-#: How many file names a warning about skipped images lists before "...".
-WARNING_NAME_LIMIT = 5
-#: Largest photo accepted, pixels. Aerial frames exceed PIL's decompression-bomb default (89 MP
-#: warning, 179 MP error): e.g. 280 MP and 450 MP nadir heads. A header claiming more is refused.
-MAX_PHOTO_PIXELS = 1_000_000_000
-_PIL_OPEN_LOCK = threading.Lock()
-#: Most PNG chunks / JPEG markers before the image data (real photos: a few dozen).
-MAX_HEADER_SEGMENTS = 10_000
 #: Largest scene.toml read, bytes (a real one is well under 10 KB; tomllib is slow on huge arrays).
 MAX_TOML_BYTES = 64 * 1024
-
-@dataclass(frozen=True)
-class Building:
-    """One building model.
-
-    vertices : (n, 3) float64, world metres (E, N, H), exactly as read.
-    faces : (m, 3) int64 triangle vertex indices (the input's polygons fan-triangulated).
-    source : where it came from, for messages ("buildings.obj: object b07").
-    face_lines : (m,) int64 input line of each triangle's polygon (0 where unknown)."""
-
-    name: str
-    vertices: np.ndarray
-    faces: np.ndarray
-    source: str = ""
-    face_lines: np.ndarray | None = None
-
-
-@dataclass(frozen=True)
-class Sensor:
-    """One physical camera: its calibration and where it came from (the calibration file)."""
-
-    label: str
-    calibration: Calibration
-    source: str = ""
-
-
-@dataclass
-class Photo:
-    """One oriented photo. ``image`` is a path (decoded only on ``load()``) or an (h, w, 3) uint8 array.
-
-    id : the PhotoID of the orientation file (camera label).
-    sensor : index into Scene.sensors."""
-
-    id: str
-    sensor: int
-    exterior: ExteriorOrientation
-    image: Path | np.ndarray
-    calibration: Calibration
-
-    @property
-    def camera(self) -> Camera:
-        return Camera(self.calibration, self.exterior)
-
-    @property
-    def name(self) -> str:
-        """The image's file name, or the id for an in-memory image."""
-        return self.image.name if isinstance(self.image, Path) else self.id
-
-    def load(self) -> np.ndarray:
-        """Decode the photo: (h, w, 3) uint8 RGB, row 0 at the top, the stored pixel grid (no EXIF
-        rotation). An in-memory image is returned as is (not copied)."""
-        if isinstance(self.image, np.ndarray):
-            return self.image
-        pixels = decode_image(self.image)
-        cal = self.calibration
-        if pixels.shape[:2] != (cal.height, cal.width):
-            raise SceneError(f"{self.image}: decoded image is {pixels.shape[1]} x {pixels.shape[0]} px, "
-                             f"its calibration says {cal.width} x {cal.height} px")
-        return pixels
-
-
-@dataclass
-class Scene:
-    """Everything a bake reads. ``origin`` (3,) float64 world metres is the local origin that every
-    float32/GPU stage subtracts first (the buildings' bounding-box centre rounded to whole metres).
-
-    photos are sorted by id; ``files`` names the inputs ("scene", "buildings", "exterior") when
-    the scene was loaded from a folder."""
-
-    buildings: list[Building]
-    sensors: list[Sensor]
-    photos: list[Photo]
-    origin: np.ndarray
-    settings: BakeSettings = field(default_factory=BakeSettings)
-    root: Path | None = None
-    warnings: list[str] = field(default_factory=list)
-    files: dict[str, Path] = field(default_factory=dict)
-    #: photos left out by load_scene(skip_unusable_photos=True): {"photo", "file", "reason"}
-    skipped: list[dict] = field(default_factory=list)
-
-    @cached_property
-    def facades(self) -> list:
-        """The planar facades (walls, roofs, floors) of all buildings at ``settings.texel_size``
-        (fxtex.facades.extract_facades; computed once)."""
-        from .facades import extract_facades
-
-        return extract_facades(self.buildings, self.settings.texel_size)
-
-    @property
-    def bounds(self) -> np.ndarray:
-        """(2, 3) float64 world metres: min and max corner of all building vertices."""
-        return _bounds(self.buildings)
-
-    def find_photo(self, name: str) -> Photo | None:
-        """The photo whose id, or image file name, equals ``name`` with or without its extension."""
-        for key in (lambda p: p.id, lambda p: p.name, lambda p: Path(p.id).stem, lambda p: Path(p.name).stem):
-            for candidate in (name, Path(name).stem):
-                hits = [p for p in self.photos if key(p) == candidate]
-                if len(hits) == 1:
-                    return hits[0]
-        return None
-
-
-# ---------------------------------------------------------------------------------------------
-# images
-
-
-def _check_header_segments(path: Path) -> None:
-    """Refuse a PNG or JPEG with more than MAX_HEADER_SEGMENTS chunks / markers before its
-    image data: PIL walks them in Python (~10 us each), so a few MB of empty chunks would make
-    one header read take seconds. Real photos have a few dozen. Other formats pass unchecked."""
-    with open(path, "rb") as f:
-        head = f.read(8)
-        n = 0
-        if head == b"\x89PNG\r\n\x1a\n":
-            while n <= MAX_HEADER_SEGMENTS:
-                rec = f.read(8)
-                if len(rec) < 8 or rec[4:8] == b"IDAT":
-                    return
-                f.seek(int.from_bytes(rec[:4], "big") + 4, os.SEEK_CUR)
-                n += 1
-        elif head[:2] == b"\xff\xd8":
-            f.seek(2)
-            while n <= MAX_HEADER_SEGMENTS:
-                rec = f.read(2)
-                if len(rec) < 2 or rec[0] != 0xFF:
-                    return                                   # PIL names what is wrong
-                if rec[1] == 0xFF:                           # fill byte
-                    f.seek(-1, os.SEEK_CUR)
-                    continue
-                if rec[1] == 0xDA:                           # start of scan: the header ends
-                    return
-                if not (0xD0 <= rec[1] <= 0xD7 or rec[1] == 0x01):
-                    size = f.read(2)
-                    if len(size) < 2:
-                        return
-                    f.seek(int.from_bytes(size, "big") - 2, os.SEEK_CUR)
-                n += 1
-        else:
-            return
-    what = "chunks" if head.startswith(b"\x89PNG") else "markers"
-    raise SceneError(f"{path}: more than {MAX_HEADER_SEGMENTS} {what} before the image data: not a photo from a camera")
-
-
-def _open_image(path: Path):
-    """PIL.Image.open with PIL's decompression-bomb limit replaced by MAX_PHOTO_PIXELS for this
-    call (PIL's module-global limit is lifted under a lock, only while the header is parsed).
-    A PNG / JPEG header of more than MAX_HEADER_SEGMENTS segments is refused first."""
-    from PIL import Image
-
-    _check_header_segments(path)
-    with _PIL_OPEN_LOCK:
-        saved = Image.MAX_IMAGE_PIXELS
-        Image.MAX_IMAGE_PIXELS = None
-        try:
-            im = Image.open(path)
-        finally:
-            Image.MAX_IMAGE_PIXELS = saved
-    w, h = im.size
-    if w * h > MAX_PHOTO_PIXELS:
-        im.close()
-        raise SceneError(f"{path}: image header claims {w} x {h} px, more than MAX_PHOTO_PIXELS = {MAX_PHOTO_PIXELS}")
-    return im
-
-
-def read_image_size(path: Path) -> tuple[int, int]:
-    """(width, height) in pixels from the image header only (no decode); SceneError on an
-    unreadable header or an EXIF orientation other than 1 (pitfall P14)."""
-    from PIL import Image
-
-    with _image_errors(path, "cannot read image header"), _pywarnings.catch_warnings():
-        # PIL warns (to stderr) on damaged EXIF and TIFF tags it skips; the size is what matters here
-        _pywarnings.simplefilter("ignore")
-        with _open_image(path) as im:
-            size = im.size
-            # The base-class getexif reads the header's EXIF only: PNG's override decodes the whole
-            # image to look for an eXIf chunk after the pixels (the PNG spec puts it before them).
-            orientation = Image.Image.getexif(im).get(EXIF_ORIENTATION_TAG, 1)
-    if orientation != 1:
-        raise SceneError(f"{path}: EXIF orientation is {orientation}, not 1: viewers show this photo rotated or "
-                         "mirrored while Metashape calibrates the stored pixel grid; re-save it upright without "
-                         "the orientation tag")
-    return int(size[0]), int(size[1])
-
-
-def decode_image(path: Path) -> np.ndarray:
-    """Decode an image file to (h, w, 3) uint8 RGB, row 0 at the top, the stored pixel grid.
-
-    The one place photos are decoded (a later byte-budget cache wraps this function). 16-bit
-    grey images keep their 8 high bits (mode "I" is taken as 16-bit, as older PIL reads 16-bit
-    PNGs); grey, palette, CMYK and alpha images are converted to RGB."""
-    with _image_errors(path, "cannot decode image"), _open_image(path) as im:
-        if im.mode in ("I;16", "I;16B", "I;16L", "I"):
-            grey = np.clip(np.asarray(im, dtype=np.int64), 0, 65535) >> 8
-            return np.repeat(grey.astype(np.uint8)[:, :, None], 3, axis=2)
-        if im.mode != "RGB":
-            im = im.convert("RGB")
-        pixels = np.asarray(im, dtype=np.uint8)
-    return np.ascontiguousarray(pixels)
-
-
-@contextmanager
-def _image_errors(path: Path, doing: str):
-    """Any error reading ``path`` as one SceneError "<path>: <doing>: <why>" (a missing file:
-    "<path>: image not found"); PIL raises assorted errors (SyntaxError, struct.error, ...) on
-    broken files."""
-    try:
-        yield
-    except SceneError:
-        raise
-    except FileNotFoundError:
-        raise SceneError(f"{path}: image not found") from None
-    except OSError as exc:
-        raise SceneError(f"{path}: {doing}: {exc.strerror or exc}") from None
-    except Exception as exc:
-        raise SceneError(f"{path}: {doing}: {type(exc).__name__}: {exc}") from None
-
-
-def _check_image_size(path: Path, cal: Calibration, cal_source: str) -> None:
-    w, h = read_image_size(path)
-    if (w, h) != (cal.width, cal.height):
-        raise SceneError(f"{path}: image is {w} x {h} px but its calibration {cal_source} says "
-                         f"{cal.width} x {cal.height} px")
-
-
-# ---------------------------------------------------------------------------------------------
-# scene.toml
 
 
 def _toml_key_line(text: str, table: str | None, key: str, index: int | None = None) -> int | None:
@@ -528,89 +292,6 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
                  skipped=skipped_photos)
 
 
-#: Warn when more than this fraction of a frame cannot be projected onto (distortion_warnings).
-FOLDED_FRAME_FRACTION = 0.01
-#: Warn when the distortion scales the frame's border by more than this factor (or 1 / it).
-DISTORTION_SCALE_LIMIT = 4.0
-#: A building is far from the photos when its nearest camera is more than FAR_FACTOR times the
-#: photos' typical distance to the model and more than FAR_MIN_M away (far_building_warning).
-FAR_FACTOR = 20.0
-FAR_MIN_M = 5000.0
-#: No aerial photo sees a model farther than this from every camera centre (metres).
-FAR_MODEL_M = 50_000.0
-#: Cameras sampled (strided) for the photos' typical distance to the model.
-FAR_SAMPLE_CAMERAS = 16
-
-
-def distortion_warnings(cal: Calibration, source: str) -> list[str]:
-    """Warnings for a calibration whose distortion leaves part of the frame unusable.
-
-    By camera.frame_projectability (a 33 x 33 grid over the frame, inverted at once): more than
-    FOLDED_FRAME_FRACTION of the frame past the radial fold-back or not invertible (no world
-    point lands there: e.g. k1 = 1e30, 0 % coverage), or the frame's border scaled by more than
-    DISTORTION_SCALE_LIMIT (the photo sees a field of view that many times too small or large).
-    ``source`` names the calibration file in the message."""
-    from .camera import frame_projectability
-
-    fp = frame_projectability(cal)
-    terms = ", ".join(f"{n} = {getattr(cal, n):g}" for n in ("k1", "k2", "k3", "k4", "p1", "p2", "p3", "p4")
-                      if getattr(cal, n) != 0.0) or "no radial terms"
-    out = []
-    if fp.not_projectable > FOLDED_FRAME_FRACTION:
-        where = ("everywhere but the principal point" if fp.from_radius < 0.05 else
-                 f"beyond {100 * fp.from_radius:.0f}% of the half-diagonal from the principal point")
-        out.append(f"{source}: the lens distortion ({terms}) folds the frame: {100 * fp.not_projectable:.1f}% of it "
-                   f"({where}) is past the radial fold-back or cannot be inverted, so no world point lands there "
-                   "and those pixels give no texture; check k1..k4 and p1..p4 (sign, units, a value in the wrong term)")
-    elif math.isfinite(fp.border_scale) and not (1 / DISTORTION_SCALE_LIMIT <= fp.border_scale <= DISTORTION_SCALE_LIMIT):
-        out.append(f"{source}: the lens distortion ({terms}) scales the frame's border by {fp.border_scale:.3g}x "
-                   "(undistorted / distorted radius; a real frame lens stays near 1): check k1..k4 and p1..p4")
-    for msg in out:
-        log.info(msg)
-    return out
-
-
-def far_building_warning(buildings: Sequence[Building], photos: Sequence[Photo], source: str) -> str | None:
-    """A warning naming the buildings that lie far from every photo (another coordinate system?).
-
-    Rule: d_ref = the median, over at most FAR_SAMPLE_CAMERAS strided cameras, of the distance from
-    the camera to the nearest building centre (bounding-box centre): the photos' typical distance
-    to the model. A building is far when the distance from its centre to the box around all
-    camera centres exceeds max(FAR_FACTOR * d_ref, FAR_MIN_M) (a lower bound of its distance to
-    the nearest camera). If every building is more than FAR_MODEL_M from that box (the whole model
-    off, so d_ref is no reference), it says so instead. All in world
-    metres, 3D. ``source`` names the buildings file. None when nothing is far or there are no photos."""
-    if not photos or not buildings:
-        return None
-    sizes = np.array([len(b.vertices) for b in buildings])
-    starts = np.r_[0, np.cumsum(sizes)[:-1]]
-    every = np.concatenate([b.vertices for b in buildings])
-    centres = 0.5 * (np.minimum.reduceat(every, starts, axis=0) + np.maximum.reduceat(every, starts, axis=0))
-    cams = np.array([p.exterior.position for p in photos])
-    sample = cams[:: max(1, len(cams) // FAR_SAMPLE_CAMERAS)]
-    with np.errstate(over="ignore", invalid="ignore"):       # 1e300 m coordinates: inf is far enough
-        # squared distances sample x buildings as |s|^2 - 2 s.c + |c|^2, relative to a camera (precision)
-        c = centres - cams[0]
-        q = sample - cams[0]
-        d2 = (q * q).sum(axis=1)[:, None] - 2.0 * (q @ c.T) + (c * c).sum(axis=1)[None, :]
-        d_ref = float(np.median(np.sqrt(np.maximum(d2.min(axis=1), 0.0))))
-        lo, hi = cams.min(axis=0), cams.max(axis=0)
-        d_box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - centres, centres - hi)), axis=1)
-    limit = max(FAR_FACTOR * d_ref, FAR_MIN_M)
-    far = np.flatnonzero(d_box > limit)
-    if d_box.min() > FAR_MODEL_M:
-        return (f"{source}: every building is more than {d_box.min():.3g} m from the box around the cameras "
-                "(another coordinate system or unit than the exterior file?): no photo can texture the model")
-    if not len(far):
-        return None
-    names = ", ".join(buildings[i].source or buildings[i].name for i in far[:WARNING_NAME_LIMIT])
-    more = ", ..." if len(far) > WARNING_NAME_LIMIT else ""
-    return (f"{source}: {len(far)} of {len(buildings)} building(s) lie far from every photo ({d_box[far].min():.3g} m "
-            f"or more from the cameras, which are typically {d_ref:.3g} m from the model): {names}{more}. Another "
-            "coordinate system? They get no texture, widen the model's extent and move the local origin, which costs "
-            "the other buildings precision and the bake time")
-
-
 def _expected_image(root: Path, sensors_t: list, photo_id: str) -> str:
     """Where a missing photo was looked for: the first images glob with its '*' as the PhotoID."""
     pattern = str(sensors_t[0].get("images", "*")) if sensors_t else "*"
@@ -629,29 +310,6 @@ def _label_sensors(sensors: list[Sensor]) -> list[Sensor]:
         seen.add(label)
         out.append(Sensor(label, s.calibration, s.source))
     return out
-
-
-# ---------------------------------------------------------------------------------------------
-# local origin
-
-
-def _bounds(buildings: Sequence[Building]) -> np.ndarray:
-    if not buildings:
-        raise SceneError("no buildings: the local origin is the buildings' bounding-box centre")
-    lo = np.min([b.vertices.min(axis=0) for b in buildings], axis=0)
-    hi = np.max([b.vertices.max(axis=0) for b in buildings], axis=0)
-    return np.stack([lo, hi]).astype(np.float64)
-
-
-def local_origin(buildings: Sequence[Building]) -> np.ndarray:
-    """(3,) float64 world metres: the centre of the buildings' bounding box, rounded to whole metres
-    (photos are not included). Float32/GPU stages work in ``world - origin``."""
-    lo, hi = _bounds(buildings)
-    return np.round(0.5 * (lo + hi)).astype(np.float64)
-
-
-# ---------------------------------------------------------------------------------------------
-# make_scene
 
 
 def _as_building(i: int, item) -> Building:
@@ -682,7 +340,7 @@ def _as_building(i: int, item) -> Building:
     if faces.min() < 0 or faces.max() >= len(vertices):
         raise SceneError(f"{where}: face index out of range 0..{len(vertices) - 1}")
     face_lines = None if b.face_lines is None else np.asarray(b.face_lines, dtype=np.int64)
-    from .facades import check_degenerate   # the mesh reader's rule (area < DEGENERATE_AREA_M2)
+    from .topology import check_degenerate  # the mesh reader's rule (area < DEGENERATE_AREA_M2)
 
     check_degenerate(vertices, faces, where, face_lines)
     return Building(b.name, vertices, faces, b.source, face_lines)

@@ -18,10 +18,11 @@ import math
 from pathlib import Path
 
 import numpy as np
+import trimesh
 
-from ..errors import SceneError
-from ..facades import DEGENERATE_AREA_M2, check_degenerate, vertex_components, weld_vertices
-from ..scene import Building
+from ...errors import SceneError
+from ..building import Building
+from ..topology import DEGENERATE_AREA_M2, check_degenerate, vertex_components, weld_vertices
 
 OBJ_SUFFIXES = {".obj"}
 TRIMESH_SUFFIXES = {".ply", ".glb", ".gltf"}
@@ -328,7 +329,6 @@ def _ear_clip(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- PLY / GLB / glTF
 
 def _read_trimesh(path: Path) -> list[Building]:
-    import trimesh
 
     try:
         loaded = trimesh.load(path, process=False, maintain_order=True, force=None)

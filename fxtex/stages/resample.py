@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..camera import Camera
+from ..gl.context import GLContext
+from ..gl.uniforms import camera_uniforms, set_uniforms
+from ..scene.facades import Facade
 from .atlas import AtlasLayout
-from .camera import Camera
-from .facades import Facade
-from .gl.context import GLContext
-from .gl.uniforms import camera_uniforms, set_uniforms
 from .render import DepthIdRenderer
 
 #: alpha codes of the resample target (alpha 255 = usable)

@@ -24,22 +24,25 @@ import logging
 import math
 import os
 import struct
+import tomllib
 from dataclasses import dataclass
+from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
+from PIL import Image
 
-from . import qa
-from .atlas import build_pages
-from . import outdir
-from .errors import OutputError, create_error, write_error
-from .facades import Facade, orient_faces, triangle_vector_areas
-from .mosaic import NO_PHOTO, FacadeTexture
+from ..errors import OutputError, create_error, write_error
+from ..scene.facades import Facade
+from ..scene.topology import orient_faces, triangle_vector_areas
+from ..stages.atlas import build_pages
+from ..stages.mosaic import NO_PHOTO, FacadeTexture
+from . import outdir, qa
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 
 if TYPE_CHECKING:
-    from .pipeline import BakeResult
+    from .result import BakeResult
 
 log = logging.getLogger(__name__)
 
@@ -127,11 +130,11 @@ def _check_replace(out: Path, overwrite: bool) -> bool:
 
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
     pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
-    write_model_files(result, folder, (_png_bytes(page) for page in pages))
+    write_model_files(result, folder, (png_bytes(page) for page in pages))
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
         for fid in result.atlas_facades:
-            (folder / FACADE_FOLDER / f"{fid}.png").write_bytes(_png_bytes(result.textures[fid].rgba))
+            (folder / FACADE_FOLDER / f"{fid}.png").write_bytes(png_bytes(result.textures[fid].rgba))
     write_report(folder, report(result))
 
 
@@ -183,9 +186,8 @@ def _commit(tmp: Path, out: Path, replace: bool) -> None:
         log.warning("%s: could not delete the replaced output: %s", aside, exc)
 
 
-def _png_bytes(rgba: np.ndarray) -> bytes:
+def png_bytes(rgba: np.ndarray) -> bytes:
     """PNG file of an (h, w, 4) uint8 RGBA image (8 bits per channel)."""
-    from PIL import Image
 
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgba, dtype=np.uint8), "RGBA").save(
@@ -263,7 +265,7 @@ def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
     gives bit-identical float64), ``vt`` per facade vertex, faces ``f v/vt`` under ``usemtl
     atlas_<page>`` and untextured faces ``f v`` under ``usemtl untextured``."""
     sizes = result.layout.page_sizes
-    lines = ["# fxtex " + _version(), f"mtllib {MTL_FILE}"]
+    lines = ["# fxtex " + fxtex_version(), f"mtllib {MTL_FILE}"]
     base_v = 0       # 1-based OBJ index of the building's first vertex, minus one
     base_vt = 0
     by_building: dict[int, list[FacadePiece]] = {}
@@ -299,7 +301,7 @@ def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
 def mtl_text(n_pages: int, untextured: bool) -> str:
     """model.mtl: ``atlas_<k>`` per page (map_Kd atlas_<k>.png, white, opaque) and, when used,
     ``untextured`` (grey, opaque)."""
-    lines = ["# fxtex " + _version()]
+    lines = ["# fxtex " + fxtex_version()]
     for k in range(n_pages):
         lines += ["", f"newmtl atlas_{k}", "Ka 1 1 1", "Kd 1 1 1", "Ks 0 0 0", "d 1", "illum 1",
                   f"map_Kd atlas_{k}.png"]
@@ -397,7 +399,7 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes]) 
         nodes.append({"name": "buildings", "mesh": 0})
     binary = buf.bytes()
     doc = {
-        "asset": {"version": "2.0", "generator": f"fxtex {_version()}", "extras": extras},
+        "asset": {"version": "2.0", "generator": f"fxtex {fxtex_version()}", "extras": extras},
         "scene": 0,
         "scenes": [{"name": "fxtex", "nodes": [0], "extras": extras}],
         "nodes": nodes,
@@ -508,7 +510,7 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
     covered = sum(e["covered_texels"] for e in baked)
     lay = result.layout
     return {
-        "fxtex_version": _version(),
+        "fxtex_version": fxtex_version(),
         "settings": dataclasses.asdict(result.settings),
         "local_origin": [float(x) for x in np.asarray(result.scene.origin, np.float64)],
         "files": {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
@@ -524,16 +526,14 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
     }
 
 
-def _version() -> str:
+def fxtex_version() -> str:
     """fxtex's version: the installed distribution's, else pyproject.toml's (source checkout)."""
-    from importlib import metadata
 
     try:
         return metadata.version("fxtex")
     except metadata.PackageNotFoundError:
         pass
     try:
-        import tomllib
 
         pyproject = Path(__file__).resolve().parent.parent / "pyproject.toml"
         return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])

@@ -62,8 +62,8 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..gl.context import GLContext
 from .distance import distance_to_area_reference, flood_canvas, pack_tiles
-from .gl.context import GLContext
 from .mosaic import FacadeSample
 from .resample import STATUS_OCCLUDED, STATUS_TRIMMED, STATUS_USABLE
 

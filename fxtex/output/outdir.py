@@ -25,7 +25,7 @@ import shutil
 import socket
 from pathlib import Path
 
-from .errors import OutputError
+from ..errors import OutputError
 
 log = logging.getLogger(__name__)
 

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..camera import ExteriorOrientation
-from ..errors import SceneError
+from ...camera import ExteriorOrientation
+from ...errors import SceneError
 
 log = logging.getLogger(__name__)
 

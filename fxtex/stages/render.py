@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .camera import Camera
-from .facades import Facade
-from .gl.context import GLContext
-from .gl.uniforms import camera_uniforms, set_uniforms
-from .scene import Building
+from ..camera import Camera
+from ..gl.context import GLContext
+from ..gl.uniforms import camera_uniforms, set_uniforms
+from ..scene.building import Building
+from ..scene.facades import Facade
 
 #: Target deviation of a tessellated edge's chord from the true curved image, pixels. A chord of
 #: sagitta s split in n leaves about s / n^2; the test measures the bound actually reached.

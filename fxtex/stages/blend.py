@@ -50,9 +50,9 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from ..gl.context import GLContext
 from .balance import linear_to_srgb, srgb_to_linear
 from .distance import distance_to_area_reference, distance_to_areas
-from .gl.context import GLContext
 from .mosaic import NO_PHOTO, FacadeSample, FacadeTexture, photo_score
 from .resample import STATUS_USABLE
 

@@ -30,7 +30,7 @@ median pass decodes sRGB through a 256-entry table, sorts by a sorting network
 skips texels where no distance exceeds the threshold and writes its decisions as bits. numpy twin
 ``consensus_reference``; the twin test states the tolerance (``GPU_TOLERANCE_DELTA_E``).
 
-``occluder_leak`` is the issue's measure on a synthetic scene with trees and cars (fxtex.synth)."""
+The measure of leaks behind trees and cars on a synthetic scene is ``fxtex.synth.evaluate.occluder_leak``."""
 from __future__ import annotations
 
 import logging
@@ -40,8 +40,8 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from ..gl.context import GLContext
 from .balance import srgb_to_linear64
-from .gl.context import GLContext
 from .mosaic import FacadeSample
 from .resample import STATUS_REJECTED, STATUS_USABLE
 
@@ -465,123 +465,3 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
         considered += int(reject.size)
     log.info("consensus: %d of %d sample texels rejected", rejected, considered)
     return {fid: out[fid] for fid in sorted(out)}
-
-
-# --------------------------------------------------------------------------------------------
-# The issue's measure: leaks behind unmodelled occluders (synthetic scenes with ground truth)
-# --------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class LeakCount:
-    """Leaks over one set of texels, for each bake compared (in the order given).
-
-    texels : sampled texels in the set; covered[i] / leaks[i] : of them, covered by bake i, and
-    covered with a luminance more than evaluate.LEAK_LUMINANCE from the truth's."""
-
-    texels: int
-    covered: tuple[int, ...]
-    leaks: tuple[int, ...]
-
-    def rate(self, i: int) -> float:
-        return self.leaks[i] / self.covered[i] if self.covered[i] else float("nan")
-
-    def reduction(self, i: int = 1, base: int = 0) -> float:
-        """1 - rate(i) / rate(base): the share of the leak that bake i removes (NaN: no leak to remove)."""
-        r0 = self.rate(base)
-        return 1.0 - self.rate(i) / r0 if r0 > 0 else float("nan")
-
-
-@dataclass(frozen=True)
-class OccluderLeak:
-    """behind : sampled polygon texels (with a truth face) behind an unmodelled occluder, i.e. whose
-    ray to the reference bake's master photo of the facade is blocked by an occluder triangle of
-    truth.json and by no building or ground triangle (Truth.visible with and without the occluders);
-    seen : those of them that at least ``min_photos`` photos see (oracle with the occluders, incidence
-    below max_incidence_deg): the texels a consensus can fix; seen_model : those that at least
-    ``min_photos`` photos see when the occluders are ignored (what the building model alone says);
-    model_unseen : those of seen_model that no photo sees (every ray to the wall crosses an occluder):
-    no choice among the photos can give them the wall's colour."""
-
-    behind: int
-    seen: LeakCount
-    seen_model: LeakCount
-    model_unseen: LeakCount
-
-
-def _segment_point_distance(start: np.ndarray, ends: np.ndarray, point: np.ndarray) -> np.ndarray:
-    d = ends - start
-    t = np.clip((d @ (point - start)) / np.maximum((d * d).sum(axis=1), 1e-300), 0.0, 1.0)
-    return np.linalg.norm(start + t[:, None] * d - point, axis=1)
-
-
-def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, stride: int = 1) -> OccluderLeak:
-    """Leak rates of ``results`` (BakeResults of one synthetic scene) behind its occluders.
-
-    reference : the BakeResult whose master photos define "behind" (the plain bake); the set is the
-    same for every result. truth : fxtex.synth.load_truth of the scene. stride : every stride-th
-    polygon texel (row-major) of every baked facade is sampled. True colours: the truth low-passed as
-    in evaluate_bake (sigma = 0.5 x max(texel size, the facade's mean GSD))."""
-    from .synth.evaluate import LEAK_LUMINANCE, _LUMA
-    from .camera import incidence_angle
-    from .mosaic import NO_PHOTO
-    from .synth import Truth
-
-    model_only = Truth(truth.folder, dict(truth.data, occluders=[]))
-    spheres = []
-    for oc in truth.data.get("occluders", []):
-        v = np.asarray(oc["vertices"], np.float64)
-        c = v.mean(axis=0)
-        spheres.append((c, float(np.linalg.norm(v - c, axis=1).max())))
-    max_inc = reference.settings.max_incidence_deg
-    facades = {f.id: f for f in reference.facades}
-    n_res = len(results)
-    counts = {k: [0, np.zeros(n_res, np.int64), np.zeros(n_res, np.int64)]
-              for k in ("seen", "seen_model", "model_unseen")}
-    behind_total = 0
-    for fid in sorted(reference.textures):
-        tex = reference.textures[fid]
-        if tex.master < 0 or not spheres:
-            continue
-        fa = facades[fid]
-        photo = reference.scene.photos[tex.master]
-        centre = photo.camera.exterior.position
-        rows, cols = np.nonzero(tex.mask)
-        rows, cols = rows[::stride], cols[::stride]
-        pts = fa.texel_centres()[rows, cols]
-        # only rays that pass through an occluder's bounding sphere can be blocked by it
-        near = np.zeros(len(pts), bool)
-        for c, r in spheres:
-            near |= _segment_point_distance(centre, pts, c) <= r
-        idx = np.flatnonzero(near)
-        if idx.size == 0:
-            continue
-        normals = np.broadcast_to(fa.normal, (idx.size, 3))
-        behind = (model_only.visible(pts[idx], photo.id, normals) & ~truth.visible(pts[idx], photo.id, normals)
-                  & (truth.face_at(pts[idx], normals) >= 0))
-        idx = idx[behind]
-        if idx.size == 0:
-            continue
-        behind_total += int(idx.size)
-        P = pts[idx]
-        normals = np.broadcast_to(fa.normal, P.shape)
-        n_seen = np.zeros(len(P), np.int64)
-        n_model = np.zeros(len(P), np.int64)
-        for cam in truth.cameras:
-            ok = incidence_angle(P, fa.normal, cam.position) < max_inc
-            n_seen += truth.visible(P, cam.label, normals) & ok
-            n_model += model_only.visible(P, cam.label, normals) & ok
-        gsds = [g for (_, g) in reference.photo_means.get(fid, {}).values() if np.isfinite(g)]
-        sigma = 0.5 * max(fa.texel_size, float(np.mean(gsds)) if gsds else fa.texel_size)
-        ref = truth.sample_lowpass(P, normals, sigma)
-        for key, sel in (("seen", n_seen >= min_photos), ("seen_model", n_model >= min_photos),
-                         ("model_unseen", (n_model >= min_photos) & (n_seen == 0))):
-            sel &= np.isfinite(ref).all(axis=1)
-            counts[key][0] += int(sel.sum())
-            r, c = rows[idx[sel]], cols[idx[sel]]
-            for i, res in enumerate(results):
-                t = res.textures[fid]
-                cov = t.source[r, c] != NO_PHOTO
-                err = t.rgba[r, c, :3][cov].astype(np.float64) - ref[sel][cov]
-                counts[key][1][i] += int(cov.sum())
-                counts[key][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
-    lc = {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
-    return OccluderLeak(behind_total, lc["seen"], lc["seen_model"], lc["model_unseen"])

@@ -1,23 +1,27 @@
-"""One function per subcommand; each only parses, converts and calls the API.
+"""``fxtex info``, ``project``, ``figure`` and ``synth``: one function per subcommand; each only
+parses, converts and calls the API (``fxtex bake`` and ``merge``: fxtex.cli.bake).
 
 Bad input raises FxtexError (SceneError for files); ``cli.main`` prints it as one line
 ``fxtex: error: <file>:<line>: <what>`` and exits with status 2."""
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import logging
 import sys
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 
-from .errors import FxtexError
+from ..camera import in_frame, project, world_to_camera_cv
+from ..errors import FxtexError, OutputError
+from ..estimate import check_estimate, estimate_bake
+from ..figures import strip_for_scene, write_png
+from ..scene.load import load_scene
+from ..synth.scene_files import write_synthetic_scene
+from ..synth.spec import PRESETS, SynthSpec
 
 log = logging.getLogger(__name__)
 
-#: Modules that add their own subcommands when present: each defines ``register_cli(sub)``.
-OPTIONAL_COMMAND_MODULES = ("fxtex.synth", "fxtex.pipeline", "fxtex.farm", "fxtex.figures")
 #: ``fxtex info`` lists this many warnings, then a count of the rest.
 INFO_MAX_WARNINGS = 20
 
@@ -38,25 +42,8 @@ def register(sub) -> None:
     p.add_argument("coords", nargs="+", metavar="X Y Z", help="world coordinates, three per point")
     p.set_defaults(func=cmd_project)
 
-    # ---- synth, bake: added by their own modules (fxtex.synth, fxtex.pipeline) -----------------
-    _register_optional(sub)
-
-
-def _register_optional(sub) -> None:
-    """Let fxtex.synth and fxtex.pipeline add their subcommands (``register_cli(sub)``) when the
-    modules exist. A module whose own dependency is missing is skipped with a warning, so the
-    other commands keep working."""
-    for name in OPTIONAL_COMMAND_MODULES:
-        if importlib.util.find_spec(name) is None:
-            continue
-        try:
-            module = importlib.import_module(name)
-        except ImportError as exc:
-            log.warning("%s is unavailable (%s); its subcommands are not offered", name, exc)
-            continue
-        register_cli = getattr(module, "register_cli", None)
-        if register_cli is not None:
-            register_cli(sub)
+    register_figure(sub)
+    register_synth(sub)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -64,8 +51,6 @@ def _register_optional(sub) -> None:
 
 
 def cmd_info(args) -> int:
-    from .scene import load_scene
-
     scene = load_scene(args.scene)
     print(format_info(scene))
     return 0
@@ -91,8 +76,6 @@ def format_info(scene) -> str:
     kinds = Counter(f.kind for f in scene.facades)
     out.append(f"facades: {sum(kinds.values())} (walls {kinds.get('wall', 0)}, roofs {kinds.get('roof', 0)}, "
                f"floors {kinds.get('floor', 0)}) at texel size {scene.settings.texel_size:g} m")
-    from .estimate import check_estimate, estimate_bake
-
     est = estimate_bake(scene.facades, scene.settings)
     out.append(f"bake estimate: {est.line()}")
     try:
@@ -133,8 +116,6 @@ def format_projection(points, camera) -> list[str]:
     """One line per world point (n, 3) float64: ``U V`` (Metashape pixels, %.4f), with
     ``  # outside frame`` when outside the image, or ``nan nan  # behind camera`` /
     ``nan nan  # beyond lens fold-back`` where the point cannot be projected."""
-    from .camera import in_frame, project, world_to_camera_cv
-
     uv = project(points, camera)
     z = world_to_camera_cv(points, camera.exterior)[:, 2]
     inside = in_frame(uv, camera.calibration)
@@ -150,8 +131,6 @@ def format_projection(points, camera) -> list[str]:
 
 
 def cmd_project(args) -> int:
-    from .scene import load_scene
-
     points = _parse_coords(args.coords)
     scene = load_scene(args.scene)
     photo = scene.find_photo(args.photo)
@@ -160,4 +139,64 @@ def cmd_project(args) -> int:
         sample = ", ".join(p.id for p in scene.photos[:5]) + (", ..." if len(scene.photos) > 5 else "")
         raise FxtexError(f"{where}: no photo {args.photo!r} (photos: {sample or 'none'})")
     sys.stdout.write("\n".join(format_projection(points, photo.camera)) + "\n")
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# figure, synth
+
+
+def register_figure(sub) -> None:
+    """Adds ``fxtex figure``."""
+    p = sub.add_parser("figure", help="write the paper's Figure-14 sequence for one facade as a PNG strip",
+                       description="Bake one facade (trimming, consensus and blending off) and write master, "
+                                   "occlusions marked, trimmed, slave, direct fill and blended fill side by side.")
+    p.add_argument("scene", help="scene folder (scene.toml)")
+    p.add_argument("facade", type=int, help="facade id (as `fxtex info` and report.json number them)")
+    p.add_argument("-o", "--out", required=True, help="PNG file to write")
+    p.add_argument("--scale", type=int, default=2, help="pixels per texel (default: 2)")
+    p.add_argument("--overwrite", action="store_true", help="replace OUT if it exists")
+    p.set_defaults(func=_cli_figure)
+
+
+def _cli_figure(args) -> int:
+    out = Path(args.out)
+    if out.exists() and not args.overwrite:
+        raise OutputError(f"{out}: exists; pass --overwrite to replace it")
+    try:
+        image = strip_for_scene(load_scene(args.scene), args.facade, scale=args.scale)
+    except ValueError as exc:
+        raise FxtexError(str(exc)) from None
+    write_png(out, image, overwrite=args.overwrite)
+    print(f"{out}: {image.shape[1]} x {image.shape[0]} pixels, facade {args.facade}")
+    return 0
+
+
+def register_synth(sub) -> None:
+    """Add ``fxtex synth OUT [--size S | --buildings N] [--photos-per-direction N] [--seed N] [--overwrite]``."""
+    p = sub.add_parser("synth", help="write a synthetic city scene with known textures (the test oracle)",
+                       description="Write a synthetic scene folder (scene.toml, buildings.obj, calibration.xml, exterior.txt, "
+                                   "images/) with its ground truth in OUT/truth/. Needs OpenCV: pip install \"fxtex[synth]\".")
+    p.add_argument("out", type=Path, metavar="OUT", help="scene folder to write")
+    p.add_argument("--size", choices=sorted(PRESETS), default="small",
+                   help="small: 6 buildings, 8 photos 1000x750; medium: 9, 12 of 1600x1200; large: 16, 12 (default small)")
+    p.add_argument("--buildings", type=int, metavar="N", help="number of buildings (overrides the size's)")
+    p.add_argument("--photos-per-direction", type=int, metavar="N", help="stations per view direction N/E/S/W")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing non-empty OUT")
+    p.set_defaults(func=_cli_synth)
+
+
+def _cli_synth(args) -> int:
+    over = {"seed": args.seed}
+    if args.buildings is not None:
+        over["n_buildings"] = args.buildings
+    if args.photos_per_direction is not None:
+        over["photos_per_direction"] = args.photos_per_direction
+    try:
+        spec = SynthSpec.preset(args.size, **over)
+    except ValueError as exc:
+        raise FxtexError(str(exc)) from None
+    out = write_synthetic_scene(args.out, spec, overwrite=args.overwrite)
+    print(out)
     return 0
