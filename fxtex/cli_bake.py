@@ -91,7 +91,7 @@ def _finish(summary, scene_warnings: list[str] = (), settings: BakeSettings | No
         print(f"fxtex: warning: {w}", file=sys.stderr)
     for name, why in summary.failed:
         print(f"fxtex: error: chunk {name.replace('-of-', '/')} failed: {why}", file=sys.stderr)
-    if summary.pending:     # a --chunk run of a balanced city, waiting for the others' statistics
+    if summary.pending:     # a --chunk run of a balanced city that left its bake to the merge
         return EXIT_WARNINGS if warnings else 0
     print(summary.line())
     if summary.failed:

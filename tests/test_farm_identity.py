@@ -178,12 +178,16 @@ def test_an_array_job_of_concurrent_chunk_tasks_then_merge_needs_no_rerun(city, 
     baked, and `fxtex merge` gives the single run's bytes."""
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONPATH=str(REPO))
-    procs = [subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(city), "-o", str(out), "--chunk", f"{k}/3"],
+    # --stats-wait bounds the test should a task fail (the others would wait the default 1800 s)
+    procs = [subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(city), "-o", str(out), "--chunk", f"{k}/3",
+                               "--stats-wait", "300"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env) for k in (1, 2, 3)]
-    runs = [(p.wait(timeout=600), *p.communicate()) for p in procs]
-    for k, (rc, _, err) in enumerate(runs, 1):
+    runs = [(*p.communicate(timeout=600), p.returncode) for p in procs]
+    runs = [(rc, o, e) for o, e, rc in runs]
+    for rc, _, err in runs:
         assert rc == 0, err[-3000:]
-        assert "left to `fxtex merge" not in err
+    for k, (rc, _, err) in enumerate(runs, 1):
+        assert "left to `fxtex merge" not in err, err[-3000:]
         assert (out / "chunks" / f"{k}-of-3" / "textures.npz").is_file()
     assert any("waiting for the colour statistics" in err for _, _, err in runs)
     merge = run_cli("merge", out)

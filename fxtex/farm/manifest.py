@@ -260,6 +260,17 @@ def _record_chunk(summary: dict) -> Callable[[dict], None]:
     return change
 
 
+def _being_created(out: Path) -> bool:
+    """OUT holds nothing but the manifest's lock file (and a manifest being written), made in the
+    last 30 s: another process is writing its first manifest (``update_manifest(create=True)``)."""
+    try:
+        names = os.listdir(out)
+        return (LOCK_FILE in names and all(n == LOCK_FILE or n.startswith(f".{MANIFEST_FILE}.tmp-") for n in names)
+                and time.time() - (out / LOCK_FILE).stat().st_mtime < 30)
+    except OSError:
+        return False
+
+
 def _claim(out: Path, scene_file: Path, overwrite: bool, scene=None) -> tuple[str, dict | None]:
     """What OUT is: ("new", None) absent or an empty folder; ("resume", manifest) a farm OUT of this
     scene; ("replace", manifest or None) with ``overwrite``, an fxtex output (farm manifest or
@@ -276,6 +287,11 @@ def _claim(out: Path, scene_file: Path, overwrite: bool, scene=None) -> tuple[st
     if not out.is_dir():
         raise OutputError(f"{out}: exists and is not a folder; fxtex never deletes files it did not write")
     manifest = read_manifest(out)
+    for _ in range(100):    # another task of the array has just created OUT: its manifest comes next
+        if manifest is not None or not _being_created(out):
+            break
+        time.sleep(0.05)
+        manifest = read_manifest(out)
     same = manifest is not None and manifest.get("scene") == str(scene_file)
     if same and not overwrite:
         return "resume", manifest

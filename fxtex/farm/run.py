@@ -45,7 +45,8 @@ class FarmSummary:
     skipped_photos: list[dict] = field(default_factory=list)
     seconds: float = 0.0
     merged: bool = False
-    #: a --chunk run of a balanced city that wrote its statistics and waits for the others'
+    #: a --chunk run of a balanced city that wrote its statistics but left its bake to the merge (the
+    #: others' did not come within --stats-wait)
     pending: bool = False
 
     @property
