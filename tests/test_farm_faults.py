@@ -2,9 +2,9 @@
 its inputs nor deletes what it did not write, a failed or interrupted run leaves nothing that claims to
 be complete, a full disk is not retried, concurrent runs and merges of one OUT bake each chunk once,
 and a Dask worker with several threads works."""
-import importlib
 import errno
 import hashlib
+import importlib
 import json
 import os
 import re

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OutputError, SceneError
-from ..output.export import fxtex_version, facade_report
+from ..output.export import facade_report, fxtex_version
 from ..output.outdir import remove_path
 from ..output.result import PhotoReport
 from ..pipeline import Resampled, bake
