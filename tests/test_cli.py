@@ -327,3 +327,14 @@ def test_a_bake_that_covers_nothing_warns_and_names_a_small_max_incidence(tmp_pa
     assert rc == 3, err
     line = next(x for x in err.splitlines() if x.startswith("fxtex: warning: no photo supplied a single texel"))
     assert "max_incidence_deg = 5" in line and "(0 of " in line
+
+
+def test_a_resumed_bake_with_another_max_texels_skips_every_chunk(tmp_path, capsys):
+    # max_texels only decides whether a bake may run, never what it writes (farm.plan.UNHASHED_SETTINGS)
+    root, out = write_scene(tmp_path / "s", 2), tmp_path / "out"
+    rc, _, err = run(capsys, "bake", root, "-o", out, "--texel-size", "0.5", "--chunks", "2", "--max-texels", "1e9")
+    assert rc == 0, err
+    rc, _, err = run(capsys, "bake", root, "-o", out, "--texel-size", "0.5", "--max-texels", "3e9")
+    assert rc == 0, err
+    assert "chunk 1/2: up to date, skipped" in err and "chunk 2/2: up to date, skipped" in err, err
+    assert "merge: up to date" in err

@@ -265,13 +265,18 @@ def _photo_digest(photo) -> bytes:
     return h.digest()
 
 
-def _chunk_hashes(plan: Plan, occluders: list[set[int]]) -> list[str]:
+#: settings that decide whether a bake runs, never what it writes: left out of the chunk hash, so
+#: a resumed run with another value (e.g. --max-texels) keeps the finished chunks
+UNHASHED_SETTINGS = frozenset({"max_texels"})
 
+
+def _chunk_hashes(plan: Plan, occluders: list[set[int]]) -> list[str]:
     buildings = {}
     photos = {p.id: p for p in plan.scene.photos}
     chart_of = {fid: i for i, fid in enumerate(plan.targets)}
     lay = plan.layout
-    common = json.dumps({"format": MANIFEST_FORMAT, "fxtex": fxtex_version(), "settings": dataclasses.asdict(plan.settings),
+    settings = {k: v for k, v in dataclasses.asdict(plan.settings).items() if k not in UNHASHED_SETTINGS}
+    common = json.dumps({"format": MANIFEST_FORMAT, "fxtex": fxtex_version(), "settings": settings,
                          "origin": [float(x) for x in plan.scene.origin]}, sort_keys=True).encode("utf-8")
     out = []
     for chunk, names, occ in zip(plan.chunks, plan.chunk_photos, occluders):
