@@ -168,7 +168,6 @@ def _chunk_task(spec: dict) -> dict:
 
 
 def _run_task(spec: dict) -> dict:
-
     key = json.dumps({k: spec[k] for k in ("scene", "settings", "n", "facades", "photos")}, sort_keys=True)
     for fresh in (False, True):
         if fresh or _WORKER.get("key") != key:

@@ -56,27 +56,28 @@ def merge(out: str | Path, *, plan: Plan | None = None, say: Say = log.info, _lo
     out = Path(out)
     if _locked:
         return _merge(out, plan, say)
-    manifest = read_manifest(out)
-    if manifest is None:
-        raise OutputError(f"{out}: no fxtex farm manifest ({MANIFEST_FILE}); bake into it with --chunk K/N first")
-    if plan is None:
-        plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
-                         facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+    plan = _plan_of(out, plan)
     outdir.check_out(out, plan.scene)      # before the lock file: nothing is written into a scene
     with merge_lock(out):
         return _merge(out, plan, say)
 
 
-def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
-
-    out = Path(out)
-    t0 = time.perf_counter()
+def _plan_of(out: Path, plan: Plan | None) -> Plan:
+    """``plan``, else the plan OUT's manifest records (OutputError: OUT has no manifest)."""
     manifest = read_manifest(out)
     if manifest is None:
         raise OutputError(f"{out}: no fxtex farm manifest ({MANIFEST_FILE}); bake into it with --chunk K/N first")
     if plan is None:
         plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
                          facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+    return plan
+
+
+def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
+    out = Path(out)
+    t0 = time.perf_counter()
+    plan = _plan_of(out, plan)      # read again under the lock: another merge may have changed OUT
+    manifest = read_manifest(out)
     outdir.check_out(out, plan.scene)
     outdir.clean_leftovers(out, base="merge", whole=True)      # a killed merge's temporary folder
     problems = []
