@@ -19,6 +19,8 @@ from typing import Sequence
 import numpy as np
 
 from .errors import SceneError
+from .scene.facades import extract_facades
+from .scene.topology import triangle_vector_areas
 from .settings import BakeSettings
 from .stages.atlas import PAGE_SIZE, pack_charts
 
@@ -110,3 +112,28 @@ def check_estimate(est: BakeEstimate, settings, source: str = "max_texels") -> N
     raise SceneError(f"{source}: the bake would need {est.texels:,} texels ({est.pages} atlas page{'s' if est.pages != 1 else ''}, "
                      f"{format_bytes(est.atlas_bytes)} of atlas), over max_texels = {settings.max_texels:,.0f}"
                      f"{hint}; raise --max-texels (or [bake] max_texels) if this is meant")
+
+
+def check_size(scene, settings: BakeSettings | None = None, facade_ids: Sequence[int] | None = None,
+               source: str = "max_texels") -> None:
+    """Refuse (SceneError, check_estimate's message, led by ``source``) a bake of ``scene``
+    (fxtex.scene.model.Scene; settings default scene.settings; facade_ids as pipeline.bake) whose
+    texel estimate exceeds settings.max_texels, before anything is planned or written. The CLI
+    and the API (pipeline.bake) both call this."""
+
+    settings = settings or scene.settings
+    # the surface area bounds the texels cheaply (square metres); only a bake that may come near
+    # the limit pays for the facades
+    area = sum(float(np.linalg.norm(triangle_vector_areas(np.asarray(b.vertices, np.float64)
+                                                          - np.asarray(b.vertices).min(axis=0), b.faces), axis=1).sum())
+               for b in scene.buildings if len(b.faces))
+    if area / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
+        return
+    facades = extract_facades(scene.buildings, settings.texel_size)
+    if facade_ids is not None:
+        wanted = set(int(i) for i in facade_ids)
+        facades = [f for f in facades if f.id in wanted]
+    # the texel count alone decides; the packing is only needed for the message when refused
+    est = estimate_bake(facades, settings, layout=False, floors=facade_ids is not None)
+    if est.texels > settings.max_texels:
+        check_estimate(estimate_bake(facades, settings, floors=facade_ids is not None), settings, str(source))

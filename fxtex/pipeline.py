@@ -26,6 +26,7 @@ import numpy as np
 
 from .camera import ground_sampling_distance, incidence_angle, project
 from .errors import OutputError, SceneError
+from .estimate import check_size
 from .gl.context import GLContext
 from .output.export import write_output
 from .output.result import BakeResult, PhotoReport
@@ -147,6 +148,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     for bit; its photo reports, skipped photos and stage timings are carried over. A photo that
     cannot be decoded is skipped and named in ``warnings`` / ``skipped_photos``."""
     settings = settings or scene.settings
+    check_size(scene, settings, facade_ids)     # a unit slip in texel_size: refused as by the CLI
     progress = progress or (lambda *a: None)
     if out is not None and Path(out).exists() and not overwrite:
         # refuse before hours of work, not after

@@ -338,3 +338,26 @@ def test_a_resumed_bake_with_another_max_texels_skips_every_chunk(tmp_path, caps
     assert rc == 0, err
     assert "chunk 1/2: up to date, skipped" in err and "chunk 2/2: up to date, skipped" in err, err
     assert "merge: up to date" in err
+
+
+def test_the_api_refuses_a_unit_slip_as_the_cli_does(tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    import fxtex
+    import fxtex.pipeline
+    from fxtex.errors import SceneError
+
+    def no_work(*a, **kw):
+        raise AssertionError("nothing may be extracted, rendered or written")
+    monkeypatch.setattr(fxtex.pipeline, "extract_facades", no_work)
+    scene = fxtex.load_scene(write_scene(tmp_path / "s", 1, bake={"texel_size": 0.001, "max_texels": 1e8}))
+    out = tmp_path / "out"
+    with pytest.raises(SceneError, match=r"^max_texels: the bake would need [\d,]+ texels .*over max_texels = "
+                                         r"100,000,000; texel_size = 0.001 m: did you mean 0.1"):
+        fxtex.bake(scene, out=out)
+    # settings given to bake() are checked, not only the scene's
+    with pytest.raises(SceneError, match="over max_texels = 2,000,000,000"):
+        fxtex.bake(scene, fxtex.BakeSettings(texel_size=0.0001), out=out)
+    with pytest.raises(SceneError, match="over max_texels = 100,000,000"):
+        fxtex.bake(scene, replace(scene.settings, texel_size=0.002), facade_ids=[0, 1, 2, 3])
+    assert not out.exists()

@@ -14,15 +14,11 @@ import time
 from dataclasses import fields, replace
 from pathlib import Path
 
-import numpy as np
-
 from .. import farm
 from ..errors import FxtexError, SceneError
-from ..estimate import SURE_UNDER_FACTOR, check_estimate, estimate_bake
+from ..estimate import check_size
 from ..farm.cache import parse_bytes
 from ..progress import ProgressPrinter
-from ..scene.facades import extract_facades
-from ..scene.topology import triangle_vector_areas
 from ..settings import BakeSettings, help_of, validate_settings
 
 #: exit status of a run that completed but skipped input (cli.EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT: 0, 1, 2)
@@ -141,7 +137,6 @@ def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, B
 
 
 def run(args) -> int:
-
     cache_bytes = parse_bytes(args.photo_cache)
     chunk = None
     if args.chunk:
@@ -181,28 +176,6 @@ def run(args) -> int:
         summary = farm.run_bake(args.scene, args.out, settings, chunks=args.chunks, workers=args.workers,
                                 scheduler=args.scheduler, **common)
     return _finish(summary, scene_only_warnings(scene), settings)
-
-
-def check_size(scene, settings: BakeSettings, facade_ids, source) -> None:
-    """Refuse (SceneError) a bake whose texel estimate exceeds settings.max_texels, before any
-    chunk is planned or anything written (fxtex.estimate)."""
-
-
-    # the surface area bounds the texels cheaply; only a bake that may come near the limit pays
-    # for the facades (the farm's planner extracts them again)
-    area = sum(float(np.linalg.norm(triangle_vector_areas(np.asarray(b.vertices, np.float64)
-                                                          - np.asarray(b.vertices).min(axis=0), b.faces), axis=1).sum())
-               for b in scene.buildings if len(b.faces))
-    if area / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
-        return
-    facades = extract_facades(scene.buildings, settings.texel_size)
-    if facade_ids is not None:
-        wanted = set(facade_ids)
-        facades = [f for f in facades if f.id in wanted]
-    # the texel count alone decides; the packing is only needed for the message when refused
-    est = estimate_bake(facades, settings, layout=False, floors=facade_ids is not None)
-    if est.texels > settings.max_texels:
-        check_estimate(estimate_bake(facades, settings, floors=facade_ids is not None), settings, str(source))
 
 
 def run_merge(args) -> int:
