@@ -365,3 +365,18 @@ def test_skipping_never_hides_a_size_that_contradicts_the_calibration(tmp_path):
     (root / "images" / "IMG_0001.jpg").write_bytes(image_bytes(10, 10))
     with pytest.raises(SceneError, match="calibration"):
         load_scene(root, skip_unusable_photos=True)
+
+
+def test_make_scene_warns_as_load_scene_does():
+    from dataclasses import replace
+
+    v, f = _square()
+    img = np.zeros((48, 64, 3), np.uint8)
+    assert make_scene([(v, f)], [("p", SMALL_CAL, _eo(), img)]).warnings == []
+    folding = replace(SMALL_CAL, k1=1e30)
+    scene = make_scene([(v, f), (v + [1e7, 0.0, 0.0], f)],
+                       [("p", SMALL_CAL, _eo(), img), ("q", folding, _eo(), img), ("r", folding, _eo(110), img)])
+    fold, far = scene.warnings           # one per calibration, then the far building
+    assert fold.startswith("photos[1] ('q') calibration: the lens distortion (k1 = 1e+30) folds the frame: ")
+    assert far.startswith("buildings: 1 of 2 building(s) lie far from every photo (")
+    assert far.endswith("the other buildings precision and the bake time") and "): make_scene buildings[1]. Another" in far

@@ -366,7 +366,9 @@ def make_scene(buildings: Sequence, photos: Sequence, settings: BakeSettings | M
         path (header checked now, decoded on load) or an (h, w, 3) uint8 RGB array whose size
         equals the calibration. Photos sharing an equal Calibration share one Sensor.
     settings : BakeSettings, or a mapping of its fields (checked like scene.toml's [bake]).
-    origin : (3,) world metres; default the buildings' bounding-box centre rounded to whole metres."""
+    origin : (3,) world metres; default the buildings' bounding-box centre rounded to whole metres.
+    Warnings (``Scene.warnings``) as load_scene's: distortion that folds a frame, buildings far from
+    every photo."""
     blds = [_as_building(i, b) for i, b in enumerate(buildings)]
     if settings is None:
         settings = BakeSettings()
@@ -381,6 +383,7 @@ def make_scene(buildings: Sequence, photos: Sequence, settings: BakeSettings | M
     sensors: list[Sensor] = []
     sensor_of: dict[Calibration, int] = {}
     out: list[Photo] = []
+    warnings: list[str] = []
     seen: set[str] = set()
     for i, item in enumerate(photos):
         if isinstance(item, Photo):
@@ -420,8 +423,14 @@ def make_scene(buildings: Sequence, photos: Sequence, settings: BakeSettings | M
         if cal not in sensor_of:
             sensor_of[cal] = len(sensors)
             sensors.append(Sensor(f"sensor{len(sensors) + 1}", cal, "make_scene"))
+            # load_scene's checks, once per calibration, named by the first photo that has it
+            warnings.extend(distortion_warnings(cal, f"{where} calibration"))
         out.append(Photo(pid, sensor_of[cal], eo, image, cal))
     out.sort(key=lambda p: p.id)
+    far = far_building_warning(blds, out, "buildings")
+    if far:
+        log.info(far)
+        warnings.append(far)
 
     if origin is None:
         org = local_origin(blds)
@@ -429,4 +438,4 @@ def make_scene(buildings: Sequence, photos: Sequence, settings: BakeSettings | M
         org = np.asarray(origin, dtype=np.float64).reshape(-1)
         if org.shape != (3,) or not np.all(np.isfinite(org)):
             raise SceneError(f"origin: expected 3 finite numbers (world metres), got {origin!r}")
-    return Scene(buildings=blds, sensors=sensors, photos=out, origin=org, settings=settings)
+    return Scene(buildings=blds, sensors=sensors, photos=out, origin=org, settings=settings, warnings=warnings)
