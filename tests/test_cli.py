@@ -361,3 +361,19 @@ def test_the_api_refuses_a_unit_slip_as_the_cli_does(tmp_path, monkeypatch):
     with pytest.raises(SceneError, match="over max_texels = 100,000,000"):
         fxtex.bake(scene, replace(scene.settings, texel_size=0.002), facade_ids=[0, 1, 2, 3])
     assert not out.exists()
+
+
+def test_merge_prints_the_scene_warnings_and_exits_3(tmp_path, capsys):
+    from scenefiles import SMALL_CAL, write_image
+
+    root, out = write_scene(tmp_path / "s", 2), tmp_path / "out"
+    write_image(root / "images" / "LOOSE.jpg", SMALL_CAL.width, SMALL_CAL.height)   # no orientation: a warning
+    for k in (1, 2):
+        rc, _, err = run(capsys, "bake", root, "-o", out, "--texel-size", "0.5", "--no-balance", "--chunk", f"{k}/2")
+        assert rc == 3 and "LOOSE.jpg" in err, err
+    for _ in range(2):      # the merge, then a merge that finds OUT up to date: the same warning, once
+        rc, _, err = run(capsys, "merge", out)
+        assert rc == 3, err
+        warnings = [x for x in err.splitlines() if x.startswith("fxtex: warning: ")]
+        assert len(warnings) == 1 and "LOOSE.jpg" in warnings[0] and "no orientation" in warnings[0], err
+    assert (out / "model.obj").exists()

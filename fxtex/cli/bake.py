@@ -8,6 +8,7 @@ Exit status: 0 success, 3 completed with warnings (unreadable photos skipped; re
 them), 2 bad input, 1 failure (a chunk failed after its retries; run the command again to resume)."""
 from __future__ import annotations
 
+import json
 import re
 import sys
 import time
@@ -18,6 +19,7 @@ from .. import farm
 from ..errors import FxtexError, SceneError
 from ..estimate import check_size
 from ..farm.cache import parse_bytes
+from ..output.export import REPORT_FILE
 from ..progress import ProgressPrinter
 from ..settings import BakeSettings, help_of, validate_settings
 
@@ -109,8 +111,25 @@ def _finish(summary, scene_warnings: list[str] = (), settings: BakeSettings | No
 
 def scene_only_warnings(scene) -> list[str]:
     """``scene.warnings`` less the skipped photos' lines (the run reports those itself, once)."""
-    skipped = [f"photo {s['photo']!r}" for s in scene.skipped]
-    return [w for w in scene.warnings if not (w.endswith("skipped") and any(p in w for p in skipped))]
+    return _less_skipped(scene.warnings, scene.skipped)
+
+
+def _less_skipped(warnings, skipped) -> list[str]:
+    names = [f"photo {s['photo']!r}" for s in skipped]
+    return [w for w in warnings if not (w.endswith("skipped") and any(p in w for p in names))]
+
+
+def merged_scene_warnings(out) -> list[str]:
+    """The scene's warnings a merge recorded in OUT/report.json ("warnings", the loader's), less
+    the skipped photos' lines (reported from "skipped"); [] where it has none or cannot be read."""
+    try:
+        report = json.loads((Path(out) / REPORT_FILE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return []
+    warnings = report.get("warnings") if isinstance(report, dict) else None
+    if not isinstance(warnings, list):
+        return []
+    return _less_skipped([str(w) for w in warnings], report.get("skipped") or [])
 
 
 def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, BakeSettings]:
@@ -186,4 +205,4 @@ def run_merge(args) -> int:
     summary = farm.FarmSummary(Path(args.out), 0, facades=totals["facades"], texels=totals["texels"],
                                covered=totals["covered_texels"], photos=totals["photos"],
                                skipped_photos=totals["skipped"], seconds=time.perf_counter() - t0, merged=True)
-    return _finish(summary)
+    return _finish(summary, merged_scene_warnings(args.out))
