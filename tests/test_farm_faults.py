@@ -320,6 +320,50 @@ def test_a_claim_of_a_dead_process_is_taken_over(tmp_path):
     assert not lock.exists() and other.exists()
 
 
+@pytest.mark.parametrize("seen", ["empty folder", "lock file only"])
+def test_a_chunk_task_looking_at_out_while_another_task_creates_it_joins_it(tmp_path, monkeypatch, seen):
+    """Issue 10.2, an array job's tasks start at once: task B looks at OUT while task A creates it
+    (A: mkdir, the manifest's lock file, its manifest renamed into place). The ordering is pinned:
+    A's manifest appears right after B's first read of it. Before, B read the manifest first, then
+    saw a folder no longer empty and refused OUT ("holds no fxtex manifest"): that task died
+    without writing its statistics while the others waited for them."""
+    from fxtex.farm import manifest
+    from fxtex.farm.plan import MANIFEST_FORMAT
+
+    out, scene_file = tmp_path / "out", tmp_path / "city" / "scene.toml"
+    out.mkdir()
+    if seen == "lock file only":
+        (out / manifest.LOCK_FILE).touch()
+    read, calls = manifest.read_manifest, []
+
+    def read_then_task_a_writes_its_manifest(folder):
+        m = read(folder)
+        if not calls:           # task A, between B's reads: its lock file and manifest
+            (out / manifest.LOCK_FILE).touch()
+            (out / manifest.MANIFEST_FILE).write_text(json.dumps({"format": MANIFEST_FORMAT, "scene": str(scene_file),
+                                                                   "chunks": 3}))
+        calls.append(m)
+        return m
+
+    monkeypatch.setattr(manifest, "read_manifest", read_then_task_a_writes_its_manifest)
+    state, m = manifest._claim(out, scene_file, overwrite=False)
+    assert (state, (m or {}).get("chunks")) in {("new", None), ("resume", 3)}
+    if seen == "lock file only":
+        assert (state, m["chunks"]) == ("resume", 3)        # it waited for A's manifest
+
+
+def test_an_out_holding_only_a_killed_runs_manifest_lock_is_new(tmp_path):
+    """A run killed between creating OUT's manifest lock and its first manifest leaves OUT with
+    nothing but .manifest.lock: the next run takes OUT as new (it refused it before)."""
+    from fxtex.farm import manifest
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / manifest.LOCK_FILE).touch()
+    os.utime(out / manifest.LOCK_FILE, (time.time() - 60,) * 2)
+    assert manifest._claim(out, tmp_path / "scene.toml", overwrite=False) == ("new", None)
+
+
 # --------------------------------------------------------------------------- 10.6: a default dask worker
 
 

@@ -241,7 +241,6 @@ def merge_lock(work: Path) -> Iterator[None]:
 
 
 def _init_manifest(plan: Plan, facade_pngs: bool) -> Callable[[dict], None]:
-
     def change(m: dict) -> None:
         same = m.get("chunks") == len(plan.chunks)
         m.update({"format": MANIFEST_FORMAT, "fxtex_version": fxtex_version(), "scene": str(plan.scene_file),
@@ -260,15 +259,37 @@ def _record_chunk(summary: dict) -> Callable[[dict], None]:
     return change
 
 
-def _being_created(out: Path) -> bool:
-    """OUT holds nothing but the manifest's lock file (and a manifest being written), made in the
-    last 30 s: another process is writing its first manifest (``update_manifest(create=True)``)."""
-    try:
-        names = os.listdir(out)
-        return (LOCK_FILE in names and all(n == LOCK_FILE or n.startswith(f".{MANIFEST_FILE}.tmp-") for n in names)
-                and time.time() - (out / LOCK_FILE).stat().st_mtime < 30)
-    except OSError:
-        return False
+def _creating(name: str) -> bool:
+    """An entry a task creating OUT makes before its first manifest: the manifest's lock file, the
+    manifest's temporary (``update_manifest(create=True)``)."""
+    return name == LOCK_FILE or name.startswith(f".{MANIFEST_FILE}.tmp-")
+
+
+def _listing(out: Path) -> tuple[list[str], dict | None]:
+    """OUT's entries, then its manifest, read in this order; while OUT holds nothing but what a task
+    creating it makes first (``_creating``, the lock file made in the last 30 s) and no manifest,
+    read again for at most 5 s (another task of the array is writing its first manifest).
+
+    The order is what makes it safe: a task creating OUT makes the lock file, then renames the
+    manifest into place, and only then anything else. So when the entries hold anything else, the
+    manifest read after them is there. Read the other way round, a manifest renamed into place
+    between the two reads was missed while the entries already showed a folder that is not empty:
+    a task of the array refused an OUT another had just created ("holds no fxtex manifest")."""
+    for _ in range(100):
+        try:
+            names = os.listdir(out)
+        except OSError as exc:
+            raise OutputError(f"{out}: cannot read the output folder: {exc.strerror or exc}") from exc
+        manifest = read_manifest(out)
+        if manifest is not None or not names or not all(_creating(n) for n in names):
+            return names, manifest
+        try:
+            if time.time() - (out / LOCK_FILE).stat().st_mtime >= 30:
+                return names, manifest      # a run killed before its first manifest: nothing to wait for
+        except OSError:
+            pass                            # the lock file is gone (OUT replaced): read again
+        time.sleep(0.05)
+    return names, manifest
 
 
 def _claim(out: Path, scene_file: Path, overwrite: bool, scene=None) -> tuple[str, dict | None]:
@@ -286,20 +307,13 @@ def _claim(out: Path, scene_file: Path, overwrite: bool, scene=None) -> tuple[st
         return "new", None
     if not out.is_dir():
         raise OutputError(f"{out}: exists and is not a folder; fxtex never deletes files it did not write")
-    manifest = read_manifest(out)
-    for _ in range(100):    # another task of the array has just created OUT: its manifest comes next
-        if manifest is not None or not _being_created(out):
-            break
-        time.sleep(0.05)
-        manifest = read_manifest(out)
+    names, manifest = _listing(out)
     same = manifest is not None and manifest.get("scene") == str(scene_file)
     if same and not overwrite:
         return "resume", manifest
-    try:
-        if not os.listdir(out):
-            return "new", None
-    except OSError as exc:
-        raise OutputError(f"{out}: cannot read the output folder: {exc.strerror or exc}") from exc
+    if manifest is None and all(_creating(n) for n in names):
+        # empty, or only what a task creating OUT makes first (its manifest is merged in, under the lock)
+        return "new", None
     what = ("holds no fxtex manifest" if manifest is None
             else "holds the farm manifest of another scene" + ("" if same else f" ({manifest.get('scene')})"))
     if same:
