@@ -1,5 +1,6 @@
 """formats/mesh.py: our OBJ reader (exact float64, file:line errors) and the trimesh formats."""
 
+import re
 import numpy as np
 import pytest
 from buildings import LARGE_ORIGIN, box, l_shape, obj_text
@@ -275,3 +276,39 @@ def test_obj_with_a_utf8_bom_reads_its_first_vertex(tmp_path):
     (a,), (b,) = read_buildings(plain), read_buildings(bom)
     np.testing.assert_array_equal(a.vertices, b.vertices)
     np.testing.assert_array_equal(a.faces, b.faces)
+
+
+_LAYOUTS = ("# header\nmtllib m.mtl\no Münster 1\nv 0 0 0\nv 1 0 0\n"
+            "v 1 1 0.1000000000000000055511151231257827021181583404541015625\nv 0 1 1e-3\nvt 0 0\nvn 0 0 1\n"
+            "usemtl a\nf 1/1/1 2/1/1 3/1/1 4/1/1\ng grp\nf -4//1 -3//1 -2//1\ns off\no\nv\t5 5 5\t\n"
+            "v 6 5 5  \nv 6 6 5\nf 5 6 7\n\n\nf +5 0006 7   ")
+
+
+@pytest.mark.parametrize("text", [_LAYOUTS, _LAYOUTS.replace("\n", "\r\n"),
+                                  "v 500000.123456789012 4400000.000000001 -0.5\nv 1e5 2E-3 .5\nv 5. +3 -0\nf 1 2 3\n"])
+def test_bulk_obj_scan_equals_the_line_by_line_scan_bit_for_bit(tmp_path, text):
+    from fxtex.scene.formats.mesh import _scan_obj, _scan_obj_fast
+
+    path = write(tmp_path, text)
+    text = path.read_text(encoding="utf-8-sig")
+    fast, slow = _scan_obj_fast(path, text), _scan_obj(path, text)
+    assert fast is not None                        # the usual layout takes the bulk path
+    for a, b in zip(fast, slow):
+        if isinstance(a, np.ndarray):
+            assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+        else:
+            assert a == b
+
+
+@pytest.mark.parametrize("line,expect", [
+    ("f 1 2 3 /4", "b.obj:4: malformed face index ''"),
+    ("f 1 2 3 # c\nf 1 2 0", "b.obj:5: vertex index 0 out of range"),
+    ("f 1 2 99999999999999999999", "b.obj:4: malformed face index '99999999999999999999'"),
+    ("f 1 2 3.0", "b.obj:4: malformed face index '3.0'"),
+    ("f 1 2", "b.obj:4: face with 2 vertices"),
+    ("f 1 2 3\nf", "b.obj:5: face with 0 vertices"),
+])
+def test_faces_the_bulk_scan_leaves_are_named_by_line(tmp_path, line, expect):
+    path = write(tmp_path, "v 0 0 0\nv 1 0 0\nv 1 1 0\n" + line + "\n")
+    with pytest.raises(SceneError, match="^" + re.escape(f"{tmp_path}/{expect}")):
+        read_buildings(path)

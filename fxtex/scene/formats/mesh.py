@@ -15,6 +15,8 @@ polygon. Every error is a SceneError "path:line: message".
 from __future__ import annotations
 
 import math
+import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -62,6 +64,49 @@ def _read_obj(path: Path) -> list[Building]:
     except OSError as e:
         raise SceneError(f"{path}: cannot read: {e.strerror or e}") from e
 
+    scan = _scan_obj_fast(path, text)
+    if scan is None:
+        scan = _scan_obj(path, text)
+    V, raw, counts, lines, fnv, fo, fg, o_starts, g_starts = scan
+    nv = len(V)
+
+    start = np.r_[0, np.cumsum(counts)[:-1]]
+    poly_of = np.repeat(np.arange(len(counts)), counts)
+    nvp = fnv[poly_of]
+    idx = np.where(raw < 0, raw + nvp, raw - 1)
+    invalid = (raw == 0) | (idx < 0) | (idx >= nv)
+    if invalid.any():
+        j = int(np.flatnonzero(invalid)[0])
+        p = int(poly_of[j])
+        have = f"{int(nvp[j])} defined so far" if raw[j] < 0 else f"{nv} in file"
+        raise SceneError(f"{path}:{lines[p]}: vertex index {int(raw[j])} out of range ({have})")
+
+    tri, tri_poly = _triangulate(path, V, idx, start, counts, lines)
+
+    # buildings: 'o' statements, else 'g' statements, else connected components
+    if o_starts or g_starts:
+        starts = o_starts if o_starts else g_starts
+        group = (fo if o_starts else fg)[tri_poly]
+
+        def label(gid: int) -> tuple[str, str]:
+            if gid < 0:
+                return path.stem, f"{path.name}: faces before the first object"
+            line, name = starts[gid]
+            return name, f"{path.name}:{line}: object {name}"
+    else:
+        group = vertex_components(tri, nv, weld_vertices(V))
+
+        def label(gid: int) -> tuple[str, str]:
+            return f"{path.stem}_{gid}", f"{path.name}: component {gid}"
+    return _subsets(group, label, V, tri, lines[tri_poly])
+
+
+def _scan_obj(path: Path, text: str):
+    """Line-by-line scan of an OBJ (any layout _scan_obj_fast leaves): (V (n, 3) float64, raw
+    OBJ indices (k,) int64 of all polygons' corners, corners per polygon, 1-based line per
+    polygon, vertices defined before each polygon, current 'o' and 'g' statement per polygon
+    (-1 before any), [(line, name)] of the 'o' and of the 'g' statements). SceneError
+    "path:line: ..." for a malformed statement."""
     # One pass collects tokens as strings; numbers are converted in bulk afterwards (3x faster).
     # Anything the bulk conversion rejects is located by _strict_scan, which names the line.
     coords: list[str] = []        # x y z of every vertex, flat
@@ -114,7 +159,7 @@ def _read_obj(path: Path) -> list[Building]:
     try:
         V = np.fromiter(map(float, coords), dtype=np.float64, count=len(coords)).reshape(-1, 3)
         raw = np.fromiter(map(int, fidx), dtype=np.int64, count=len(fidx))
-    except ValueError:
+    except (ValueError, OverflowError):     # OverflowError: an index past int64
         _strict_scan(path, text)
         raise
     # float()/int() also take "1_000", "nan" and "inf": not numbers in an OBJ
@@ -123,39 +168,108 @@ def _read_obj(path: Path) -> list[Building]:
         _strict_scan(path, text)
     if not fcount:
         raise SceneError(f"{path}:{lineno}: no faces in file")
+    return (V, raw, np.array(fcount, np.int64), np.array(fline, np.int64), np.array(fnv, np.int64),
+            np.array(fo, np.int64), np.array(fg, np.int64), o_starts, g_starts)
 
-    counts = np.array(fcount, dtype=np.int64)
-    lines = np.array(fline, dtype=np.int64)
-    start = np.r_[0, np.cumsum(counts)[:-1]]
-    poly_of = np.repeat(np.arange(len(counts)), counts)
-    nvp = np.array(fnv, dtype=np.int64)[poly_of]
-    idx = np.where(raw < 0, raw + nvp, raw - 1)
-    invalid = (raw == 0) | (idx < 0) | (idx >= nv)
-    if invalid.any():
-        j = int(np.flatnonzero(invalid)[0])
-        p = int(poly_of[j])
-        have = f"{int(nvp[j])} defined so far" if raw[j] < 0 else f"{nv} in file"
-        raise SceneError(f"{path}:{lines[p]}: vertex index {int(raw[j])} out of range ({have})")
 
-    tri, tri_poly = _triangulate(path, V, idx, start, counts, lines)
+#: whitespace other than space, tab, \n and \r: str.split() and str.splitlines() (the line-by-line
+#: scan) treat some as separators or line breaks, so a file holding any is left to that scan
+_ODD_WHITESPACE = re.compile(r"[^\S \t\n\r]")
 
-    # buildings: 'o' statements, else 'g' statements, else connected components
-    if o_starts or g_starts:
-        starts = o_starts if o_starts else g_starts
-        group = np.array(fo if o_starts else fg, dtype=np.int64)[tri_poly]
 
-        def label(gid: int) -> tuple[str, str]:
-            if gid < 0:
-                return path.stem, f"{path.name}: faces before the first object"
-            line, name = starts[gid]
-            return name, f"{path.name}:{line}: object {name}"
-    else:
-        group = vertex_components(tri, nv, weld_vertices(V))
+def _scan_obj_fast(path: Path, text: str):
+    """``_scan_obj``'s result, the v and f statements parsed in bulk (numpy over the file's
+    bytes, no Python step per line), for the usual layout: every statement at the start of its
+    line, 'v x y z' with three coordinates, no comment after a statement. None for anything else
+    (other layouts, and every malformed file: _scan_obj then reads it and names the line).
+    Numbers are parsed by numpy's correctly rounded text parser: the float64 values as written,
+    bit for bit the same as float()."""
+    if text.count("\r") != text.count("\r\n"):
+        return None
+    b = np.frombuffer(text.encode("utf-8"), np.uint8)
+    if ((b == 11) | (b == 12) | ((b >= 28) & (b <= 31))).any() or ((b >= 128).any() and _ODD_WHITESPACE.search(text)):
+        return None
+    pad = np.concatenate([b, np.array([10, 10], np.uint8)])
+    nl = np.flatnonzero(b == 10)
+    starts = np.r_[0, nl + 1]
+    ends = np.r_[nl, len(b)]                          # each line's \n (or the end of the text)
+    if len(b) and b[-1] == 10:                        # no line after the last \n (as splitlines)
+        starts, ends = starts[:-1], ends[:-1]
+    c0 = pad[starts]
+    c1 = np.where(ends - starts >= 2, pad[starts + 1], 10)
+    gap = (c1 == 32) | (c1 == 9)
+    bare = (c1 == 10) | (c1 == 13)                    # the key alone on its line
+    if ((c0 == 32) | (c0 == 9)).any() or (np.isin(c0, (ord("v"), ord("f"))) & bare).any():
+        return None                                   # indented statements; 'v' or 'f' with nothing
+    isv = (c0 == ord("v")) & gap
+    isf = (c0 == ord("f")) & gap
+    iso = (c0 == ord("o")) & (gap | bare)
+    isg = (c0 == ord("g")) & (gap | bare)
+    hashes = np.flatnonzero(b == ord("#"))
+    if len(hashes):
+        in_line = np.searchsorted(starts, hashes, side="right") - 1
+        if (isv | isf | iso | isg)[in_line].any():
+            return None                               # a comment after a statement
+    fl = np.flatnonzero(isf)
+    if not len(fl):
+        return None
 
-        def label(gid: int) -> tuple[str, str]:
-            return f"{path.stem}_{gid}", f"{path.name}: component {gid}"
-    return _subsets(group, label, V, tri, lines[tri_poly])
+    def block(sel: np.ndarray) -> np.ndarray:
+        """The bytes of lines ``sel`` (from the key on, with their \n), one after the other."""
+        lens = ends[sel] - starts[sel] + 1
+        first = np.r_[0, np.cumsum(lens)[:-1]]
+        return pad[np.repeat(starts[sel] - first, lens) + np.arange(int(lens.sum()))], first
 
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")            # older numpy warns on unparsed text
+            vb, vfirst = block(np.flatnonzero(isv))
+            vb[vfirst] = 32                           # the key 'v'
+            if (vb == ord("_")).any():
+                return None
+            V = np.fromstring(vb.tobytes(), dtype=np.float64, sep=" ") if len(vb) else np.zeros(0)
+            fb, ffirst = block(fl)
+            # the key 'f' becomes index 0 (no OBJ index is 0): the zeros mark where polygons start
+            fb[ffirst] = ord("0")
+            if (fb == ord("_")).any():
+                return None
+            slash = fb == ord("/")
+            if slash.any():                           # i/t/n: keep i
+                space = (fb == 32) | (fb == 9) | (fb == 10) | (fb == 13)
+                if (slash[1:] & space[:-1]).any():
+                    return None                       # a corner with no vertex index ('/2')
+                at = np.arange(len(fb))
+                token_start = np.maximum.accumulate(np.where(space, at, 0))
+                last_slash = np.maximum.accumulate(np.where(slash, at, -1))
+                fb = fb[~(last_slash > token_start)]
+            raw = np.fromstring(fb.tobytes(), dtype=np.int64, sep=" ")
+    except (ValueError, Warning):
+        return None
+    nv = int(isv.sum())
+    if len(V) != 3 * nv or not np.isfinite(V).all() or (V.size and np.abs(V).max() > MAX_COORDINATE_M):
+        return None
+    V = V.reshape(-1, 3)
+    zero = np.flatnonzero(raw == 0)
+    if len(zero) != len(fl) or (len(raw) and (raw.max() == np.iinfo(np.int64).max or raw.min() == np.iinfo(np.int64).min)):
+        return None                                   # an index 0, or past int64
+    counts = np.diff(np.r_[zero, len(raw)]) - 1
+    if counts.min() < 3:
+        return None
+    raw = np.delete(raw, zero)
+
+    def named(sel: np.ndarray) -> list[tuple[int, str]]:
+        out = []
+        for i in sel.tolist():
+            name = " ".join(text_of(i).split()[1:])
+            out.append((i + 1, name or f"{path.stem}_{i + 1}"))
+        return out
+
+    def text_of(i: int) -> str:
+        return b[starts[i]:ends[i]].tobytes().decode("utf-8")
+
+    o_starts, g_starts = named(np.flatnonzero(iso)), named(np.flatnonzero(isg))
+    return (V, raw, counts.astype(np.int64), fl + 1, np.cumsum(isv)[fl], np.cumsum(iso)[fl] - 1,
+            np.cumsum(isg)[fl] - 1, o_starts, g_starts)
 
 def _strict_scan(path: Path, text: str) -> None:
     """Slow, line-by-line check of every v and f statement: raises SceneError at the first line
@@ -170,7 +284,7 @@ def _strict_scan(path: Path, text: str) -> None:
                 x = float(t) if parts[0] == "v" else int(t)
             except ValueError:
                 x = None
-            if x is None or "_" in t or not math.isfinite(x):
+            if x is None or "_" in t or not math.isfinite(x) or (parts[0] == "f" and abs(x) >= 1 << 63):
                 what = "vertex coordinate" if parts[0] == "v" else "face index"
                 raise SceneError(f"{path}:{lineno}: malformed {what} {_quote(t)} in {_quote(line.strip())}")
             if parts[0] == "v" and abs(x) > MAX_COORDINATE_M:
@@ -329,7 +443,6 @@ def _ear_clip(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- PLY / GLB / glTF
 
 def _read_trimesh(path: Path) -> list[Building]:
-
     try:
         loaded = trimesh.load(path, process=False, maintain_order=True, force=None)
     except Exception as e:  # trimesh raises many types for bad files
