@@ -1,6 +1,7 @@
 """formats/mesh.py: our OBJ reader (exact float64, file:line errors) and the trimesh formats."""
 
 import re
+
 import numpy as np
 import pytest
 from buildings import LARGE_ORIGIN, box, l_shape, obj_text
@@ -307,8 +308,9 @@ def test_bulk_obj_scan_equals_the_line_by_line_scan_bit_for_bit(tmp_path, text):
     ("f 1 2 3.0", "b.obj:4: malformed face index '3.0'"),
     ("f 1 2", "b.obj:4: face with 2 vertices"),
     ("f 1 2 3\nf", "b.obj:5: face with 0 vertices"),
+    ("v 1 2 3 4\nv 5 6\nf 1 2 3", "b.obj:5: malformed vertex 'v 5 6'"),    # 6 numbers on 2 lines
 ])
-def test_faces_the_bulk_scan_leaves_are_named_by_line(tmp_path, line, expect):
+def test_statements_the_bulk_scan_leaves_are_named_by_line(tmp_path, line, expect):
     path = write(tmp_path, "v 0 0 0\nv 1 0 0\nv 1 1 0\n" + line + "\n")
     with pytest.raises(SceneError, match="^" + re.escape(f"{tmp_path}/{expect}")):
         read_buildings(path)

@@ -214,21 +214,31 @@ def _scan_obj_fast(path: Path, text: str):
     if not len(fl):
         return None
 
-    def block(sel: np.ndarray) -> np.ndarray:
-        """The bytes of lines ``sel`` (from the key on, with their \n), one after the other."""
-        lens = ends[sel] - starts[sel] + 1
-        first = np.r_[0, np.cumsum(lens)[:-1]]
-        return pad[np.repeat(starts[sel] - first, lens) + np.arange(int(lens.sum()))], first
+    # the lines cover the text (with pad's \n after an unterminated last line) one after another
+    span = ends - starts + 1
+    kind_of_byte = np.repeat((isv + 2 * isf).astype(np.uint8), span)
+    text_bytes = pad[:int(ends[-1]) + 1]
+
+    def block(code: int) -> tuple[np.ndarray, np.ndarray]:
+        """The bytes of the lines of kind ``code`` (1 v, 2 f; from the key on, with their \n),
+        one after the other, and where each line starts in them."""
+        lens = span[(isv + 2 * isf) == code]
+        return text_bytes[kind_of_byte == code], np.cumsum(lens) - lens
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")            # older numpy warns on unparsed text
-            vb, vfirst = block(np.flatnonzero(isv))
+            vb, vfirst = block(1)
             vb[vfirst] = 32                           # the key 'v'
             if (vb == ord("_")).any():
                 return None
+            # three numbers on every v line ('v x y z w' and 'v x y z r g b' take the other scan)
+            blank = (vb == 32) | (vb == 9) | (vb == 10) | (vb == 13)
+            word = np.flatnonzero(~blank[1:] & blank[:-1]) + 1
+            if not (np.bincount(np.searchsorted(vfirst, word, side="right") - 1, minlength=len(vfirst)) == 3).all():
+                return None
             V = np.fromstring(vb.tobytes(), dtype=np.float64, sep=" ") if len(vb) else np.zeros(0)
-            fb, ffirst = block(fl)
+            fb, ffirst = block(2)
             # the key 'f' becomes index 0 (no OBJ index is 0): the zeros mark where polygons start
             fb[ffirst] = ord("0")
             if (fb == ord("_")).any():
