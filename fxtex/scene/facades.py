@@ -377,14 +377,20 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
         width = np.maximum(1, np.ceil((hi_u - lo_u) / ts - TEXEL_COUNT_SLACK)).astype(int)
         height = np.maximum(1, np.ceil((hi_v - lo_v) / ts - TEXEL_COUNT_SLACK)).astype(int)
         origin = ref + (c + lo_u[:, None] * u + lo_v[:, None] * v)
-        order = np.argsort(label, kind="stable")
+        order = np.argsort(label, kind="stable").astype(np.int64)
         bounds = np.searchsorted(label[order], np.arange(k + 1))
+        # the per-facade values as Python lists and rows first: the loop only builds the objects
+        nz = normal[:, 2]
+        kinds = np.where(np.abs(nz) < math.sin(math.radians(WALL_MAX_TILT_DEG)), "wall",
+                         np.where(nz > 0, "roof", "floor")).tolist()       # facade_kind, vectorised
+        tris = np.split(order, bounds[1:-1])
+        normals, origins, us, vs = list(normal.copy()), list(origin), list(u.copy()), list(v.copy())
+        sizes = list(zip(width.tolist(), height.tolist()))
+        areas = a.tolist()
         for r in range(k):
-            out.append(Facade(id=len(out), building=bi, kind=facade_kind(normal[r]),
-                              triangles=order[bounds[r]:bounds[r + 1]].astype(np.int64),
-                              normal=normal[r].copy(), origin=origin[r], u_axis=u[r].copy(),
-                              v_axis=v[r].copy(), size=(int(width[r]), int(height[r])),
-                              texel_size=ts, area=float(a[r])))
+            out.append(Facade(id=len(out), building=bi, kind=kinds[r], triangles=tris[r], normal=normals[r],
+                              origin=origins[r], u_axis=us[r], v_axis=vs[r], size=sizes[r],
+                              texel_size=ts, area=areas[r]))
     return out
 
 

@@ -235,11 +235,7 @@ def orient_patches(building: Building) -> tuple[np.ndarray, np.ndarray, tuple]:
     # (b) outward: signed volume of each patch relative to its vertex component's reference point
     comp = vertex_components(faces, len(vertices), weld)
     n_comp = int(comp.max()) + 1
-    lo = np.full((n_comp, 3), np.inf)
-    hi = np.full((n_comp, 3), -np.inf)
-    for k in range(3):
-        np.minimum.at(lo, comp, local[faces[:, k]])
-        np.maximum.at(hi, comp, local[faces[:, k]])
+    lo, hi = segment_min_max(local[faces].reshape(-1, 3), np.repeat(comp, 3), n_comp)
     centre = 0.5 * (lo + hi)
     ref = np.column_stack([centre[:, 0], centre[:, 1], lo[:, 2]])[comp]   # (m, 3) per face
     a, b, c = (local[oriented[:, k]] for k in range(3))
@@ -249,8 +245,7 @@ def orient_patches(building: Building) -> tuple[np.ndarray, np.ndarray, tuple]:
     patch_vol = np.bincount(patch, vol6 / 6.0, n_patches)
     patch_area = np.bincount(patch, area, n_patches)
     diag = np.linalg.norm(hi - lo, axis=1)[comp]
-    patch_diag = np.zeros(n_patches)
-    np.maximum.at(patch_diag, patch, diag)
+    patch_diag = segment_min_max(diag, patch, n_patches)[1]
     # flat patches (no volume to judge by): turn away from the component's bbox centre
     away = np.einsum("ij,ij->i", vec, (a + b + c) / 3.0 - centre[comp])
     patch_away = np.bincount(patch, away, n_patches)
@@ -260,6 +255,16 @@ def orient_patches(building: Building) -> tuple[np.ndarray, np.ndarray, tuple]:
     oriented[g, 1], oriented[g, 2] = oriented[g, 2].copy(), oriented[g, 1].copy()
     oriented = canonical_faces(oriented)
     return oriented, local, (t1, t2)
+
+
+def segment_min_max(values: np.ndarray, groups: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per group 0..n-1 (each present in ``groups``): the min and the max of ``values`` (rows),
+    by segment reductions over the values sorted by group (ufunc.at is ~10x slower; min and max
+    are exact in any order, so the result is ufunc.at's)."""
+    order = np.argsort(groups, kind="stable")
+    starts = np.searchsorted(groups[order], np.arange(n))
+    v = values[order]
+    return np.minimum.reduceat(v, starts, axis=0), np.maximum.reduceat(v, starts, axis=0)
 
 
 def unique_sorted(a: np.ndarray) -> np.ndarray:
