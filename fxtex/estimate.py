@@ -124,10 +124,7 @@ def check_size(scene, settings: BakeSettings | None = None, facade_ids: Sequence
     settings = settings or scene.settings
     # the surface area bounds the texels cheaply (square metres); only a bake that may come near
     # the limit pays for the facades
-    area = sum(float(np.linalg.norm(triangle_vector_areas(np.asarray(b.vertices, np.float64)
-                                                          - np.asarray(b.vertices).min(axis=0), b.faces), axis=1).sum())
-               for b in scene.buildings if len(b.faces))
-    if area / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
+    if surface_area(scene.buildings) / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
         return
     facades = extract_facades(scene.buildings, settings.texel_size)
     if facade_ids is not None:
@@ -137,3 +134,19 @@ def check_size(scene, settings: BakeSettings | None = None, facade_ids: Sequence
     est = estimate_bake(facades, settings, layout=False, floors=facade_ids is not None)
     if est.texels > settings.max_texels:
         check_estimate(estimate_bake(facades, settings, floors=facade_ids is not None), settings, str(source))
+
+
+def surface_area(buildings: Sequence) -> float:
+    """Total triangle area of ``buildings`` (fxtex.scene.building.Building), square metres: all
+    buildings at once (a farm chunk's bake checks the whole city's bound again), each relative
+    to its own lowest corner (float64 precision at projected coordinates)."""
+    used = [b for b in buildings if len(b.faces)]
+    if not used:
+        return 0.0
+    nv = np.array([len(b.vertices) for b in used], np.int64)
+    nf = np.array([len(b.faces) for b in used], np.int64)
+    vstart = np.r_[0, np.cumsum(nv)[:-1]]
+    vertices = np.concatenate([np.asarray(b.vertices, np.float64) for b in used])
+    faces = np.concatenate([np.asarray(b.faces, np.int64) for b in used]) + np.repeat(vstart, nf)[:, None]
+    local = vertices - np.repeat(np.minimum.reduceat(vertices, vstart, axis=0), nv, axis=0)
+    return float(np.linalg.norm(triangle_vector_areas(local, faces), axis=1).sum())
