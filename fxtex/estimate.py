@@ -126,7 +126,10 @@ def check_size(scene, settings: BakeSettings | None = None, facade_ids: Sequence
     # the limit pays for the facades
     if surface_area(scene.buildings) / settings.texel_size ** 2 * SURE_UNDER_FACTOR < settings.max_texels:
         return
-    facades = extract_facades(scene.buildings, settings.texel_size)
+    # the scene's cached facades where the texel size is the scene's (a farm process's chunk
+    # bakes check the same scene again and again)
+    facades = (scene.facades if settings.texel_size == scene.settings.texel_size
+               else extract_facades(scene.buildings, settings.texel_size))
     if facade_ids is not None:
         wanted = set(int(i) for i in facade_ids)
         facades = [f for f in facades if f.id in wanted]
