@@ -15,7 +15,8 @@ Timed, each the best of ``--repeat``:
                (pipeline.texel_mask, a loop over each facade's triangles) and by
                facades.texel_masks (all triangles at once, the same masks)
   load_scene   reading the scene folder (the OBJ of the building, one photo header)
-  info         ``fxtex info`` in-process on a scene folder holding the building (load + facades + estimate)
+  info         ``fxtex info`` in-process on a scene folder holding the building (load + facades + estimate);
+               also its CPU time (time.process_time: on a shared machine, nearer an idle run's wall time)
 
 Run: PYTHONPATH=. .venv/bin/python benchmarks/big_building.py [--triangles 200000] [--repeat 3]
 """
@@ -106,6 +107,13 @@ def best(fn, repeat):
     return min(times), out
 
 
+def _cpu(fn) -> float:
+    """CPU seconds of this process spent in fn()."""
+    t = time.process_time()
+    fn()
+    return time.process_time() - t
+
+
 def write_info_scene(folder: Path, vertices, faces, texel_size: float) -> Path:
     """A scene folder (tests/scenefiles.write_scene: one small photo) whose buildings.obj is the
     given building, at ``texel_size``."""
@@ -192,6 +200,9 @@ def main(argv=None) -> int:
             rows.append(("load_scene (OBJ read)", t_load))
             t_info, text = best(info, args.repeat)
             rows.append(("fxtex info (in-process)", t_info))
+            # the process's own CPU time: on a shared machine, nearer an idle run's wall time
+            cpu = min(_cpu(info) for _ in range(args.repeat))
+            rows.append(("fxtex info (in-process), CPU time of the process", cpu))
     print(f"{'stage':<52} {'best of ' + str(args.repeat) + ' (s)':>16}")
     for name, t in rows:
         print(f"{name:<52} {t:16.3f}")
