@@ -13,6 +13,7 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -362,6 +363,28 @@ def test_an_out_holding_only_a_killed_runs_manifest_lock_is_new(tmp_path):
     (out / manifest.LOCK_FILE).touch()
     os.utime(out / manifest.LOCK_FILE, (time.time() - 60,) * 2)
     assert manifest._claim(out, tmp_path / "scene.toml", overwrite=False) == ("new", None)
+
+
+def test_a_chunk_task_waits_while_another_live_process_bakes_its_chunk(scene_dir, tmp_path, capsys):
+    """A `--chunk K/N` task whose chunk another live process has claimed (a whole `fxtex bake` of
+    the same OUT, a requeued task) waits for it instead of baking the same chunk at once (bake_chunk
+    removes the chunk's temporaries it finds: they would be the live one's)."""
+    from fxtex.farm import manifest
+
+    out = tmp_path / "out"
+    assert main(["bake", str(scene_dir), "-o", str(out), "--no-balance", "--chunk", "2/2"]) == 0
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(2)"])
+    threading.Thread(target=holder.wait, daemon=True).start()      # reaped when it ends (a zombie's pid is alive)
+    (out / manifest.LOCKS_DIR / "bake-1-of-2.lock").write_text(json.dumps({"host": socket.gethostname(),
+                                                                            "pid": holder.pid}))
+    capsys.readouterr()
+    t0 = time.monotonic()
+    assert main(["bake", str(scene_dir), "-o", str(out), "--no-balance", "--chunk", "1/2"]) == 0
+    assert holder.poll() is not None, "baked while the holder was alive"
+    assert f"baked by another run ({socket.gethostname()}:{holder.pid}); waiting for it" in capsys.readouterr().err
+    assert time.monotonic() - t0 >= 1.0
+    assert (out / "chunks" / "1-of-2" / "textures.npz").is_file()
+    assert not list((out / manifest.LOCKS_DIR).glob("bake-*.lock"))        # released
 
 
 # --------------------------------------------------------------------------- 10.6: a default dask worker

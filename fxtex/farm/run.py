@@ -7,10 +7,12 @@ CLI's summary line and exit status; chunks run in this process (_bake_here) or o
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import time
 from pathlib import Path
+from typing import Iterator
 
 from ..errors import FxtexError, OutputError, create_error, is_permanent, permanent_error, write_error
 from ..output import outdir
@@ -94,8 +96,10 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
     cache = PhotoCache(photo_cache_bytes)
     if plan.needs_gains:
         if overwrite or not stats_are_current(plan, k, out):
-            st = chunk_stats(plan, k, out, photo_cache=cache, progress=progress)
-            say(f"chunk {k}/{n}: colour statistics written ({st['rows']} overlaps)")
+            with _claimed(plan, k, out, "stats", say):
+                if overwrite or not stats_are_current(plan, k, out):     # not measured meanwhile by the holder
+                    st = chunk_stats(plan, k, out, photo_cache=cache, progress=progress)
+                    say(f"chunk {k}/{n}: colour statistics written ({st['rows']} overlaps)")
         waiting = wait_for_stats(plan, k, out, STATS_WAIT_S if stats_wait is None else float(stats_wait), say)
         if waiting:
             say(f"chunk {k}/{n}: no colour statistics of chunk{'s' * (len(waiting) > 1)} "
@@ -106,7 +110,8 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
             summary.pending = True
             return summary
         solve_city_gains(plan, out)
-    s = bake_chunk(plan, k, out, photo_cache=cache, progress=progress, force=overwrite)
+    with _claimed(plan, k, out, "bake", say):
+        s = bake_chunk(plan, k, out, photo_cache=cache, progress=progress, force=overwrite)
     if s["status"] == "skipped":
         say(f"chunk {k}/{n}: up to date, skipped")
         summary.up_to_date.append(s["chunk"])
@@ -116,6 +121,28 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
     _add(summary, s)
     summary.seconds = time.perf_counter() - t0
     return summary
+
+
+@contextlib.contextmanager
+def _claimed(plan: Plan, k: int, work: Path, phase: str, say: Say, poll_s: float = 0.5) -> Iterator[None]:
+    """Hold chunk ``k``'s claim for ``phase`` (the lock file a whole run's chunks take) while the
+    block runs; while another live process holds it (a whole ``fxtex bake`` of the same OUT, a
+    requeued task of the array), wait until it ends or gives it up. One process writes a chunk's
+    statistics or textures at a time: bake_chunk removes the chunk's temporaries it finds, which
+    are then a killed run's, never a live one's."""
+    name = _claim_name(plan, k, phase)
+    told = False
+    while (holder := claim(work, name)) is not None:
+        if not told:
+            told = True
+            say(f"chunk {plan.chunks[k - 1].label}: {'baked' if phase == 'bake' else 'measured'} by another run "
+                f"({describe_holder(holder)}); waiting for it")
+        while holder_of(work / LOCKS_DIR / f"{name}.lock") is not None:
+            time.sleep(poll_s)
+    try:
+        yield
+    finally:
+        release(work, name)
 
 
 def _add(summary: FarmSummary, s: dict) -> None:
