@@ -73,7 +73,6 @@ class StampingLoader:
         self.skipped: dict[str, dict] = {}
 
     def get(self, photo):
-
         path = photo.image if not isinstance(photo.image, np.ndarray) else None
         before = file_stamp(path)
         try:
