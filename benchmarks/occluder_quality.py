@@ -12,7 +12,7 @@ Two subsets: 'seen by 3+' (three or more photos see the wall texel itself, occlu
 where a consensus can work, the issue's criterion) and 'model 3+' (three or more photos see it
 when the occluders are ignored: what the bake knows; behind a tree that stands close to the wall
 most of these photos see the same tree, and the median cannot tell). Leak: covered texels whose
-luminance is more than fxtex.evaluate.LEAK_LUMINANCE (0.25) from the low-passed truth's. Both bakes
+luminance is more than fxtex.synth.evaluate.LEAK_LUMINANCE (0.25) from the low-passed truth's. Both bakes
 run with the scene's other settings (balance, blend, trim as in BakeSettings). Scenes are
 generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
 from __future__ import annotations
@@ -101,7 +101,7 @@ def main() -> None:
           " those 3+ photos see (occluders included; the issue's criterion); model 3+: those 3+ photos see with"
           " the occluders ignored; 'seen by none': of those, the texels no photo sees (every ray to the wall crosses"
           " an occluder), and their share of the model 3+ leaks in the plain bake: no choice among the photos can"
-          " remove those, so the cut on model 3+ is bounded by 1 minus that share. Coverage and PSNR: fxtex.evaluate (all facades). Rejected samples: share of"
+          " remove those, so the cut on model 3+ is bounded by 1 minus that share. Coverage and PSNR: fxtex.synth.evaluate (all facades). Rejected samples: share of"
           " the usable sample texels (before the pass) that it rejected.")
 
 

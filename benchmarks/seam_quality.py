@@ -7,7 +7,7 @@ cost.
 
 Seam step: mean |dL_bake - dL_truth| over 4-neighbour texel pairs whose source photos differ
 (luminance, 8-bit levels; fxtex.stages.blend.seam_step), each variant at its own seams; and, so that all
-variants are compared on the same pairs, at the seams of the direct fill. PSNR: fxtex.evaluate.
+variants are compared on the same pairs, at the seams of the direct fill. PSNR: fxtex.synth.evaluate.
 Scenes are generated once into the cache folder (default: $TMPDIR/fxtex-bench) and reused."""
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """The ``fxtex`` command: a thin layer over the Python API (parse, call, print).
 
-Exit status: 0 success, 3 completed with warnings (bake/merge skipped unreadable photos: cli_bake.EXIT_WARNINGS),
+Exit status: 0 success, 3 completed with warnings (bake/merge skipped unreadable photos: fxtex.cli.bake.EXIT_WARNINGS),
 2 bad input (one line naming the file and line at fault), 1 other failure."""
 from __future__ import annotations
 

@@ -59,7 +59,7 @@ from .resample import STATUS_USABLE
 #: the slave becomes a texel's source only if its weight exceeds the source's by this much: keeps
 #: exact ties (a = w (1 - a), e.g. a = 1/2 over a one-photo texel) on the earlier photo on every GPU
 SOURCE_TIE_MARGIN = 1e-4
-#: Rec. 709 luminance weights, applied to sRGB-encoded 0..255 values (as fxtex.evaluate)
+#: Rec. 709 luminance weights, applied to sRGB-encoded 0..255 values (as fxtex.synth.evaluate)
 _LUMA = np.array([0.2126, 0.7152, 0.0722])
 _GROUP = 256
 
@@ -398,7 +398,7 @@ def seam_pairs(source: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def seam_step(result, truth, facade_ids=None) -> SeamStep:
     """The colour step across the seams of ``result`` (pipeline.BakeResult) against ``truth``
-    (synth.load_truth), true colours low-passed as in fxtex.evaluate (sigma = 0.5 x max(texel
+    (synth.load_truth), true colours low-passed as in fxtex.synth.evaluate (sigma = 0.5 x max(texel
     size, the facade's mean GSD)), at the centres of both texels of every seam pair."""
     facades = {f.id: f for f in result.facades}
     d_bake, d_true = [], []
