@@ -56,18 +56,24 @@ def read_manifest(out: Path) -> dict | None:
 
 
 @contextlib.contextmanager
-def _manifest_locked(work: Path) -> Iterator[None]:
-    """The exclusive flock of work/.manifest.lock (manifest updates and chunk claims)."""
+def _flocked(path: Path) -> Iterator[None]:
+    """An exclusive flock of the file ``path`` (created if missing) for the with-block; WriteError
+    naming it when it cannot be opened."""
     try:
-        lock = open(Path(work) / LOCK_FILE, "a+")
+        lock = open(path, "a+")
     except OSError as exc:
-        raise write_error(Path(work) / LOCK_FILE, exc) from exc
+        raise write_error(path, exc) from exc
     with lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         try:
             yield
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def _manifest_locked(work: Path):
+    """The exclusive flock of work/.manifest.lock (manifest updates and chunk claims)."""
+    return _flocked(Path(work) / LOCK_FILE)
 
 
 def update_manifest(work: Path, change: Callable[[dict], None], create: bool = False) -> dict:
@@ -229,15 +235,10 @@ def merge_lock(work: Path) -> Iterator[None]:
     path = Path(work) / LOCKS_DIR / MERGE_LOCK
     try:
         path.parent.mkdir(exist_ok=True)
-        lock = open(path, "a+")
     except OSError as exc:
-        raise write_error(path, exc) from exc
-    with lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+        raise write_error(path.parent, exc) from exc
+    with _flocked(path):
+        yield
 
 
 def _init_manifest(plan: Plan, facade_pngs: bool) -> Callable[[dict], None]:

@@ -345,12 +345,7 @@ def _open_partial(out: Path, scene_file: Path) -> tuple[Path, dict | None]:
     scene when there is one (resumed). Another scene's or an unreadable one, of no live run, is
     removed (only fxtex's files); the leftovers of killed runs beside OUT are removed."""
     work = partial_path(out)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output's parent folder: {exc.strerror or exc}"
-        raise OutputError(f"{out.parent}: {why}") from exc
-    outdir.clean_leftovers(out.parent, base=out.name)
+    outdir.prepare_parent(out)
     for _ in range(100):        # a partial another run has just made: its manifest comes next
         if not (work.is_dir() and read_manifest(work) is None and time.time() - work.stat().st_mtime < 30):
             break

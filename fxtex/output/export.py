@@ -86,12 +86,7 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
         out = Path(os.path.realpath(out))
     outdir.check_out(out, result.scene)
     replace = _check_replace(out, overwrite)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output's parent folder: {exc.strerror or exc}"
-        raise OutputError(f"{out.parent}: {why}") from exc
-    outdir.clean_leftovers(out.parent, base=out.name)
+    outdir.prepare_parent(out)
     tmp = out.parent / f".{out.name}.tmp-{outdir.owner_tag()}"
     try:
         try:

@@ -186,6 +186,17 @@ def leftover_owner(name: str) -> tuple[str | None, int] | None:
     return None if m is None else (m.group("host"), int(m.group("pid")))
 
 
+def prepare_parent(out: Path) -> None:
+    """Create OUT's parent folder (OutputError naming it when that is impossible) and remove the
+    leftovers that killed runs of this OUT left there (``clean_leftovers``)."""
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        why = "is not a folder" if isinstance(exc, FileExistsError) else f"cannot create the output's parent folder: {exc.strerror or exc}"
+        raise OutputError(f"{out.parent}: {why}") from exc
+    clean_leftovers(out.parent, base=out.name)
+
+
 def clean_leftovers(folder: Path, base: str | None = None, whole: bool = False) -> list[str]:
     """Remove fxtex's temporary entries of ``folder`` (of ``base`` only, when given) whose owner
     process is gone, or is this process (an earlier one with our pid). A ``.tmp-`` entry is fxtex's
