@@ -37,6 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from common import best  # noqa: E402  (benchmarks/common.py)
 from fxtex.scene.load import Building  # noqa: E402
 
 #: world offset of the building (projected coordinates, as real exports have)
@@ -96,15 +97,6 @@ def rotunda(triangles: int = 200_000, sides: int = 64, radius: float = 30.0, hei
     apex = np.array([[0.0, 0.0, height + radius * 0.6]])
     vertices = np.concatenate([drum, dome, apex]) + ORIGIN
     return vertices, np.concatenate(faces).astype(np.int64)
-
-
-def best(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def _cpu(fn) -> float:

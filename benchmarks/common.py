@@ -1,4 +1,5 @@
-"""What the benchmark scripts share: synthetic scenes generated once into a cache folder and reused."""
+"""What the benchmark scripts share: synthetic scenes generated once into a cache folder and reused,
+and the best-of-N timer."""
 from __future__ import annotations
 
 import sys
@@ -17,3 +18,13 @@ def cached_scene(root: Path, spec: SynthSpec) -> Path:
         write_synthetic_scene(root, spec, overwrite=True)
         print(f"# generated {root} in {time.perf_counter() - t:.0f} s", file=sys.stderr)
     return root
+
+
+def best(fn, repeat: int):
+    """(the least wall time of ``repeat`` calls of ``fn()`` in seconds, the last call's result)."""
+    times, out = [], None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return min(times), out

@@ -10,12 +10,12 @@ import argparse
 import os
 import sys
 import tempfile
-import time
 from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from common import best  # noqa: E402  (benchmarks/common.py)
 from bake import scene_for  # noqa: E402  (benchmarks/bake.py: the same cached scenes)
 
 from fxtex.gl import GLContext  # noqa: E402
@@ -36,15 +36,6 @@ def resampled_stack(scene, gl):
     samples = {k: result.samples[fid] for k, fid in enumerate(ids)}
     masks = [result.textures[fid].mask for fid in ids]
     return samples, masks, result.timings["total"]
-
-
-def best(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def main() -> None:
