@@ -24,6 +24,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fxtex.synth",),
     ("fxtex.pipeline", "fxtex"),            # `fxtex` itself: the public API's re-exports
     ("fxtex.output",),
+    ("fxtex.registration",),               # a city-wide phase before the bake (issue 12)
     ("fxtex.stages",),
     ("fxtex.scene", "fxtex.camera", "fxtex.gl", "fxtex.formats", "fxtex.cache"),
     ("fxtex.errors", "fxtex.settings", "fxtex.progress", "fxtex.shaders"),
