@@ -9,7 +9,7 @@ import logging
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -85,6 +85,12 @@ class Scene:
     files: dict[str, Path] = field(default_factory=dict)
     #: photos left out by load_scene(skip_unusable_photos=True): {"photo", "file", "reason"}
     skipped: list[dict] = field(default_factory=list)
+    #: the buildings' coordinate reference system ("EPSG:2056"): CityJSON referenceSystem, CityGML
+    #: srsName, or scene.toml [crs]; None where unknown (3D Tiles then refuse with a clear error)
+    crs: str | None = None
+    #: the city model as read (CityJSON/CityGML reader's document), for the writers that give it
+    #: back textured; None for mesh formats
+    source_model: Any = None
 
     @cached_property
     def facades(self) -> list:
