@@ -6,9 +6,10 @@
 from .errors import FxtexError, GLError, OutputError, SceneError
 from .output.result import BakeResult
 from .pipeline import bake
+from .registration.fit import register
 from .scene.load import load_scene, make_scene
 from .settings import BakeSettings
 
 __version__ = "0.1.0"
-__all__ = ["bake", "BakeResult", "load_scene", "make_scene", "BakeSettings", "FxtexError", "SceneError", "GLError",
+__all__ = ["bake", "register", "BakeResult", "load_scene", "make_scene", "BakeSettings", "FxtexError", "SceneError", "GLError",
            "OutputError"]
