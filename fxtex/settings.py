@@ -53,6 +53,33 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
     "register_max_iterations": (1, 200, True, True, "iterations per pyramid level"),
 }
 
+#: What the delivered model shows where no photo supplied a texel (issue 15, fxtex.stages.holes):
+#: the valid values of setting ``holes``.
+HOLE_POLICIES = ("fill", "colour", "mask", "complete")
+#: Settings whose value is one of a few words.
+CHOICES: dict[str, tuple[str, ...]] = {"holes": HOLE_POLICIES}
+
+
+def _hole_colour(value: Any, where: str) -> str:
+    """``hole_colour`` as "R,G,B" (0-255 each) or "" (each facade's own mean colour), from such a
+    string or a sequence of three integers (TOML ``[200, 200, 200]``, the API's tuple)."""
+    if isinstance(value, str):
+        parts = [p.strip() for p in value.split(",")] if value.strip() else []
+    elif isinstance(value, (list, tuple)):
+        parts = list(value)
+    else:
+        raise SceneError(f"{where}: bake setting hole_colour must be \"R,G,B\" (0-255 each), got {value!r}")
+    if not parts:
+        return ""
+    try:
+        rgb = [None if isinstance(p, (bool, float)) else int(p) for p in parts]
+    except (TypeError, ValueError):
+        rgb = [None]
+    if len(rgb) != 3 or any(c is None or not 0 <= c <= 255 for c in rgb):
+        raise SceneError(f"{where}: bake setting hole_colour must be \"R,G,B\" with three whole numbers "
+                         f"0-255, got {value!r}")
+    return ",".join(str(c) for c in rgb)
+
 
 def _range_text(lo, hi, lo_ok, hi_ok) -> str:
     return f"{'[' if lo_ok else '('}{lo:g}, {hi:g}{']' if hi_ok else ')'}"
@@ -68,6 +95,8 @@ def check_setting(key: str, value: Any, where: str) -> Any:
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise SceneError(f"{where}: unknown bake setting {key!r} (known: {', '.join(sorted(defaults))}){hint}")
     default = defaults[key]
+    if key == "hole_colour":
+        return _hole_colour(value, where)
     is_bool = isinstance(value, bool) or type(value).__name__ == "bool_"
     if isinstance(default, bool):
         ok = is_bool
@@ -89,6 +118,10 @@ def check_setting(key: str, value: Any, where: str) -> Any:
         if not ((value >= lo if lo_ok else value > lo) and (value <= hi if hi_ok else value < hi)):
             raise SceneError(f"{where}: bake setting {key} = {value!r} is outside "
                              f"{_range_text(lo, hi, lo_ok, hi_ok)} ({unit})")
+    if key in CHOICES and value not in CHOICES[key]:
+        close = difflib.get_close_matches(value, CHOICES[key], n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise SceneError(f"{where}: bake setting {key} = {value!r} is not one of {', '.join(CHOICES[key])}{hint}")
     if key == "trim_window_texels" and value % 2 == 0:
         # the window is centred on its texel (W // 2 each side): an even W would act as W + 1
         raise SceneError(f"{where}: bake setting trim_window_texels = {value} must be odd "
@@ -140,6 +173,12 @@ class BakeSettings:
     register_max_rotation_deg: float = _knob(0.3, "a refinement turning the camera further is refused (published kept)")
     register_edge_spacing_px: float = _knob(6.0, "pixels between the model-edge points matched to the photo's edges")
     register_max_iterations: int = _knob(12, "Gauss-Newton iterations per pyramid level")
+
+    # What the delivered model shows where no photo supplied a texel (issue 15, stages/holes.py)
+    holes: str = _knob("fill", "unseen texels: fill (pull-push of the facade's colours), colour (one flat colour "
+                               "per facade), mask (transparent in viewers), complete (copied from the facade's "
+                               "repeated storeys and window columns)")
+    hole_colour: str = _knob("", "holes = colour: R,G,B (0-255) for every facade; empty: each facade's mean seen colour")
 
     def __post_init__(self):
         # every construction path (API, replace(), TOML, CLI) is checked here, with one message

@@ -40,8 +40,9 @@ def register(sub) -> None:
                            help=f"switch off: {help_of(f.name)}")
         else:
             # parsed and range-checked in run() by settings.check_setting: one line, exit 2
+            shown = (f.default or "empty") if isinstance(f.default, str) else format(f.default, "g")
             p.add_argument(f"--{flag}", dest=f.name, default=None, metavar=f.name.upper(),
-                           help=f"{help_of(f.name)} (default: scene.toml [bake], else {f.default:g})")
+                           help=f"{help_of(f.name)} (default: scene.toml [bake], else {shown})")
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
@@ -143,7 +144,7 @@ def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, B
         if raw is None:
             continue
         flag = "--" + ("no-" if isinstance(f.default, bool) else "") + f.name.replace("_", "-")
-        if not isinstance(f.default, bool) and isinstance(raw, str):
+        if not isinstance(f.default, (bool, str)) and isinstance(raw, str):     # words: checked as they are
             kind, what = (float, "a number") if isinstance(f.default, float) else (int, "a whole number")
             try:
                 raw = kind(raw.strip())
