@@ -183,6 +183,11 @@ def register_synth(sub) -> None:
     p.add_argument("--buildings", type=int, metavar="N", help="number of buildings (overrides the size's)")
     p.add_argument("--photos-per-direction", type=int, metavar="N", help="stations per view direction N/E/S/W")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--pose-sigma", metavar="M,DEG", default=None,
+                   help="perturb the published orientations (exterior.txt) by Gaussian errors of sigma M metres and DEG "
+                        "degrees per angle, e.g. 0.3,0.02; the true ones stay in truth/truth.json (seeded)")
+    p.add_argument("--gross-error", type=int, metavar="K", default=None,
+                   help="give photo K (0-based, exterior.txt order) a gross orientation error: 5 m and 1 degree")
     p.add_argument("--overwrite", action="store_true", help="replace an existing non-empty OUT")
     p.set_defaults(func=_cli_synth)
 
@@ -193,6 +198,16 @@ def _cli_synth(args) -> int:
         over["n_buildings"] = args.buildings
     if args.photos_per_direction is not None:
         over["photos_per_direction"] = args.photos_per_direction
+    if args.pose_sigma is not None:
+        try:
+            metres, degrees = (float(x) for x in args.pose_sigma.split(","))
+        except ValueError:
+            raise FxtexError(f"--pose-sigma: expected M,DEG (metres, degrees), e.g. 0.3,0.02; got {args.pose_sigma!r}") from None
+        if not (np.isfinite(metres) and np.isfinite(degrees)):
+            raise FxtexError(f"--pose-sigma: expected finite numbers, got {args.pose_sigma!r}")
+        over["position_noise_m"], over["angle_noise_deg"] = metres, degrees
+    if args.gross_error is not None:
+        over["gross_error_photo"] = args.gross_error
     try:
         spec = SynthSpec.preset(args.size, **over)
     except ValueError as exc:

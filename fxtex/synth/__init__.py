@@ -32,8 +32,8 @@ from __future__ import annotations
 
 from .scene_files import write_synthetic_scene
 from .spec import PRESETS, SynthSpec
-from .truth import Truth, TruthCamera, TruthFace, load_truth
+from .truth import Truth, TruthCamera, TruthFace, TruthPose, load_truth
 
 __all__ = [
-    "SynthSpec", "PRESETS", "write_synthetic_scene", "load_truth", "Truth", "TruthFace", "TruthCamera",
+    "SynthSpec", "PRESETS", "write_synthetic_scene", "load_truth", "Truth", "TruthFace", "TruthCamera", "TruthPose",
 ]

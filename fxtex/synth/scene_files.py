@@ -12,6 +12,7 @@ triangles, gable ends (pentagons) and L outlines (concave hexagons, starting at 
 a plain fan would fold over) as n-gons; float64 vertices repr-exact."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 import os
@@ -113,6 +114,7 @@ def _plan(spec: SynthSpec):
 def _write_scene_into(root: Path, spec: SynthSpec) -> None:
     t0 = time.perf_counter()
     city, cams, cal, faces, occluders = _plan(spec)
+    cams = _with_gross_error(spec, cams)
     origin = city.origin
     log.info("layout: %d buildings, %d faces, %d photos (%.1f s)", len(city.buildings), len(faces), len(cams), time.perf_counter() - t0)
     (root / "images").mkdir()
@@ -175,8 +177,34 @@ def _write_scene_into(root: Path, spec: SynthSpec) -> None:
     _photograph(spec, cal, cams, items, textures, origin, {"ground_far", "foliage", "bark"}, root / "images")
 
     truth = _truth_dict(spec, city, cams, cal, faces, occluders)
+    if spec.gross_error_photo >= 0:
+        truth["cameras"][spec.gross_error_photo]["gross_error"] = True
     (tdir / "truth.json").write_text(json.dumps(truth, indent=1) + "\n")
     log.info("synthetic scene: %d buildings, %d faces, %d photos (%.1f s)", len(city.buildings), len(faces), len(cams), time.perf_counter() - t0)
+
+
+def _axis_rotation(axis: np.ndarray, deg: float) -> np.ndarray:
+    """(3, 3) rotation by ``deg`` degrees about the unit ``axis`` (Rodrigues' formula; own code, as
+    the rest of fxtex.synth)."""
+    a = np.radians(deg)
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + np.sin(a) * K + (1.0 - np.cos(a)) * (K @ K)
+
+
+def _with_gross_error(spec: SynthSpec, cams: list[_Cam]) -> list[_Cam]:
+    """``cams`` with spec.gross_error_photo's *written* pose moved by gross_error_m metres and turned
+    by gross_error_deg degrees (each about a direction drawn from its own seeded stream; the written
+    centre rounded to 0.1 mm as every other); unchanged (the same list) when there is none."""
+    if spec.gross_error_photo < 0:
+        return cams
+    rng = _rng(spec.seed, 12)
+    shift, axis = rng.normal(0.0, 1.0, 3), rng.normal(0.0, 1.0, 3)
+    shift, axis = shift / np.linalg.norm(shift), axis / np.linalg.norm(axis)
+    c = cams[spec.gross_error_photo]
+    # the camera turned about a world axis: camera -> world R' = Ra R, so M' = R'^T = M Ra^T
+    bad = dataclasses.replace(c, written_position=np.round(c.written_position + shift * spec.gross_error_m, 4),
+                              written_rotation=c.written_rotation @ _axis_rotation(axis, spec.gross_error_deg).T)
+    return cams[:spec.gross_error_photo] + [bad] + cams[spec.gross_error_photo + 1:]
 
 
 # --------------------------------------------------------------------------------------------

@@ -35,8 +35,12 @@ class SynthSpec:
     flipped_fraction : share of polygons written with reversed winding (at least one).
     triangulated_fraction : share of quads written as two triangles.
     jpeg_quality : photo JPEG quality.
-    position_noise_m, angle_noise_deg : Gaussian errors of the *written* exterior orientation
-        (photos always use the true pose; truth.json has both).
+    position_noise_m, angle_noise_deg : Gaussian errors (sigma, metres and degrees per Omega/Phi/Kappa
+        angle) of the *written* exterior orientation (photos always use the true pose; truth.json has
+        both; ``fxtex synth --pose-sigma M,DEG``).
+    gross_error_photo : index (exterior.txt order) of one photo whose written pose gets a gross error on
+        top of the noise, -1 for none: its centre moved by gross_error_m metres and its attitude turned
+        by gross_error_deg degrees, each about a seeded random direction (``--gross-error K``).
     gain_jitter : standard deviation of a per-photo, per-channel colour gain (1 = unchanged).
     occluders : trees and cars rendered into the photos and the visibility oracle, not into
         buildings.obj or the texture truth.
@@ -70,6 +74,9 @@ class SynthSpec:
     gain_jitter: float = 0.0
     occluders: int = 0
     seed: int = 0
+    gross_error_photo: int = -1
+    gross_error_m: float = 5.0
+    gross_error_deg: float = 1.0
 
     def __post_init__(self):
         def bad(name, why):
@@ -99,6 +106,10 @@ class SynthSpec:
             bad("jpeg_quality", "1 .. 100")
         if self.position_noise_m < 0 or self.angle_noise_deg < 0 or self.gain_jitter < 0 or self.occluders < 0:
             bad("position_noise_m", "noise terms and occluder count must be >= 0")
+        if not -1 <= self.gross_error_photo < self.n_photos:
+            bad("gross_error_photo", f"a photo index 0 .. {self.n_photos - 1}, or -1 for none")
+        if not (self.gross_error_m >= 0 and 0 <= self.gross_error_deg <= 45):
+            bad("gross_error_m", "the gross error is >= 0 m and 0 .. 45 degrees")
 
     @property
     def focal(self) -> float:

@@ -67,10 +67,17 @@ def _face_records(city: _City, ts: float) -> list[dict]:
     return faces
 
 
+#: SynthSpec fields left out of truth.json's "spec" while at their default (added after scenes were
+#: written: a scene made without them stays byte for byte what it was)
+_SPEC_OMITTED_AT_DEFAULT = {"gross_error_photo": -1, "gross_error_m": 5.0, "gross_error_deg": 1.0}
+
+
 def _truth_dict(spec: SynthSpec, city: _City, cams: list[_Cam], cal: dict, faces: list[dict], occluders: list[dict]) -> dict:
+    omitted = spec.gross_error_photo < 0
     return dict(
         format=TRUTH_FORMAT,
-        spec={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(spec).items()},
+        spec={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(spec).items()
+              if not (omitted and k in _SPEC_OMITTED_AT_DEFAULT)},
         origin=_vec(city.origin), ground_z=city.ground_z,
         ground=dict(z=city.ground_z, polygon=[_vec(q) for q in _far_ground(city)]),
         calibration=cal,
@@ -119,10 +126,23 @@ class TruthFace:
 
 
 @dataclass(frozen=True)
+class TruthPose:
+    """An exterior orientation as fxtex.camera.ExteriorOrientation has it (same field names, so
+    ``ExteriorOrientation(p.position, p.rotation)`` converts; fxtex.synth imports no fxtex.camera).
+
+    position : (3,) float64 world metres, the perspective centre C. rotation : (3, 3) float64
+    M = world -> camera(PATB), the r11..r33 of exterior.txt."""
+
+    position: np.ndarray
+    rotation: np.ndarray
+
+
+@dataclass(frozen=True)
 class TruthCamera:
     """A photo's true pose (the one photographed) and the pose written to exterior.txt.
 
-    position : (3,) float64 C; rotation : (3, 3) M = world -> PATB; rotation_cv = FLIP @ M."""
+    position : (3,) float64 C; rotation : (3, 3) M = world -> PATB; rotation_cv = FLIP @ M.
+    gross_error : the written pose carries SynthSpec's gross error (one photo at most)."""
 
     label: str
     image: str
@@ -131,6 +151,7 @@ class TruthCamera:
     written_position: np.ndarray
     written_rotation: np.ndarray
     gain: np.ndarray
+    gross_error: bool = False
 
     @property
     def rotation_cv(self) -> np.ndarray:
@@ -157,7 +178,8 @@ class Truth:
         self.cameras: list[TruthCamera] = [
             TruthCamera(c["label"], c["image"], np.array(c["position"], dtype=np.float64), np.array(c["rotation"], dtype=np.float64),
                         np.array(c["written_position"], dtype=np.float64), np.array(c["written_rotation"], dtype=np.float64),
-                        np.array(c["gain"], dtype=np.float64)) for c in data["cameras"]]
+                        np.array(c["gain"], dtype=np.float64), bool(c.get("gross_error", False)))
+            for c in data["cameras"]]
         self._textures: dict[int, np.ndarray] = {}
         self._lowpass: dict[tuple[int, float], np.ndarray] = {}
         self._triangles = self._scene_triangles()
@@ -241,6 +263,21 @@ class Truth:
         return f.to_world(uu[keep], vv[keep]).reshape(-1, 3)
 
     # ---- cameras ------------------------------------------------------------------------
+    @property
+    def true_exteriors(self) -> dict[str, TruthPose]:
+        """{PhotoID: the true pose} (the one the photo was taken from), in exterior.txt order."""
+        return {c.label: TruthPose(c.position.copy(), c.rotation.copy()) for c in self.cameras}
+
+    @property
+    def published_exteriors(self) -> dict[str, TruthPose]:
+        """{PhotoID: the pose written to exterior.txt} (with SynthSpec's noise and gross error)."""
+        return {c.label: TruthPose(c.written_position.copy(), c.written_rotation.copy()) for c in self.cameras}
+
+    @property
+    def gross_error_photo(self) -> str | None:
+        """The PhotoID whose published pose has the gross error, or None."""
+        return next((c.label for c in self.cameras if c.gross_error), None)
+
     def camera(self, which: int | str) -> TruthCamera:
         """A camera by index or label (with or without the image extension)."""
         if isinstance(which, (int, np.integer)):
