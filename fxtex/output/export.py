@@ -38,7 +38,7 @@ from ..scene.facades import Facade
 from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
 from ..stages.mosaic import NO_PHOTO, FacadeTexture
-from . import outdir, qa
+from . import outdir, qa, texcoords
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 
 if TYPE_CHECKING:
@@ -237,8 +237,7 @@ def facade_pieces(result: BakeResult) -> list[FacadePiece]:
             c = chart_of.get(f.id, -1)
             texel = page = None
             if c >= 0:
-                col_row = f.world_to_texel(verts[uniq])
-                texel = col_row + np.array([layout.x[c], layout.y[c]], np.float64)
+                texel = texcoords.atlas_texels(layout, c, f, verts[uniq])
                 page = int(layout.page[c])
             pieces.append(FacadePiece(bi, f.id, c, -1 if page is None else page, uniq,
                                       inverse.reshape(-1, 3).astype(np.int64), np.asarray(f.normal, np.float64), texel))
@@ -276,8 +275,7 @@ def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
             if p.texel is None:
                 groups.setdefault(-1, []).extend(f"f {a} {b} {c}" for a, b, c in v.tolist())
                 continue
-            w, h = sizes[p.page]
-            uv = np.column_stack([p.texel[:, 0] / w, 1.0 - p.texel[:, 1] / h])
+            uv = texcoords.bottom_up_uv(p.texel, sizes[p.page])
             lines += [f"vt {u:.{UV_DECIMALS}f} {t:.{UV_DECIMALS}f}" for u, t in uv.tolist()]
             vt = p.faces + base_vt + 1
             base_vt += len(uv)

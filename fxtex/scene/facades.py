@@ -47,6 +47,12 @@ HORIZONTAL_NORMAL_MIN_Z = 0.999
 #: extent / texel_size within this of an integer counts as that integer: float noise must not add
 #: a whole texel column (texels).
 TEXEL_COUNT_SLACK = 1e-6
+#: The facade kind of a city model's semantic surface type (CityJSON / CityGML, issue 13): the
+#: type decides where present; a type not listed (ClosureSurface: a virtual surface, and unknown
+#: ones) leaves it to the normal (facade_kind). OuterFloorSurface faces up (a balcony floor, seen
+#: from the air like a roof), OuterCeilingSurface faces down (like a floor, not baked by default).
+SEMANTIC_KIND = {"WallSurface": "wall", "RoofSurface": "roof", "GroundSurface": "floor",
+                 "OuterFloorSurface": "roof", "OuterCeilingSurface": "floor"}
 _EAST = np.array([1.0, 0.0, 0.0])
 _UP = np.array([0.0, 0.0, 1.0])
 
@@ -159,14 +165,16 @@ def _loop_area(points: np.ndarray, normal: np.ndarray) -> float:
     return float(0.5 * cross3(p, np.roll(p, -1, axis=0)).sum(axis=0) @ normal)
 
 
-def planar_regions(local: np.ndarray, faces: np.ndarray, t1: np.ndarray, t2: np.ndarray) -> np.ndarray:
+def planar_regions(local: np.ndarray, faces: np.ndarray, t1: np.ndarray, t2: np.ndarray,
+                   group: np.ndarray | None = None) -> np.ndarray:
     """Region growing of planar facades over edge-adjacent triangles.
 
     local : (n, 3) float64 metres, faces : (m, 3) int64 outward triangles, (t1, t2) : pairs of
     triangles sharing an edge. A triangle joins the region of a seed (the lowest-index unassigned
     triangle) if its normal is within PLANE_ANGLE_TOLERANCE_DEG of the seed's and all its vertices
     are within PLANE_DISTANCE_TOLERANCE_M of the seed's plane. Returns (m,) int64 region label,
-    numbered in the order of each region's smallest triangle index.
+    numbered in the order of each region's smallest triangle index. group : (m,) int64 or None;
+    triangles of different groups (a city model's semantic types) never share a region.
 
     Vectorised, with the result of the seed-by-seed definition above: two triangles whose
     normals differ by more than twice the angle tolerance can never be in one region (both
@@ -187,6 +195,8 @@ def planar_regions(local: np.ndarray, faces: np.ndarray, t1: np.ndarray, t2: np.
     t1 = np.asarray(t1, np.int64)
     t2 = np.asarray(t2, np.int64)
     keep = np.einsum("ij,ij->i", normal[t1], normal[t2]) >= cos_cut
+    if group is not None:
+        keep &= group[t1] == group[t2]
     comp = edge_components(m, t1[keep], t2[keep])
     n_comp = int(comp.max()) + 1
     seed_of = np.full(n_comp, m, np.int64)
@@ -352,7 +362,10 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
             continue
         faces, local, (t1, t2) = orient_patches(building)
         ref = np.asarray(building.vertices, np.float64).min(axis=0)
-        label = planar_regions(local, faces, t1, t2)
+        semantic = _semantic_codes(building)
+        label = planar_regions(local, faces, t1, t2, None if semantic is None else semantic[0])
+        if semantic is not None:
+            label = _whole_polygons(label, building.face_surface)
         k = int(label.max()) + 1
         vec = triangle_vector_areas(local, faces)
         area = np.linalg.norm(vec, axis=1)
@@ -383,6 +396,11 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
         nz = normal[:, 2]
         kinds = np.where(np.abs(nz) < math.sin(math.radians(WALL_MAX_TILT_DEG)), "wall",
                          np.where(nz > 0, "roof", "floor")).tolist()       # facade_kind, vectorised
+        if semantic is not None:                  # the city model's semantic type decides where given
+            first = np.full(k, len(label), np.int64)
+            np.minimum.at(first, label, np.arange(len(label)))
+            given = semantic[1][semantic[0][first]]
+            kinds = [g or kd for g, kd in zip(given, kinds)]
         tris = np.split(order, bounds[1:-1])
         normals, origins, us, vs = list(normal.copy()), list(origin), list(u.copy()), list(v.copy())
         sizes = list(zip(width.tolist(), height.tolist()))
@@ -392,6 +410,31 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
                               origin=origins[r], u_axis=us[r], v_axis=vs[r], size=sizes[r],
                               texel_size=ts, area=areas[r]))
     return out
+
+
+def _semantic_codes(building: Building) -> tuple[np.ndarray, list] | None:
+    """A city-model building's semantic type per triangle as (m,) int64 codes and the facade kind
+    of each code (SEMANTIC_KIND; None: by the normal); None for mesh buildings (no surfaces)."""
+    if building.face_surface is None or not building.surfaces:
+        return None
+    names = sorted({s.semantic or "" for s in building.surfaces})
+    code_of = {n: i for i, n in enumerate(names)}
+    per_surface = np.array([code_of[s.semantic or ""] for s in building.surfaces], np.int64)
+    return per_surface[np.asarray(building.face_surface, np.int64)], [SEMANTIC_KIND.get(n) for n in names]
+
+
+def _whole_polygons(label: np.ndarray, face_surface: np.ndarray) -> np.ndarray:
+    """Region labels merged so that all triangles of one source polygon share a region (a
+    non-planar polygon's triangles may fall in several planar regions; its texture coordinates
+    are one chart's), renumbered by each region's smallest triangle as planar_regions does."""
+    fs = np.asarray(face_surface, np.int64)
+    first = np.full(int(fs.max()) + 1, len(label), np.int64)
+    np.minimum.at(first, fs, np.arange(len(label)))
+    a, b = label, label[first[fs]]
+    if np.array_equal(a, b):
+        return label
+    comp = edge_components(int(label.max()) + 1, a, b)      # numbered by smallest label = smallest triangle
+    return comp[label].astype(np.int64)
 
 
 #: a triangle whose bounding box has this many texels is rasterised on its own by ``texel_masks``

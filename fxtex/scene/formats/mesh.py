@@ -1,4 +1,6 @@
-"""Building meshes: OBJ through our own reader, PLY/GLB/glTF through trimesh.
+"""Building meshes: OBJ through our own reader, PLY/GLB/glTF through trimesh; city models
+(CityJSON, CityJSONSeq, CityGML) through cityjson.py / citygml.py, chosen by ``sniff_format``
+from the file's content (read_model).
 
 ``read_buildings(path)`` returns one ``Building`` per OBJ ``o`` statement (per ``g`` statement
 where the file has no ``o``; a repeated name starts another building), per scene geometry instance (GLB/glTF), or per connected component of faces sharing
@@ -38,22 +40,92 @@ MAX_COORDINATE_M = 1e9
 MAX_EAR_CLIP_CORNERS = 1000
 
 
-def read_buildings(path: Path) -> list[Building]:
-    """Read building models from an OBJ, PLY, GLB or glTF file.
+def read_buildings(path: Path, lod: str | None = None) -> list[Building]:
+    """Read building models from an OBJ, PLY, GLB or glTF mesh or a CityJSON / CityJSONSeq /
+    CityGML city model (``read_model``; the format from the file's content).
 
     Returns buildings in file order; vertices (n, 3) float64 world metres (E, N, H) as written,
     faces (m, 3) int64 triangles (winding as in the file; ``facades.orient_faces`` makes it
-    outward). Raises SceneError naming the file (and line for OBJ) for anything unreadable."""
+    outward). lod : city models only ("2.2"; None: the highest LOD2 per object). Raises
+    SceneError naming the file (and line for OBJ) for anything unreadable."""
+    return read_model(path, lod)[0]
+
+
+#: bytes looked at to tell a file's format (a CityGML namespace or "type": "CityJSON" sit near the start)
+SNIFF_BYTES = 1 << 16
+
+
+def sniff_format(path: Path) -> str:
+    """The building file's format from its content, else its extension: "cityjson", "cityjsonseq",
+    "citygml", "obj" or "trimesh" (PLY/GLB/glTF). Gzip files (.gml.gz, .city.json.gz) are looked
+    into. SceneError for a file that is none of these."""
     path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in OBJ_SUFFIXES | TRIMESH_SUFFIXES:
-        raise SceneError(f"{path}: unknown building mesh format {path.suffix!r} "
-                         f"(expected .obj, .ply, .glb or .gltf)")
     if not path.is_file():
-        raise SceneError(f"{path}: building mesh file not found")
+        raise SceneError(f"{path}: building file not found")
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(SNIFF_BYTES)
+        if head[:2] == b"\x1f\x8b":
+            import gzip
+            import zlib
+            try:
+                with gzip.open(path, "rb") as fh:
+                    head = fh.read(SNIFF_BYTES)
+            except (OSError, EOFError, zlib.error) as e:
+                raise SceneError(f"{path}: broken gzip file: {e}") from e
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read: {e.strerror or e}") from e
+    suffix = path.suffix.lower()
+    if head[:4] == b"glTF" or head[:3] == b"ply":
+        return "trimesh"
+    text = head.lstrip(b"\xef\xbb\xbf").lstrip()
+    if text[:1] == b"{":
+        first = text.split(b"\n", 1)
+        if re.search(rb'"type"\s*:\s*"CityJSON"', head):
+            # CityJSONSeq: a one-line CityJSON header, then one CityJSONFeature a line
+            if len(first) == 2 and re.search(rb'"type"\s*:\s*"CityJSONFeature"', first[1]):
+                return "cityjsonseq"
+            return "cityjsonseq" if path.name.lower().endswith((".jsonl", ".jsonl.gz")) else "cityjson"
+        if suffix == ".gltf" or b'"asset"' in head:
+            return "trimesh"
+        return "cityjson"          # a JSON file that is not a glTF: the reader says what is wrong
+    if text[:1] == b"<":
+        if re.search(rb"http://www\.opengis\.net/citygml", head):
+            return "citygml"
+        raise SceneError(f"{path}: an XML file without a CityGML namespace (http://www.opengis.net/citygml/...): "
+                         "not a city model fxtex reads")
     if suffix in OBJ_SUFFIXES:
-        return _read_obj(path)
-    return _read_trimesh(path)
+        return "obj"
+    if suffix in TRIMESH_SUFFIXES:
+        return "trimesh"
+    raise SceneError(f"{path}: unknown building file format {path.suffix!r} (expected OBJ, PLY, GLB, glTF, "
+                     "CityJSON (.city.json), CityJSONSeq (.city.jsonl) or CityGML (.gml, .xml, .gz))")
+
+
+def read_model(path: Path, lod: str | None = None):
+    """(buildings, city model) of a building file: the CityModel (fxtex.scene.formats.citymodel)
+    for CityJSON, CityJSONSeq and CityGML, None for mesh formats. ``sniff_format`` chooses the
+    reader: CityJSON -> cityjson.read_cityjson(path, lod=lod), CityGML ->
+    citygml.read_citygml(path, lod=lod); both return a CityModel. lod : see read_buildings."""
+    path = Path(path)
+    kind = sniff_format(path)
+    if kind in ("cityjson", "cityjsonseq"):
+        from .cityjson import read_cityjson
+        model = read_cityjson(path, lod=lod)
+        return model.buildings, model
+    if kind == "citygml":
+        try:
+            from .citygml import read_citygml
+        except ImportError as e:
+            raise SceneError(f"{path}: CityGML is not supported by this fxtex yet (no CityGML reader: {e})") from e
+        model = read_citygml(path, lod=lod)
+        return model.buildings, model
+    if lod is not None:
+        raise SceneError(f"{path}: [buildings] lod = {lod!r} is for city models (CityJSON, CityGML), "
+                         "not for a mesh file")
+    if kind == "obj":
+        return _read_obj(path), None
+    return _read_trimesh(path), None
 
 
 # --------------------------------------------------------------------------- OBJ
