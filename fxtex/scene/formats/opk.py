@@ -13,18 +13,23 @@ ambiguous). Lines of 7 and of 16 fields may be mixed; each line stands alone.
   be orthonormal and agree with the angles to ``MATRIX_ANGLE_TOLERANCE``.
 
 Every error is a SceneError ``"<file>:<line>: <what>"``.
+
+``write_opk`` writes the same format back (refined orientations, ``fxtex register``): the input
+file's lines and columns kept, atomically.
 """
 from __future__ import annotations
 
 import logging
+import os
 import re
+import socket
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ...camera import ExteriorOrientation
-from ...errors import SceneError
+from ...camera import ExteriorOrientation, opk_from_rotation
+from ...errors import SceneError, write_error
 
 log = logging.getLogger(__name__)
 
@@ -265,3 +270,103 @@ def _rotations_from_opk(angles_deg: np.ndarray) -> np.ndarray:
 
 def _fmt(m: np.ndarray) -> str:
     return "[" + "; ".join(" ".join(f"{v:.10f}" for v in row) for row in m) + "]"
+
+
+# --------------------------------------------------------------------------- writing
+
+#: Decimal places written: X, Y, Z as Metashape prints them (1e-10 m), the angles and r11..r33 to 16
+#: (as real exports and fxtex.synth do: about the last bit of a float64 angle or unit vector)
+POSITION_DECIMALS = 10
+ANGLE_DECIMALS = 16
+MATRIX_DECIMALS = 16
+_LINE = re.compile(r"[^\r\n]*(?:\r\n|\r|\n)|[^\r\n]+$")
+
+
+def _camera_fields(eo: ExteriorOrientation, with_matrix: bool) -> list[str]:
+    """X Y Z Omega Phi Kappa [r11..r33] of one orientation, as text (angles from the rotation,
+    camera.opk_from_rotation: the atan2 formulas of conventions.md §1)."""
+    o, p, k = opk_from_rotation(eo.rotation)
+    fields = [f"{x:.{POSITION_DECIMALS}f}" for x in eo.position] + [f"{a:.{ANGLE_DECIMALS}f}" for a in (o, p, k)]
+    if with_matrix:
+        fields += [f"{m:.{MATRIX_DECIMALS}f}" for m in np.asarray(eo.rotation, np.float64).ravel()]
+    return [f[1:] if f.startswith("-") and float(f) == 0.0 else f for f in fields]    # "-0.000..." as "0.000..."
+
+
+def write_opk(path: str | Path, orientations, *, template: str | Path | None = None) -> Path:
+    """Write an Omega-Phi-Kappa file (conventions.md §1) atomically; returns ``path``.
+
+    orientations : {PhotoID: ExteriorOrientation} (a mapping or (id, orientation) pairs).
+    template : the exterior file the orientations were read from. Its lines are kept as they are
+        (comment and header lines, blank lines, line ends, a byte-order mark, the order of the
+        cameras), each camera line of a PhotoID in ``orientations`` rewritten with that orientation
+        in the columns it had (7 fields, or 16 with r11..r33) and its separator (TAB, else a space);
+        a camera line of any other PhotoID is kept unchanged. Without a template: Metashape's two
+        header lines and one TAB-separated 16-field line per camera, in the given order.
+
+    Positions and angles are written to POSITION_DECIMALS / ANGLE_DECIMALS places, r11..r33 to
+    MATRIX_DECIMALS; the angles come from the rotation. The file is written under a temporary name
+    beside ``path`` and renamed over it: ``path`` is never half written. Raises SceneError for a
+    PhotoID the template does not hold (or a malformed template), OutputError/WriteError when the
+    file cannot be written."""
+    path = Path(path)
+    items = list(orientations.items()) if hasattr(orientations, "items") else list(orientations)
+    wanted = {}
+    for pid, eo in items:
+        if not isinstance(eo, ExteriorOrientation):
+            raise SceneError(f"{path}: photo {_quote(str(pid))}: expected an ExteriorOrientation, got {type(eo).__name__}")
+        if not (np.all(np.isfinite(eo.position)) and np.all(np.isfinite(eo.rotation))):
+            raise SceneError(f"{path}: photo {_quote(str(pid))}: non-finite orientation")
+        wanted[str(pid)] = eo
+    if template is None:
+        lines = [f"# Cameras ({len(wanted)})\n", "# " + ", ".join(FIELDS_FULL) + "\n"]
+        lines += ["\t".join([pid] + _camera_fields(eo, True)) + "\n" for pid, eo in wanted.items()]
+        text = "".join(lines)
+    else:
+        template = Path(template)
+        raw = _read_text(template)
+        bom = "\ufeff" if template.read_bytes()[:3] == b"\xef\xbb\xbf" else ""
+        out, seen, seen_data = [bom], set(), False
+        for lineno, line in enumerate(_LINE.findall(raw), start=1):
+            body = line.rstrip("\r\n")
+            end = line[len(body):]
+            stripped = body.strip()
+            if not stripped or stripped.startswith("#") or (not seen_data and _PIX4D_HEADER.match(stripped)):
+                out.append(line)
+                continue
+            seen_data = True
+            fields = _split(body.rstrip())
+            if len(fields) not in (len(FIELDS_ANGLES), len(FIELDS_FULL)):
+                raise SceneError(f"{template}:{lineno}: expected {len(FIELDS_ANGLES)} or {len(FIELDS_FULL)} fields, "
+                                 f"got {len(fields)}")
+            eo = wanted.get(fields[0])
+            if eo is None:
+                out.append(line)
+                continue
+            seen.add(fields[0])
+            sep = "\t" if "\t" in body else " "
+            out.append(sep.join([fields[0]] + _camera_fields(eo, len(fields) == len(FIELDS_FULL))) + end)
+        missing = [pid for pid in wanted if pid not in seen]
+        if missing:
+            raise SceneError(f"{template}: no camera line of photo {_quote(missing[0])}"
+                             f"{f' (and {len(missing) - 1} more)' if len(missing) > 1 else ''} to write the refined "
+                             "orientation into")
+        text = "".join(out)
+    _write_atomic(path, text)
+    return path
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """``text`` (UTF-8) to ``path`` through a temporary file beside it, fsynced and renamed."""
+    tmp = path.parent / f".{path.name}.tmp-{socket.gethostname()}-{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise write_error(path, exc) from exc
