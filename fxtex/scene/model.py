@@ -91,6 +91,10 @@ class Scene:
     #: the city model as read (CityJSON/CityGML reader's document), for the writers that give it
     #: back textured; None for mesh formats
     source_model: Any = None
+    #: where the photos' orientations come from when not the loaded ones: the report.json record
+    #: fxtex.registration.apply puts here ({"enabled", "source", "seconds", "photos_refused",
+    #: "photos": {PhotoID: PhotoRegistration.as_dict() less the id}}); None = as loaded
+    registration: dict | None = None
 
     @cached_property
     def facades(self) -> list:
