@@ -495,9 +495,10 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
         for pid, n in e["texels_by_photo"].items():
             supplied[pid] = supplied.get(pid, 0) + n
             used_by[pid] = used_by.get(pid, 0) + 1
+    registration, per_photo = registration_report(result.scene)
     photos = [{"id": p.id, "facades_visible": int(p.facades_visible), "facades_served": int(p.facades_served),
                "facades_used": used_by.get(p.id, 0), "texels_supplied": supplied.get(p.id, 0),
-               "seconds": float(p.seconds)} for p in photo_reports]
+               "seconds": float(p.seconds), "registration": per_photo.get(p.id)} for p in photo_reports]
     baked = [e for e in facades if e["baked"]]
     texels = sum(e["polygon_texels"] for e in baked)
     covered = sum(e["covered_texels"] for e in baked)
@@ -513,10 +514,25 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
                    "covered_texels": int(covered), "coverage": covered / texels if texels else 0.0,
                    "photos": len(photo_reports), "atlas_pages": len(lay.page_sizes)},
         "timings": {k: float(v) for k, v in result.timings.items()},
+        "registration": registration,
         "facades": facades,
         "photos": photos,
         "skipped": [dict(s) for s in skipped],
     }
+
+
+#: report.json's "registration" of a scene whose orientations are the loaded ones
+NO_REGISTRATION = {"enabled": False, "source": "off", "exterior": None, "seconds": 0.0, "photos_refused": []}
+
+
+def registration_report(scene) -> tuple[dict, dict]:
+    """report.json's top-level "registration" ({"enabled", "source": "fit" | "file:<name>" | "off",
+    "exterior", "seconds", "photos_refused"}) and {PhotoID: the photo record's "registration"
+    (PhotoRegistration.as_dict() less the id)} from ``scene.registration`` (fxtex.registration.apply)."""
+    record = getattr(scene, "registration", None) or {}
+    top = {k: record.get(k, v) for k, v in NO_REGISTRATION.items()}
+    top["photos_refused"] = list(top["photos_refused"])
+    return top, dict(record.get("photos") or {})
 
 
 def fxtex_version() -> str:
