@@ -164,6 +164,7 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
             content = report_from_entries(result, facade_entries, photos, sorted(skipped.values(), key=lambda s: s["photo"]))
             content["chunks"] = {"n": len(plan.chunks), "hashes": [plan.digest(c.k) for c in plan.chunks],
                                  "facades": [len(c.facades) for c in plan.chunks],
+                                 "buildings": [[int(b) for b in c.buildings] for c in plan.chunks],
                                  "photos": [len(p) for p in plan.chunk_photos]}
             content["warnings"] = list(plan.scene.warnings)     # the skipped photos are in "skipped"
             write_report(tmp, content)

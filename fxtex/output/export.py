@@ -507,6 +507,10 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
         "fxtex_version": fxtex_version(),
         "settings": dataclasses.asdict(result.settings),
         "local_origin": [float(x) for x in np.asarray(result.scene.origin, np.float64)],
+        # the CRS and each building's identity: what `fxtex tiles OUT` needs of the scene (fxtex.output.tiles)
+        "crs": result.scene.crs,
+        "buildings": [{"name": b.name, "id": b.object_id, "attributes": dict(b.attributes)}
+                      for b in result.scene.buildings],
         "files": {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
                   "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
                             for k, (w, h) in enumerate(lay.page_sizes)]},
