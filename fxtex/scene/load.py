@@ -169,10 +169,11 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
     toml_path = path / SCENE_FILE if path.is_dir() else path
     root = toml_path.parent
     doc = _Toml(toml_path)
-    doc.check_keys(None, doc.data, ("buildings", "sensors", "exterior", "bake"))
+    doc.check_keys(None, doc.data, ("buildings", "sensors", "exterior", "bake", "crs"))
+    crs = _crs_of(doc)
 
     buildings_t = doc.table("buildings")
-    doc.check_keys("buildings", buildings_t, ("path",))
+    doc.check_keys("buildings", buildings_t, ("path", "lod"))
     exterior_t = doc.table("exterior")
     doc.check_keys("exterior", exterior_t, ("path",))
     bake_t = doc.table("bake", required=False)
@@ -186,10 +187,13 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
     warnings: list[str] = []
 
     # Buildings: fxtex.formats.mesh validates them (file:line on degenerate faces etc.).
-    from .formats.mesh import read_buildings
+    from .formats.mesh import read_model
 
     buildings_path = doc.existing_file(root, "buildings", buildings_t, "path")
-    buildings = read_buildings(buildings_path)
+    lod = buildings_t.get("lod")              # city models: which LOD ("2.2"); default the highest LOD2
+    if lod is not None and (not isinstance(lod, (str, int, float)) or isinstance(lod, bool)):
+        raise doc.error("buildings", "lod", f"lod must be a string such as \"2.2\", got {lod!r}")
+    buildings, city_model = read_model(buildings_path, None if lod is None else str(lod))
     if not buildings:
         raise SceneError(f"{buildings_path}: no buildings")
 
@@ -289,7 +293,36 @@ def load_scene(path: str | Path, *, skip_unusable_photos: bool = False) -> Scene
     return Scene(buildings=buildings, sensors=sensors, photos=photos, origin=local_origin(buildings),
                  settings=settings, root=root, warnings=warnings,
                  files={"scene": toml_path, "buildings": buildings_path, "exterior": exterior_path},
-                 skipped=skipped_photos)
+                 skipped=skipped_photos, crs=crs or getattr(city_model, "crs", None), source_model=city_model)
+
+
+def _crs_of(doc: _Toml) -> str | None:
+    """scene.toml's [crs] (``epsg = 25832`` or ``definition = "EPSG:25832"``, any string pyproj
+    reads: EPSG code, WKT, PROJ) as the string Scene.crs keeps; None without [crs]. SceneError
+    naming the line for an unknown CRS or one in degrees (the buildings are in projected metres)."""
+    crs_t = doc.table("crs", required=False)
+    if not crs_t:
+        return None
+    doc.check_keys("crs", crs_t, ("epsg", "definition"))
+    if len(crs_t) != 1:
+        raise doc.error(None, "crs", "[crs] takes one of epsg = CODE or definition = \"...\", not both")
+    key, value = next(iter(crs_t.items()))
+    if key == "epsg":
+        if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
+            raise doc.error("crs", key, f"[crs] epsg must be a positive whole number (25832), got {value!r}")
+        text = f"EPSG:{value}"
+    else:
+        text = doc.string("crs", crs_t, key).strip()
+    import pyproj     # here: only scenes with a [crs] pay for importing it
+
+    try:
+        parsed = pyproj.CRS.from_user_input(text)
+    except pyproj.exceptions.CRSError as exc:
+        raise doc.error("crs", key, f"unknown coordinate reference system {text!r} ({exc})") from None
+    if parsed.is_geographic:
+        raise doc.error("crs", key, f"{text!r} is geographic (degrees); the buildings are in projected metres: "
+                                    "give their projected CRS (e.g. a UTM zone)")
+    return text
 
 
 def _expected_image(root: Path, sensors_t: list, photo_id: str) -> str:
