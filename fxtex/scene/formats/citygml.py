@@ -1,0 +1,669 @@
+"""CityGML 1.0, 2.0 and 3.0 buildings: ``read_citygml(path, lod=None)``.
+
+One ``Building`` per bldg:Building and per bldg:BuildingPart that has geometry at the chosen LOD
+(a part is its own building; its parent keeps only its own polygons). Geometry: lod<k>Solid
+(exterior shell), lod<k>MultiSurface and the boundedBy (3.0: boundary) thematic surfaces' lod<k>
+MultiSurface (WallSurface, RoofSurface, GroundSurface, ClosureSurface, OuterCeilingSurface,
+OuterFloorSurface; openings' Window/Door), through gml:MultiSurface, CompositeSurface, Shell,
+OrientableSurface, Polygon and Triangle, gml:posList / gml:pos / gml:coordinates with srsDimension 3.
+A polygon reached twice (a solid's xlink:href to a boundedBy polygon, or two copies of the same
+rings) is one surface, its semantic the thematic surface's. Installations, rooms and furniture
+are not read. LOD: ``lod`` ("2", or CityJSON-style "2.2", read as CityGML LOD 2) or by default
+LOD 2 where an object has it, else its highest LOD.
+
+Streamed (lxml iterparse, each top-level building cleared once read): memory grows with the
+buildings' geometry (numpy arrays), not with the XML. Hardened: no network, no DTD loading,
+entities never expanded (a DTD declaring entities is refused), libxml2's limits kept (no
+huge_tree: a text node <= 10 MB, nesting <= 256). An xlink:href to a polygon outside its building
+is resolved by a second pass over the file for those ids only. gzip input is read as is.
+
+Every triangle keeps its polygon (``Building.surfaces``: SourceSurface(id = the polygon's gml:id,
+semantic, the thematic surface's gml:id)); a polygon without gml:id gets "<object id>_poly<k>"
+(k-th polygon without id of that object, document order), a ring without gml:id
+"<polygon id>_ring<j>" (j = 0 exterior, then the interiors): ``CityGMLModel`` keeps them so that
+fxtex.output.citygml writes them into the textured copy. Errors: SceneError "path:line: message".
+"""
+from __future__ import annotations
+
+import gzip
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+from lxml import etree
+
+from ...errors import SceneError
+from ..building import Building, SourceSurface
+from .mesh import MAX_COORDINATE_M
+from .polygons import triangulate_polygons
+
+GML_NAMESPACES = ("http://www.opengis.net/gml", "http://www.opengis.net/gml/3.2")
+XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+VERSIONS = ("1.0", "2.0", "3.0")
+CORE_NS = {v: f"http://www.opengis.net/citygml/{v}" for v in VERSIONS}
+BLDG_NS = {v: f"http://www.opengis.net/citygml/building/{v}" for v in VERSIONS}
+APP_NS = {v: f"http://www.opengis.net/citygml/appearance/{v}" for v in VERSIONS}
+_CITYGML_NS = re.compile(r"^http://www\.opengis\.net/citygml/(?:[a-zA-Z]+/)?([123]\.0)$")
+
+OBJECT_TAGS = tuple(f"{{{BLDG_NS[v]}}}{name}" for v in VERSIONS for name in ("Building", "BuildingPart"))
+POLYGON_TAGS = tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES for name in ("Polygon", "Triangle"))
+RING_TAGS = tuple(f"{{{ns}}}LinearRing" for ns in GML_NAMESPACES)
+GML_ID = tuple(f"{{{ns}}}id" for ns in GML_NAMESPACES)
+#: the CityModel's members, cleared once read (with the buildings: bounded memory)
+MEMBER_TAGS = tuple([f"{{{CORE_NS[v]}}}cityObjectMember" for v in VERSIONS] + [f"{{{CORE_NS['3.0']}}}appearanceMember"]
+                    + [f"{{{APP_NS[v]}}}appearanceMember" for v in VERSIONS[:2]]
+                    + [f"{{{ns}}}featureMember" for ns in GML_NAMESPACES])
+ENVELOPE_TAGS = tuple(f"{{{ns}}}Envelope" for ns in GML_NAMESPACES)
+
+SEMANTIC_TYPES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface", "OuterCeilingSurface",
+                  "OuterFloorSurface", "Window", "Door")
+_LOD_PROPERTY = re.compile(r"^lod([0-4])(Solid|MultiSurface|Geometry)$")
+#: geometry elements walked down to their polygons (Solid: its exterior shell only)
+_GEOMETRY_CONTAINERS = {"MultiSurface", "CompositeSurface", "Shell", "surfaceMember", "surfaceMembers",
+                        "exterior", "baseSurface", "OrientableSurface", "Solid", "TriangulatedSurface",
+                        "patches", "trianglePatches", "CompositeSolid", "solidMember"}
+_INT_ATTRIBUTES = {"yearOfConstruction", "yearOfDemolition", "storeysAboveGround", "storeysBelowGround"}
+_FLOAT_ATTRIBUTES = {"measuredHeight"}
+_TEXT_ATTRIBUTES = {"class", "function", "usage", "roofType", "storeyHeightsAboveGround",
+                    "storeyHeightsBelowGround", "name", "description", "creationDate", "terminationDate"}
+_GENERIC = {"stringAttribute": str, "intAttribute": int, "doubleAttribute": float, "dateAttribute": str,
+            "uriAttribute": str, "measureAttribute": float, "StringAttribute": str, "IntAttribute": int,
+            "DoubleAttribute": float, "DateAttribute": str, "UriAttribute": str, "MeasureAttribute": float,
+            "CodeAttribute": str}
+
+
+@dataclass
+class PolygonRings:
+    """The rings of one building's polygons as written, for the writer (fxtex.output.citygml).
+
+    corners (K,) int64 building-vertex index of every ring point (rings open: a ring's closing
+    point, equal to its first, is not repeated); ring_sizes (R,) points per ring; poly_rings (P,)
+    rings per polygon (exterior first), P = len(Building.surfaces); ring_ids (R,) each ring's
+    gml:id (generated where the file has none); ring_closed (R,) bool: the file repeats the first
+    point at the end (the texture coordinates then repeat it too)."""
+
+    corners: np.ndarray
+    ring_sizes: np.ndarray
+    poly_rings: np.ndarray
+    ring_ids: list[str]
+    ring_closed: np.ndarray
+
+
+@dataclass
+class CityGMLModel:
+    """The CityGML document as read (``Scene.source_model``): what the writer needs to stream it
+    again, never the XML tree. rings[i] belongs to buildings[i] of the same read.
+
+    generated_polygon_ids : {(object ordinal, k): id} for the k-th polygon without gml:id of the
+        object (Building/BuildingPart start tags counted in document order from 0) that was read;
+    generated_ring_ids : {(polygon id, j): id} for the j-th ring of a polygon, without gml:id."""
+
+    path: Path
+    version: str
+    crs: str | None
+    lod: int | None
+    gzip: bool
+    size: int
+    mtime_ns: int
+    rings: list[PolygonRings] = field(default_factory=list)
+    generated_polygon_ids: dict[tuple[int, int], str] = field(default_factory=dict)
+    generated_ring_ids: dict[tuple[str, int], str] = field(default_factory=dict)
+    lods_found: list[str] = field(default_factory=list)
+    format: str = "CityGML"
+
+    def polygons(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(corners, ring_sizes, poly_rings) of building i (fxtex.scene.formats.polygons layout)."""
+        r = self.rings[i]
+        return r.corners, r.ring_sizes, r.poly_rings
+
+
+class CityGMLRead(NamedTuple):
+    buildings: list[Building]
+    crs: str | None
+    model: CityGMLModel
+
+
+def read_citygml(path: str | Path, lod: str | int | None = None) -> CityGMLRead:
+    """Read the buildings of a CityGML file (module docstring). Returns (buildings in document
+    order, vertices float64 world metres as written; crs "EPSG:xxxx" or None; CityGMLModel).
+    SceneError "path:line: message" for malformed XML, a ring of fewer than 3 points, an
+    xlink:href to nothing, an unknown srsName form, non-numeric or non-3D coordinates."""
+    path = Path(path)
+    want = _parse_lod(path, lod)
+    try:
+        st = path.stat()
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read: {e.strerror or e}") from e
+    reader = _Reader(path, want)
+    reader.run()
+    if not reader.version:
+        raise SceneError(f"{path}: no CityGML bldg:Building or bldg:BuildingPart found")
+    reader.resolve_pending()
+    reader.compact()
+    if not reader.buildings:
+        found = ", ".join(sorted(reader.lods_found)) or "none"
+        raise SceneError(f"{path}: no building has LOD {want} geometry (LODs found: {found})" if want is not None
+                         else f"{path}: no building has surface geometry")
+    model = CityGMLModel(path, reader.version, reader.crs, want, reader.gzip, st.st_size, st.st_mtime_ns,
+                         reader.rings, reader.gen_poly, reader.gen_ring, sorted(reader.lods_found))
+    return CityGMLRead(reader.buildings, reader.crs, model)
+
+
+def is_citygml(head: bytes) -> bool:
+    """Whether the first bytes of a file (decompressed) look like CityGML (an XML document naming
+    a CityGML namespace), for the content-based format choice."""
+    return head.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(b"<") and b"www.opengis.net/citygml/" in head
+
+
+def open_source(path: Path):
+    """A binary stream of the file, decompressed when it is gzip (by its magic number)."""
+    f = open(path, "rb")
+    if f.read(2) == b"\x1f\x8b":
+        f.seek(0)
+        return gzip.GzipFile(fileobj=f, mode="rb"), True
+    f.seek(0)
+    return f, False
+
+
+def parse_crs(name: str) -> str | None:
+    """"EPSG:xxxx" (compound "EPSG:h+v") of an srsName in the EPSG:, urn:ogc:def:crs and
+    opengis.net/def/crs forms; None for a form not known."""
+    s = name.strip()
+    m = re.fullmatch(r"(?i)epsg:(\d+)", s) or re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs:epsg:[\d.]*:(\d+)", s) \
+        or re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s) \
+        or re.fullmatch(r"(?i)https?://www\.opengis\.net/gml/srs/epsg\.xml#(\d+)", s)
+    if m:
+        return f"EPSG:{m.group(1)}"
+    m = re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs,crs:epsg:[\d.]*:(\d+),crs:epsg:[\d.]*:(\d+)", s)
+    if m:
+        return f"EPSG:{m.group(1)}+{m.group(2)}"
+    m = re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs-compound\?1=https?://www\.opengis\.net/def/crs/epsg/"
+                     r"[\d.]+/(\d+)&(?:amp;)?2=https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s)
+    if m:
+        return f"EPSG:{m.group(1)}+{m.group(2)}"
+    return None
+
+
+def _parse_lod(path: Path, lod) -> int | None:
+    if lod is None:
+        return None
+    m = re.fullmatch(r"\s*([0-4])(?:\.[0-3])?\s*", str(lod))
+    if not m or m.group(1) == "0":
+        raise SceneError(f"{path}: lod {lod!r}: expected a CityGML LOD 1 to 4 (\"2\", or \"2.2\" read as 2)")
+    return int(m.group(1))
+
+
+def _local(tag) -> str:
+    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+
+
+def _gml_id(el) -> str | None:
+    return el.get(GML_ID[0]) or el.get(GML_ID[1])
+
+
+class _Poly:
+    """One polygon as read: id, semantic, line, and per ring (id or None, tokens)."""
+
+    __slots__ = ("id", "semantic", "semantic_id", "line", "rings")
+
+    def __init__(self, pid, semantic, semantic_id, line, rings):
+        self.id, self.semantic, self.semantic_id, self.line, self.rings = pid, semantic, semantic_id, line, rings
+
+
+class _Pending:
+    """An xlink:href to a polygon outside its building: resolved by the second pass."""
+
+    __slots__ = ("ref", "semantic", "semantic_id", "line")
+
+    def __init__(self, ref, semantic, semantic_id, line):
+        self.ref, self.semantic, self.semantic_id, self.line = ref, semantic, semantic_id, line
+
+
+class _Reader:
+    def __init__(self, path: Path, want: int | None):
+        self.path, self.want = path, want
+        self.version: str | None = None
+        self.crs: str | None = None
+        self.crs_line = 0
+        self.gzip = False
+        self.ordinal = 0                     # Building/BuildingPart elements seen, document order
+        self.objects: list[tuple] = []       # (oid, line, attributes, [ _Poly | _Pending ], ordinal)
+        self.buildings: list[Building] = []
+        self.rings: list[PolygonRings] = []
+        self.gen_poly: dict[tuple[int, int], str] = {}
+        self.gen_ring: dict[tuple[str, int], str] = {}
+        self.lods_found: set[str] = set()
+
+    # ------------------------------------------------------------------ the streamed pass
+    def run(self) -> None:
+        f, self.gzip = open_source(self.path)
+        tags = OBJECT_TAGS + MEMBER_TAGS + ENVELOPE_TAGS
+        try:
+            with f:
+                ctx = etree.iterparse(f, events=("end",), tag=tags, resolve_entities=False, no_network=True,
+                                      load_dtd=False, huge_tree=False, remove_comments=True)
+                checked = False
+                for _, el in ctx:
+                    if not checked:
+                        self._check_dtd(el)
+                        checked = True
+                    tag = el.tag
+                    if tag in ENVELOPE_TAGS:
+                        if el.get("srsName") and el.getparent() is not None and \
+                                el.getparent().getparent() is not None and el.getparent().getparent().getparent() is None:
+                            self._srs(el.get("srsName"), el.sourceline)   # the CityModel's envelope
+                        continue
+                    if tag in OBJECT_TAGS:
+                        if next(el.iterancestors(*OBJECT_TAGS), None) is not None:
+                            continue                 # a part: read with its building
+                        self._top_object(el)
+                    _release(el)
+        except etree.XMLSyntaxError as e:
+            line = e.lineno or (e.position[0] if e.position else 0)
+            raise SceneError(f"{self.path}:{line}: malformed XML: {e.msg}") from None
+        except (OSError, EOFError, gzip.BadGzipFile) as e:
+            raise SceneError(f"{self.path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+
+    def _check_dtd(self, el) -> None:
+        dtd = el.getroottree().docinfo.internalDTD
+        if dtd is not None and any(True for _ in dtd.iterentities()):
+            raise SceneError(f"{self.path}:1: the document type declares entities: refused (entities are never expanded)")
+
+    def _srs(self, name: str, line: int) -> None:
+        crs = parse_crs(name)
+        if crs is None:
+            raise SceneError(f"{self.path}:{line}: unknown srsName {name[:80]!r} (expected EPSG:code, "
+                             "urn:ogc:def:crs:EPSG::code or http://www.opengis.net/def/crs/EPSG/0/code)")
+        if self.crs is None:
+            _known_crs(self.path, line, name, crs)
+            self.crs, self.crs_line = crs, line
+        elif crs != self.crs:
+            raise SceneError(f"{self.path}:{line}: srsName {name[:80]!r} ({crs}) differs from {self.crs} "
+                             f"(line {self.crs_line}): one file, one coordinate reference system")
+
+    def _top_object(self, top) -> None:
+        version = _CITYGML_NS.match(top.tag[1:].split("}", 1)[0]).group(1)
+        if self.version is None:
+            self.version = version
+        elif version != self.version:
+            raise SceneError(f"{self.path}:{top.sourceline}: CityGML {version} building in a CityGML {self.version} file")
+        ids = {}
+        for e in top.iter():
+            gid = _gml_id(e)
+            if gid is not None:
+                ids[gid] = e
+        objects = [top] + list(top.iterdescendants(*OBJECT_TAGS))
+        ordinal = {o: self.ordinal + k for k, o in enumerate(objects)}
+        self.ordinal += len(objects)
+        oids = {}
+        for o in objects:
+            oids[o] = _gml_id(o) or f"fxtex_object{ordinal[o]}"
+        # generated polygon ids: k-th polygon without gml:id of its innermost object
+        gen: dict[Any, str] = {}
+        counts: dict[Any, int] = {}
+        for p in top.iter(*POLYGON_TAGS):
+            if _gml_id(p) is None:
+                o = p if p.tag in OBJECT_TAGS else next(p.iterancestors(*OBJECT_TAGS))
+                k = counts.get(o, 0)
+                counts[o] = k + 1
+                pid = f"{oids[o]}_poly{k}"
+                while pid in ids:                   # never an id the building already uses
+                    pid += "_"
+                gen[p] = pid
+                ids[pid] = p
+                self.gen_poly[(ordinal[o], k)] = pid
+        for o in objects:
+            self._object(o, oids[o], ids, gen)
+
+    def _object(self, obj, oid: str, ids: dict, gen: dict) -> None:
+        props = [c for c in obj if isinstance(c.tag, str)]
+        found: dict[int, list] = {}
+        for c in props:
+            name = _local(c.tag)
+            m = _LOD_PROPERTY.match(name)
+            if m:
+                found.setdefault(int(m.group(1)), []).append((c, None, None))
+            elif name in ("boundedBy", "boundary") and not c.tag.startswith("{http://www.opengis.net/gml"):
+                for ts in c:
+                    self._thematic(ts, found)
+            elif name == "boundedBy":                   # gml:boundedBy: the object's envelope
+                for env in c:
+                    if env.get("srsName"):
+                        self._srs(env.get("srsName"), env.sourceline)
+        self.lods_found.update(str(k) for k in found if k > 0)
+        lods = [k for k in found if k > 0]
+        if not lods:
+            return
+        k = self.want if self.want is not None else (2 if 2 in lods else max(lods))
+        if k not in found:
+            return
+        polys: list = []
+        seen: dict[str, int] = {}
+        for prop, sem, sem_id in found[k]:
+            for child in prop:
+                if isinstance(child.tag, str):
+                    self._surfaces(child, sem, sem_id, ids, gen, polys, seen)
+            if prop.get(XLINK_HREF):
+                self._surfaces(prop, sem, sem_id, ids, gen, polys, seen)
+        attributes = _attributes(props)
+        self.objects.append((oid, obj.sourceline, attributes, polys))
+        self.buildings.append(None)          # placeholder: finished now or after the second pass
+        self.rings.append(None)
+        if not any(isinstance(p, _Pending) for p in polys):
+            self._finish(len(self.objects) - 1)
+
+    def _thematic(self, ts, found) -> None:
+        name = _local(ts.tag)
+        if name not in SEMANTIC_TYPES:
+            return
+        sid = _gml_id(ts)
+        for p in ts:
+            pname = _local(p.tag)
+            m = _LOD_PROPERTY.match(pname)
+            if m:
+                found.setdefault(int(m.group(1)), []).append((p, name, sid))
+            elif pname == "opening":
+                for op in p:
+                    self._thematic(op, found)
+
+    def _surfaces(self, el, sem, sem_id, ids, gen, polys, seen, depth=0) -> None:
+        if depth > 64:
+            raise SceneError(f"{self.path}:{el.sourceline}: geometry nested over 64 levels (an xlink:href cycle?)")
+        ref = el.get(XLINK_HREF)
+        if ref is not None and len(el) == 0:
+            target = ids.get(ref[1:] if ref.startswith("#") else ref)
+            if target is None:
+                pid = ref[1:] if ref.startswith("#") else ref
+                if pid in seen:
+                    return
+                seen[pid] = len(polys)
+                polys.append(_Pending(pid, sem, sem_id, el.sourceline))
+                return
+            el = target
+        tag = el.tag
+        if tag in POLYGON_TAGS:
+            pid = _gml_id(el) or gen[el]
+            if pid in seen:
+                prev = polys[seen[pid]]
+                if prev.semantic is None and sem is not None:
+                    prev.semantic, prev.semantic_id = sem, sem_id
+                return
+            seen[pid] = len(polys)
+            polys.append(_Poly(pid, sem, sem_id, el.sourceline, self._rings(el, pid)))
+            if el.get("srsName"):
+                self._srs(el.get("srsName"), el.sourceline)
+            return
+        name = _local(tag)
+        if name not in _GEOMETRY_CONTAINERS:
+            if name in ("Surface", "PolygonPatch"):
+                raise SceneError(f"{self.path}:{el.sourceline}: gml:{name} is not supported (use gml:Polygon)")
+            return                                    # curves, points, implicit geometry: no surfaces
+        if el.get("srsName"):
+            self._srs(el.get("srsName"), el.sourceline)
+        for c in el:
+            if not isinstance(c.tag, str) or (name == "Solid" and _local(c.tag) == "interior"):
+                continue
+            self._surfaces(c, sem, sem_id, ids, gen, polys, seen, depth + 1)
+
+    def _rings(self, poly, pid: str) -> list:
+        rings = []
+        for b in poly:
+            bname = _local(b.tag)
+            if bname not in ("exterior", "interior", "outerBoundaryIs", "innerBoundaryIs"):
+                continue
+            for r in b:
+                if r.tag not in RING_TAGS:
+                    if isinstance(r.tag, str):
+                        raise SceneError(f"{self.path}:{r.sourceline}: polygon {pid}: a gml:{_local(r.tag)} boundary "
+                                         "is not supported (expected gml:LinearRing)")
+                    continue
+                j = len(rings)
+                rid = _gml_id(r)
+                if rid is None:
+                    rid = f"{pid}_ring{j}"
+                    self.gen_ring[(pid, j)] = rid
+                rings.append((rid, r.sourceline, self._positions(r, pid)))
+        if not rings:
+            raise SceneError(f"{self.path}:{poly.sourceline}: polygon {pid} has no gml:exterior ring")
+        return rings
+
+    def _positions(self, ring, pid: str) -> list[str]:
+        tokens: list[str] = []
+        for c in ring:
+            name = _local(c.tag)
+            if name == "posList":
+                t = (c.text or "").split()
+                dim = c.get("srsDimension") or _inherited(c, "srsDimension") or "3"
+            elif name == "pos":
+                t = (c.text or "").split()
+                dim = str(len(t))
+            elif name == "coordinates":
+                cs, ts = c.get("cs", ","), c.get("ts", " ")
+                t = [v for p in (c.text or "").strip().split(ts) if p.strip() for v in p.strip().split(cs)]
+                dim = "3"
+            elif isinstance(c.tag, str) and name not in ("name", "description"):
+                raise SceneError(f"{self.path}:{c.sourceline}: polygon {pid}: gml:{name} in a LinearRing is not supported")
+            else:
+                continue
+            if dim != "3":
+                raise SceneError(f"{self.path}:{c.sourceline}: polygon {pid}: {dim}-dimensional coordinates "
+                                 "(LOD2 buildings need x y z: srsDimension 3)")
+            if len(t) % 3:
+                raise SceneError(f"{self.path}:{c.sourceline}: polygon {pid}: {len(t)} numbers, not a multiple of 3")
+            tokens += t
+        return tokens
+
+    # ------------------------------------------------------------------ second pass and building
+    def resolve_pending(self) -> None:
+        wanted = {p.ref for _, _, _, polys in self.objects for p in polys if isinstance(p, _Pending)}
+        if not wanted:
+            return
+        found: dict[str, tuple] = {}
+        f, _ = open_source(self.path)
+        with f:
+            for _, el in etree.iterparse(f, events=("end",), tag=POLYGON_TAGS, resolve_entities=False,
+                                         no_network=True, load_dtd=False, huge_tree=False):
+                gid = _gml_id(el)
+                if gid in wanted and gid not in found:
+                    found[gid] = (el.sourceline, self._rings(el, gid))
+                if next(el.iterancestors(*POLYGON_TAGS), None) is None:
+                    _release(el)
+        for i, (oid, line, attributes, polys) in enumerate(self.objects):
+            if self.buildings[i] is not None:
+                continue
+            for j, p in enumerate(polys):
+                if isinstance(p, _Pending):
+                    if p.ref not in found:
+                        raise SceneError(f"{self.path}:{p.line}: building {oid}: xlink:href \"#{p.ref}\" points to "
+                                         "no polygon in the file")
+                    pline, rings = found[p.ref]
+                    polys[j] = _Poly(p.ref, p.semantic, p.semantic_id, pline, rings)
+            self._finish(i)
+
+    def compact(self) -> None:
+        """Leave out the objects whose polygons gave no triangle (all degenerate)."""
+        keep = [i for i, b in enumerate(self.buildings) if b is not False]
+        self.buildings = [self.buildings[i] for i in keep]
+        self.rings = [self.rings[i] for i in keep]
+
+    def _finish(self, i: int) -> None:
+        oid, line, attributes, polys = self.objects[i]
+        self.objects[i] = (oid, line, attributes, ())          # the tokens are no longer needed
+        path = self.path
+        tokens: list[str] = []
+        sizes, ids, lines, poly_rings = [], [], [], []
+        for p in polys:
+            poly_rings.append(len(p.rings))
+            for rid, rline, t in p.rings:
+                tokens += t
+                sizes.append(len(t) // 3)
+                ids.append(rid)
+                lines.append(rline)
+        try:
+            P = np.array(tokens, dtype=np.float64).reshape(-1, 3)
+        except ValueError:
+            for rid, rline, t in (r for p in polys for r in p.rings):
+                try:
+                    np.array(t, dtype=np.float64)
+                except ValueError:
+                    raise SceneError(f"{path}:{rline}: ring {rid}: not a number in its coordinates") from None
+            raise
+        sizes = np.array(sizes, np.int64)
+        if not np.isfinite(P).all() or (len(P) and np.abs(P).max() > MAX_COORDINATE_M):
+            bad = int(np.flatnonzero(~(np.abs(P) <= MAX_COORDINATE_M).all(axis=1))[0])
+            r = int(np.searchsorted(np.cumsum(sizes), bad, side="right"))
+            raise SceneError(f"{path}:{lines[r]}: ring {ids[r]}: coordinate not finite or beyond +-{MAX_COORDINATE_M:g} m")
+        start = np.r_[0, np.cumsum(sizes)[:-1]].astype(np.int64)
+        last = start + sizes - 1
+        ok = sizes > 1
+        closed = np.zeros(len(sizes), bool)
+        closed[ok] = (P[start[ok]] == P[last[ok]]).all(axis=1)
+        open_sizes = sizes - closed
+        short = np.flatnonzero(open_sizes < 3)
+        if len(short):
+            r = int(short[0])
+            raise SceneError(f"{path}:{lines[r]}: ring {ids[r]} of building {oid} has {int(open_sizes[r])} "
+                             "distinct points (need at least 3)")
+        keep = np.ones(len(P), bool)
+        keep[last[closed]] = False
+        P = P[keep]
+        # one vertex per distinct coordinate triple, in order of first appearance
+        uniq, first, inv = np.unique(P, axis=0, return_index=True, return_inverse=True)
+        order = np.argsort(first, kind="stable")
+        rank = np.empty(len(order), np.int64)
+        rank[order] = np.arange(len(order))
+        vertices, corners = uniq[order], rank[inv.reshape(-1)]
+        poly_rings = np.array(poly_rings, np.int64)
+        # the same rings twice (a solid beside its boundedBy copies): one surface, the semantic one
+        ring_start = np.r_[0, np.cumsum(open_sizes)[:-1]]
+        first_ring = np.r_[0, np.cumsum(poly_rings)[:-1]]
+        keys: dict[tuple, int] = {}
+        drop = np.zeros(len(polys), bool)
+        for k, p in enumerate(polys):
+            r0, nr = int(first_ring[k]), int(poly_rings[k])
+            c0, c1 = int(ring_start[r0]), int(ring_start[r0 + nr - 1] + open_sizes[r0 + nr - 1])
+            key = (nr, tuple(sorted(corners[c0:c1].tolist())))
+            if key in keys:
+                other = polys[keys[key]]
+                if other.semantic is None and p.semantic is not None:
+                    drop[keys[key]] = True
+                    keys[key] = k
+                else:
+                    drop[k] = True
+            else:
+                keys[key] = k
+        if drop.any():
+            ring_keep = np.repeat(~drop, poly_rings)
+            corner_keep = np.repeat(ring_keep, open_sizes)
+            polys = [p for k, p in enumerate(polys) if not drop[k]]
+            corners, open_sizes = corners[corner_keep], open_sizes[ring_keep]
+            ids = [r for r, k in zip(ids, ring_keep) if k]
+            closed = closed[ring_keep]
+            poly_rings = poly_rings[~drop]
+            used = np.unique(corners)
+            remap = np.full(len(vertices), -1, np.int64)
+            remap[used] = np.arange(len(used))
+            vertices, corners = vertices[used], remap[corners]
+        plines = np.array([p.line for p in polys], np.int64)
+        tri, tri_poly, _ = triangulate_polygons(
+            vertices, corners, open_sizes, poly_rings,
+            describe=lambda q: f"{path}:{plines[q]}: building {oid}: polygon {polys[q].id}")
+        if len(tri) == 0:
+            self.buildings[i] = False
+            return
+        self.buildings[i] = Building(
+            name=oid, vertices=vertices, faces=tri, source=f"{path.name}:{line}: building {oid}",
+            face_lines=plines[tri_poly], object_id=oid, attributes=attributes,
+            surfaces=tuple(SourceSurface(p.id, p.semantic, p.semantic_id) for p in polys), face_surface=tri_poly)
+        self.rings[i] = PolygonRings(corners, open_sizes, poly_rings, ids, closed)
+
+
+def _known_crs(path: Path, line: int, name: str, crs: str) -> None:
+    """SceneError unless pyproj knows the EPSG code(s) of ``crs``."""
+    import pyproj    # function-local: ~0.1 s to import, only for files that name a CRS
+
+    try:
+        pyproj.CRS.from_user_input(crs)
+    except pyproj.exceptions.CRSError:
+        raise SceneError(f"{path}:{line}: srsName {name[:80]!r}: {crs} is not a known coordinate reference system") from None
+
+
+def _release(el) -> None:
+    """Free a read element and its already read previous siblings (lxml keeps them otherwise)."""
+    el.clear(keep_tail=True)
+    node = el
+    while node is not None:
+        parent = node.getparent()
+        if parent is None:
+            break
+        while node.getprevious() is not None:
+            del parent[0]
+        node = parent
+
+
+def _inherited(el, attr: str) -> str | None:
+    for a in el.iterancestors():
+        v = a.get(attr)
+        if v is not None:
+            return v
+    return None
+
+
+def _attributes(props) -> dict:
+    """The object's attributes (JSON types): bldg properties by local name, generic attributes by
+    their name (a generic attribute set as a nested object); a repeated name becomes a list."""
+    out: dict[str, Any] = {}
+
+    def put(key, value):
+        if key in out:
+            out[key] = out[key] + [value] if isinstance(out[key], list) else [out[key], value]
+        else:
+            out[key] = value
+
+    def generic(el, into):
+        name = _local(el.tag)
+        if name == "genericAttribute":                    # CityGML 3.0 wrapper
+            for c in el:
+                if isinstance(c.tag, str):
+                    generic(c, into)
+            return
+        kind = _GENERIC.get(name)
+        key = el.get("name")
+        if key is None:
+            key = next((c.text for c in el if _local(c.tag) == "name"), None)
+        if name in ("genericAttributeSet", "GenericAttributeSet"):
+            sub: dict = {}
+            for c in el:
+                if isinstance(c.tag, str) and _local(c.tag) not in ("name", "codeSpace"):
+                    generic(c, sub)
+            into[key or name] = sub
+            return
+        if kind is None or key is None:
+            return
+        text = next((c.text for c in el if _local(c.tag) == "value"), None)
+        into_key = key.strip()
+        try:
+            value = kind(text.strip()) if text is not None else None
+        except ValueError:
+            value = text.strip()
+        if into is out:
+            put(into_key, value)
+        else:
+            into[into_key] = value
+
+    for c in props:
+        name = _local(c.tag)
+        if name in _GENERIC or name in ("genericAttributeSet", "genericAttribute"):
+            generic(c, out)
+        elif name in _INT_ATTRIBUTES or name in _FLOAT_ATTRIBUTES or name in _TEXT_ATTRIBUTES:
+            text = (c.text or "").strip()
+            if not text:
+                continue
+            try:
+                value = int(text) if name in _INT_ATTRIBUTES else float(text) if name in _FLOAT_ATTRIBUTES else text
+            except ValueError:
+                value = text
+            put(name, value)
+    return out
