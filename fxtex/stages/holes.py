@@ -1,0 +1,383 @@
+"""What the delivered model shows where no photo supplied a texel (issue 15): the hole policies,
+applied to one facade's texture (its RGBA, which texels a photo supplied, its polygon mask), numpy.
+
+    fill      nothing is done here: the atlas's pull-push (atlas.fill_chart) gives every hole a
+              smooth blend of the nearest seen colours and alpha stays 0 (the bake before issue 15,
+              byte for byte)
+    colour    one flat colour per facade: the mean of its seen texels in linear RGB (or a given
+              sRGB colour); alpha 255, so the model is opaque and the colour says "not seen"
+    mask      holes stay alpha 0 and the texels outside the polygon get alpha 255 (RGB by pull-push),
+              so a viewer's alpha test (glTF alphaMode MASK, OBJ map_d) cuts out exactly the holes,
+              never a facade's edge
+    complete  copied from the facade's own seen parts (``complete_facade``): storeys and window
+              columns repeat, so the vertical and horizontal periods of the seen texels are found by
+              masked, normalised autocorrelation and whole cells of that lattice are copied from
+              seen ones; where no period reaches, the dominant 2-D self-similarity offsets (an
+              exemplar method: He & Sun, "Statistics of patch offsets for image completion", 2012)
+              copy texels; what neither reaches is pull-push filled. Alpha 255.
+
+Per texel, the policy's content is a CONTENT_* code and the reason a polygon texel is unseen a
+REASON_* code (``unseen_reasons``); the quality layer (fxtex.output.quality) stores both."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .atlas import EMPTY_CHART_RGB, fill_chart
+from .resample import STATUS_REJECTED, STATUS_TRIMMED
+
+#: how each texel's RGB came about (quality layer, high byte of A)
+CONTENT_PHOTO = 0       # a photo supplied it (or: outside the polygon, nothing to deliver)
+CONTENT_FILL = 1        # pull-push of the seen colours (fill, and what complete's copies do not reach)
+CONTENT_COLOUR = 2      # the facade's flat colour (colour)
+CONTENT_COMPLETED = 3   # copied from a seen texel of the facade's repeated structure (complete)
+CONTENT_HOLE = 4        # transparent in a viewer (mask)
+
+#: why a texel shows what it shows (quality layer, low byte of A)
+REASON_OUTSIDE = 0      # outside the facade polygon (the chart's rectangle around it)
+REASON_SEEN = 1         # a photo supplied it
+REASON_TRIMMED = 2      # unseen: a photo's texel there was removed by NCC border trimming
+REASON_OCCLUDER = 3     # unseen: a photo's texel there was rejected as an unmodelled occluder
+REASON_UNSEEN = 4       # unseen: hidden by the model, off every frame or too grazing in every photo
+
+#: sample statuses (resample STATUS_*) that mean "rejected as an unmodelled occluder"
+OCCLUDER_STATUSES = (STATUS_REJECTED,)
+
+# complete: period search and copying
+#: shortest period looked for, texels (below it, autocorrelation only measures smoothness)
+MIN_PERIOD = 4
+#: a period needs a normalised autocorrelation peak of at least this (copying a texel from a
+#: shift of correlation r errs by 2 (1 - r) of the variance; the mean colour by 1: copies pay
+#: from r > 0.5 on, and the pull-push near a hole's edge does better than the mean) ...
+MIN_NCC = 0.6
+#: ... that rises at least this much above the lowest correlation at shorter shifts (a real
+#: repeat, not the slow decay of a smooth wall)
+MIN_DIP = 0.2
+#: the shortest peak within this share of the best is taken (the fundamental, not a multiple)
+PEAK_SHARE = 0.9
+#: a shift counts only where at least this share of the seen texels overlap seen ones
+MIN_OVERLAP = 0.2
+#: lattice steps tried per axis (copies come from at most this many periods away)
+MAX_STEPS = 8
+#: a vertical step costs this much more than a horizontal one of the same length: ground floors
+#: and attics differ from the storeys between them more often than window columns differ
+VERTICAL_COST = 1.5
+#: the 2-D offset search works on a grid of at most this many texels a side (block means)
+OFFSET_GRID = 256
+#: 2-D offsets kept (strongest first), and the correlation they need: the fallback copies
+#: texels with no repeat along the axes to guide it, so only a near-exact repeat is worth it
+#: (benchmarks/holes.py: at 0.6 it made roofs worse than the pull-push it replaces)
+MAX_OFFSETS = 8
+OFFSET_MIN_NCC = 0.8
+
+
+@dataclass
+class HoleFill:
+    """A facade's texture under a hole policy.
+
+    rgba : (h, w, 4) uint8, the texture to lay on the atlas (atlas.build_pages pull-push fills its
+    alpha-0 texels' RGB). content : (h, w) uint8 CONTENT_* per texel. holes : polygon texels no
+    photo supplied. filled : of them, those given the policy's content (all of them for fill,
+    colour and complete, none for mask). completed : of them, those complete copied from the
+    facade's structure (0 for the other policies)."""
+
+    rgba: np.ndarray
+    content: np.ndarray
+    holes: int
+    filled: int
+    completed: int
+
+
+def apply_policy(rgba: np.ndarray, mask: np.ndarray, policy: str, colour: str | Sequence[int] = "") -> HoleFill:
+    """One facade's texture under ``policy`` (settings.HOLE_POLICIES).
+
+    rgba : (h, w, 4) uint8, alpha > 0 where a photo supplied the texel (FacadeTexture.rgba).
+    mask : (h, w) bool polygon texels. colour : for "colour", "R,G,B" / (r, g, b) sRGB 0-255, or
+    empty for the mean of the seen texels. The input is not modified."""
+    seen = rgba[..., 3] > 0
+    holes = mask & ~seen
+    n = int(holes.sum())
+    content = np.zeros(mask.shape, np.uint8)
+    if policy == "fill":
+        content[holes] = CONTENT_FILL
+        return HoleFill(rgba, content, n, n, 0)
+    out = np.array(rgba, copy=True)
+    if policy == "colour":
+        rgb = _parse_rgb(colour)
+        out[holes, :3] = rgb if rgb is not None else mean_colour(rgba[..., :3], seen)
+        out[holes, 3] = 255
+        content[holes] = CONTENT_COLOUR
+        return HoleFill(out, content, n, n, 0)
+    if policy == "mask":
+        outside = ~mask & ~seen
+        if outside.any():
+            out[outside, :3] = fill_chart(rgba)[outside]
+            out[outside, 3] = 255
+        content[holes] = CONTENT_HOLE
+        return HoleFill(out, content, n, 0, 0)
+    if policy == "complete":
+        rgb, copied = complete_facade(rgba[..., :3], seen & mask, mask)
+        out[holes, :3] = rgb[holes]
+        out[holes, 3] = 255
+        content[holes] = CONTENT_FILL
+        content[copied] = CONTENT_COMPLETED
+        return HoleFill(out, content, n, n, int(copied.sum()))
+    raise ValueError(f"policy: expected one of fill, colour, mask, complete, got {policy!r}")
+
+
+def _parse_rgb(colour) -> tuple[int, int, int] | None:
+    if isinstance(colour, str):
+        if not colour.strip():
+            return None
+        colour = colour.split(",")
+    r, g, b = (int(c) for c in colour)
+    return r, g, b
+
+
+def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    c = c / 255.0
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _linear_to_srgb(c: np.ndarray) -> np.ndarray:
+    c = np.clip(c, 0.0, 1.0)
+    return 255.0 * np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def mean_colour(rgb: np.ndarray, seen: np.ndarray) -> tuple[int, int, int]:
+    """sRGB 0-255 of the mean of the ``seen`` texels in linear RGB (what the facade looks like from
+    afar); atlas.EMPTY_CHART_RGB when none is seen."""
+    if not seen.any():
+        return EMPTY_CHART_RGB
+    lin = _srgb_to_linear(rgb[seen].astype(np.float64)).mean(axis=0)
+    r, g, b = np.clip(np.rint(_linear_to_srgb(lin)), 0, 255).astype(int).tolist()
+    return r, g, b
+
+
+def unseen_reasons(statuses: Sequence[np.ndarray], mask: np.ndarray, seen: np.ndarray) -> np.ndarray:
+    """(h, w) uint8 REASON_* per texel: outside the polygon, seen, or why no photo supplied it.
+
+    statuses : each kept photo's sample status per texel (FacadeSample.rgba[..., 3], resample
+    STATUS_*). A rejection as an occluder (OCCLUDER_STATUSES) in any photo wins over trimming,
+    trimming over the rest (hidden by the model, off the frame, grazing, or no photo kept)."""
+    reason = np.full(mask.shape, REASON_UNSEEN, np.uint8)
+    trimmed = np.zeros(mask.shape, bool)
+    occluder = np.zeros(mask.shape, bool)
+    for st in statuses:
+        trimmed |= st == STATUS_TRIMMED
+        occluder |= np.isin(st, OCCLUDER_STATUSES)
+    reason[trimmed] = REASON_TRIMMED
+    reason[occluder] = REASON_OCCLUDER
+    reason[seen & mask] = REASON_SEEN
+    reason[~mask] = REASON_OUTSIDE
+    return reason
+
+
+# --------------------------------------------------------------------------- complete
+
+
+def masked_autocorrelation(f: np.ndarray, valid: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised autocorrelation of ``f`` over the ``valid`` texels along one axis.
+
+    f : (h, w) float64; valid : (h, w) bool. For every shift d >= 0 along ``axis`` (0: rows, i.e.
+    vertical; 1: columns), over the pairs of texels (p, p + d) that are both valid: the Pearson
+    correlation of f(p) and f(p + d) (each side's own mean and variance; Padfield, "Masked object
+    registration in the Fourier domain", 2012) and the number of such pairs. Returns (ncc, pairs),
+    each of length f.shape[axis]; ncc is NaN where fewer than 2 pairs or no variance."""
+    m = valid.astype(np.float64)
+    if axis == 1:
+        f, m = f.T, m.T
+    n_len = f.shape[0]
+    nfft = 1 << int(2 * n_len - 1).bit_length()
+    mf = m * f
+
+    def spec(x):
+        return np.fft.rfft(x, n=nfft, axis=0)
+
+    M, MF, MF2 = spec(m), spec(mf), spec(mf * f)
+
+    def corr(A, B):     # sum over the other axis of sum_p a(p) b(p + d), for d = 0 .. n_len - 1
+        return np.fft.irfft((np.conj(A) * B).sum(axis=1), n=nfft)[:n_len]
+
+    n = np.rint(corr(M, M))
+    s1, s2 = corr(MF, M), corr(M, MF)
+    q1, q2 = corr(MF2, M), corr(M, MF2)
+    a = corr(MF, MF)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        num = a - s1 * s2 / n
+        den = np.sqrt(np.maximum(q1 - s1 * s1 / n, 0) * np.maximum(q2 - s2 * s2 / n, 0))
+        ncc = np.where((n >= 2) & (den > 1e-9 * np.maximum(n, 1)), num / den, np.nan)
+    return np.clip(ncc, -1.0, 1.0), n
+
+
+def find_period(ncc: np.ndarray, pairs: np.ndarray) -> tuple[float, float] | None:
+    """(period in texels, its correlation) from ``masked_autocorrelation``'s output, or None.
+
+    A period is a local maximum of the correlation at a shift >= MIN_PERIOD with >= MIN_NCC, at
+    least MIN_DIP above the lowest correlation at shorter shifts and overlapping >= MIN_OVERLAP of
+    the valid texels; of those within PEAK_SHARE of the best, the shortest (the fundamental),
+    refined to a fraction of a texel by a parabola through its neighbours."""
+    n0 = pairs[0] if len(pairs) else 0
+    if len(ncc) < 2 * MIN_PERIOD + 1 or n0 <= 0:
+        return None
+    ok = (pairs >= max(MIN_OVERLAP * n0, 16)) & np.isfinite(ncc)
+    c = np.where(ok, ncc, -np.inf)
+    low = np.minimum.accumulate(np.where(np.isfinite(ncc), ncc, np.inf))      # lowest at shifts <= d
+    d = np.arange(1, len(c) - 1)
+    peak = ((c[d] >= c[d - 1]) & (c[d] >= c[d + 1]) & (c[d] >= MIN_NCC) & (d >= MIN_PERIOD)
+            & (c[d] - low[d - 1] >= MIN_DIP))
+    idx = d[peak]
+    if not len(idx):
+        return None
+    best = c[idx].max()
+    d0 = int(idx[c[idx] >= PEAK_SHARE * best][0])
+    y0, y1, y2 = c[d0 - 1], c[d0], c[d0 + 1]
+    shift = 0.0
+    if np.isfinite(y0) and np.isfinite(y2) and (y0 - 2 * y1 + y2) < 0:
+        shift = float(np.clip(0.5 * (y0 - y2) / (y0 - 2 * y1 + y2), -0.5, 0.5))
+    return d0 + shift, float(y1)
+
+
+def facade_periods(rgb: np.ndarray, valid: np.ndarray) -> tuple[float | None, float | None]:
+    """(vertical, horizontal) period in texels of the ``valid`` texels' luminance (None: none found)."""
+    f = _luminance(rgb, valid)
+    out = []
+    for axis in (0, 1):
+        found = find_period(*masked_autocorrelation(f, valid, axis))
+        out.append(found[0] if found else None)
+    return out[0], out[1]
+
+
+def _luminance(rgb: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Luminance (Rec. 709 weights on the sRGB values), standardised over the valid texels (keeps
+    the FFT sums small)."""
+    f = rgb[..., :3].astype(np.float64) @ np.array([0.2126, 0.7152, 0.0722])
+    if valid.any():
+        v = f[valid]
+        f = (f - v.mean()) / max(float(v.std()), 1e-6)
+    return np.where(valid, f, 0.0)
+
+
+def _lattice_offsets(py: float | None, px: float | None, h: int, w: int) -> list[tuple[int, int]]:
+    """(dy, dx) texel offsets of the period lattice, cheapest first (VERTICAL_COST), none (0, 0)."""
+    ky = range(-MAX_STEPS, MAX_STEPS + 1) if py else [0]
+    kx = range(-MAX_STEPS, MAX_STEPS + 1) if px else [0]
+    cand = []
+    for a in ky:
+        for b in kx:
+            dy, dx = int(round(a * py)) if py else 0, int(round(b * px)) if px else 0
+            if (dy, dx) == (0, 0) or abs(dy) >= h or abs(dx) >= w:
+                continue
+            cand.append((VERTICAL_COST * abs(dy) + abs(dx), abs(a), a, b, dy, dx))
+    cand.sort()
+    return [(dy, dx) for *_, dy, dx in cand]
+
+
+def _copy(rgb: np.ndarray, src_ok: np.ndarray, need: np.ndarray, offsets, cells: np.ndarray | None) -> np.ndarray:
+    """Fill ``need`` texels of ``rgb`` (in place) from texel + offset where ``src_ok`` there, the
+    offsets in order (each texel takes the first that works). With ``cells`` ((h, w) int cell id),
+    a cell's needed texels are copied only all together, from one offset (whole repeated cells).
+    Returns the texels filled."""
+    h, w = need.shape
+    ys, xs = np.nonzero(need)
+    todo = np.ones(len(ys), bool)
+    done = np.zeros(need.shape, bool)
+    if cells is not None:
+        cell = cells[ys, xs]
+        n_cells = int(cells.max()) + 1
+    for dy, dx in offsets:
+        if not todo.any():
+            break
+        sy, sx = ys + dy, xs + dx
+        ok = todo & (sy >= 0) & (sy < h) & (sx >= 0) & (sx < w)
+        ok[ok] = src_ok[sy[ok], sx[ok]]
+        if cells is not None:
+            want = np.bincount(cell[todo], minlength=n_cells)
+            got = np.bincount(cell[ok], minlength=n_cells)
+            ok &= (got == want)[cell]
+        if not ok.any():
+            continue
+        rgb[ys[ok], xs[ok]] = rgb[sy[ok], sx[ok]]
+        done[ys[ok], xs[ok]] = True
+        todo &= ~ok
+    return done
+
+
+def dominant_offsets(rgb: np.ndarray, valid: np.ndarray) -> list[tuple[int, int]]:
+    """The 2-D offsets (dy, dx) texels at which the ``valid`` texels repeat best, strongest first
+    (at most MAX_OFFSETS, each a local maximum of the masked normalised autocorrelation with
+    >= OFFSET_MIN_NCC, >= MIN_OVERLAP overlap and >= 2 MIN_PERIOD long), on block means of at most
+    OFFSET_GRID texels a side (a block counts when all its texels are valid)."""
+    h, w = valid.shape
+    s = max(1, -(-max(h, w) // OFFSET_GRID))
+    hh, ww = -(-h // s), -(-w // s)
+    f = np.zeros((hh * s, ww * s))
+    m = np.zeros((hh * s, ww * s), bool)
+    f[:h, :w] = _luminance(rgb, valid)
+    m[:h, :w] = valid
+    f = f.reshape(hh, s, ww, s).mean(axis=(1, 3))
+    m = m.reshape(hh, s, ww, s).all(axis=(1, 3))
+    if m.sum() < 16:
+        return []
+    shape = (1 << int(2 * hh - 1).bit_length(), 1 << int(2 * ww - 1).bit_length())
+    mm = m.astype(np.float64)
+    mf = mm * f
+    M, MF, MF2 = (np.fft.rfft2(x, s=shape) for x in (mm, mf, mf * f))
+
+    def corr(A, B):
+        return np.fft.irfft2(np.conj(A) * B, s=shape)
+
+    n = np.rint(corr(M, M))
+    s1, s2, q1, q2, a = corr(MF, M), corr(M, MF), corr(MF2, M), corr(M, MF2), corr(MF, MF)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = np.sqrt(np.maximum(q1 - s1 * s1 / n, 0) * np.maximum(q2 - s2 * s2 / n, 0))
+        ncc = np.where((n >= max(MIN_OVERLAP * n[0, 0], 16)) & (den > 1e-9), (a - s1 * s2 / n) / den, -np.inf)
+    dy = np.fft.fftfreq(shape[0], 1.0 / shape[0]).astype(int)[:, None]
+    dx = np.fft.fftfreq(shape[1], 1.0 / shape[1]).astype(int)[None, :]
+    far = np.maximum(np.abs(dy), np.abs(dx)) * s >= 2 * MIN_PERIOD
+    nb = np.stack([np.roll(ncc, (i, j), axis=(0, 1)) for i in (-1, 0, 1) for j in (-1, 0, 1) if (i, j) != (0, 0)])
+    peak = far & (ncc >= OFFSET_MIN_NCC) & (ncc >= nb.max(axis=0))
+    iy, ix = np.nonzero(peak)
+    order = np.lexsort((ix, iy, -ncc[iy, ix]))[:MAX_OFFSETS]
+    return [(int(dy[iy[k], 0]) * s, int(dx[0, ix[k]]) * s) for k in order]
+
+
+def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unseen polygon texels of one facade filled from its seen ones (policy "complete").
+
+    rgb : (h, w, 3) uint8; seen : (h, w) bool texels a photo supplied (inside ``mask``); mask :
+    (h, w) bool polygon texels. In order, each texel taking the first that reaches it:
+    1. the period lattice (``facade_periods``: vertical storeys, horizontal window columns): whole
+       cells (one period by one period) copied from the nearest cell (VERTICAL_COST) whose texels
+       at the same place are all seen, then single texels from the nearest seen lattice copy;
+    2. the dominant 2-D offsets (``dominant_offsets``) where no lattice copy is seen;
+    3. pull-push (atlas.fill_chart) of the seen and copied texels for the rest.
+    Copies come only from seen texels. Returns ((h, w, 3) uint8, (h, w) bool copied in 1 or 2)."""
+    out = np.array(rgb[..., :3], dtype=np.uint8, copy=True)
+    need = mask & ~seen
+    copied = np.zeros(mask.shape, bool)
+    if not need.any() or not seen.any():
+        if need.any():
+            out[need] = EMPTY_CHART_RGB
+        return out, copied
+    h, w = mask.shape
+    py, px = facade_periods(rgb, seen)
+    if py or px:
+        offsets = _lattice_offsets(py, px, h, w)
+        cy = max(1, int(round(py))) if py else h
+        cx = max(1, int(round(px))) if px else w
+        cells = (np.arange(h)[:, None] // cy) * (-(-w // cx)) + np.arange(w)[None, :] // cx
+        copied |= _copy(out, seen, need, offsets, cells)
+        copied |= _copy(out, seen, need & ~copied, offsets, None)
+    if (need & ~copied).any():
+        copied |= _copy(out, seen, need & ~copied, dominant_offsets(rgb, seen), None)
+    rest = need & ~copied
+    if rest.any():
+        known = np.zeros(mask.shape + (4,), np.uint8)
+        known[..., :3] = out
+        known[..., 3] = np.where(seen | copied, 255, 0)
+        out[rest] = fill_chart(known)[rest]
+    return out, copied
+
