@@ -20,7 +20,7 @@ is resolved by a second pass over the file for those ids only. gzip input is rea
 Every triangle keeps its polygon (``Building.surfaces``: SourceSurface(id = the polygon's gml:id,
 semantic, the thematic surface's gml:id)); a polygon without gml:id gets "<object id>_poly<k>"
 (k-th polygon without id of that object, document order), a ring without gml:id
-"<polygon id>_ring<j>" (j = 0 exterior, then the interiors): ``CityGMLModel`` keeps them so that
+"<polygon id>_ring<j>" (j = 0 exterior, then the interiors): ``CityGMLDocument`` keeps them so that
 fxtex.output.citygml writes them into the textured copy. Errors: SceneError "path:line: message".
 """
 from __future__ import annotations
@@ -29,15 +29,15 @@ import gzip
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from lxml import etree
 
 from ...errors import SceneError
 from ..building import Building, SourceSurface
+from .citymodel import CityModel, CityObjectInfo, make_buildings
 from .mesh import MAX_COORDINATE_M
-from .polygons import triangulate_polygons
 
 GML_NAMESPACES = ("http://www.opengis.net/gml", "http://www.opengis.net/gml/3.2")
 XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
@@ -55,6 +55,8 @@ GML_ID = tuple(f"{{{ns}}}id" for ns in GML_NAMESPACES)
 MEMBER_TAGS = tuple([f"{{{CORE_NS[v]}}}cityObjectMember" for v in VERSIONS] + [f"{{{CORE_NS['3.0']}}}appearanceMember"]
                     + [f"{{{APP_NS[v]}}}appearanceMember" for v in VERSIONS[:2]]
                     + [f"{{{ns}}}featureMember" for ns in GML_NAMESPACES])
+#: polygons handed to make_buildings at once (bounded memory, vectorised triangulation)
+BATCH_POLYGONS = 50_000
 ENVELOPE_TAGS = tuple(f"{{{ns}}}Envelope" for ns in GML_NAMESPACES)
 
 SEMANTIC_TYPES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface", "OuterCeilingSurface",
@@ -78,8 +80,9 @@ _GENERIC = {"stringAttribute": str, "intAttribute": int, "doubleAttribute": floa
 class PolygonRings:
     """The rings of one building's polygons as written, for the writer (fxtex.output.citygml).
 
-    corners (K,) int64 building-vertex index of every ring point (rings open: a ring's closing
-    point, equal to its first, is not repeated); ring_sizes (R,) points per ring; poly_rings (P,)
+    corners (K,) int64 index into Building.vertices of every ring point (-1: a point in no
+    triangle, only on degenerate polygons; rings open: a ring's closing point, equal to its
+    first, is not repeated); ring_sizes (R,) points per ring; poly_rings (P,)
     rings per polygon (exterior first), P = len(Building.surfaces); ring_ids (R,) each ring's
     gml:id (generated where the file has none); ring_closed (R,) bool: the file repeats the first
     point at the end (the texture coordinates then repeat it too)."""
@@ -92,9 +95,9 @@ class PolygonRings:
 
 
 @dataclass
-class CityGMLModel:
-    """The CityGML document as read (``Scene.source_model``): what the writer needs to stream it
-    again, never the XML tree. rings[i] belongs to buildings[i] of the same read.
+class CityGMLDocument:
+    """The CityGML file as read (``CityModel.document``): what the writer needs to stream it
+    again, never the XML tree. rings[i] belongs to CityModel.buildings[i].
 
     generated_polygon_ids : {(object ordinal, k): id} for the k-th polygon without gml:id of the
         object (Building/BuildingPart start tags counted in document order from 0) that was read;
@@ -102,16 +105,12 @@ class CityGMLModel:
 
     path: Path
     version: str
-    crs: str | None
-    lod: int | None
     gzip: bool
     size: int
     mtime_ns: int
     rings: list[PolygonRings] = field(default_factory=list)
     generated_polygon_ids: dict[tuple[int, int], str] = field(default_factory=dict)
     generated_ring_ids: dict[tuple[str, int], str] = field(default_factory=dict)
-    lods_found: list[str] = field(default_factory=list)
-    format: str = "CityGML"
 
     def polygons(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(corners, ring_sizes, poly_rings) of building i (fxtex.scene.formats.polygons layout)."""
@@ -119,17 +118,13 @@ class CityGMLModel:
         return r.corners, r.ring_sizes, r.poly_rings
 
 
-class CityGMLRead(NamedTuple):
-    buildings: list[Building]
-    crs: str | None
-    model: CityGMLModel
-
-
-def read_citygml(path: str | Path, lod: str | int | None = None) -> CityGMLRead:
-    """Read the buildings of a CityGML file (module docstring). Returns (buildings in document
-    order, vertices float64 world metres as written; crs "EPSG:xxxx" or None; CityGMLModel).
-    SceneError "path:line: message" for malformed XML, a ring of fewer than 3 points, an
-    xlink:href to nothing, an unknown srsName form, non-numeric or non-3D coordinates."""
+def read_citygml(path: str | Path, lod: str | int | None = None) -> CityModel:
+    """Read the buildings of a CityGML file (module docstring): a CityModel (citymodel.py) with
+    format "CityGML", the file's version, crs "EPSG:xxxx" (None where no srsName is given), the
+    buildings in document order (vertices float64 world metres as written), ``document`` the
+    CityGMLDocument the writer streams from, and the stats of ``fxtex info``. SceneError
+    "path:line: message" for malformed XML, a ring of fewer than 3 points, an xlink:href to
+    nothing, an unknown srsName, non-numeric or non-3D coordinates."""
     path = Path(path)
     want = _parse_lod(path, lod)
     try:
@@ -146,20 +141,26 @@ def read_citygml(path: str | Path, lod: str | int | None = None) -> CityGMLRead:
         found = ", ".join(sorted(reader.lods_found)) or "none"
         raise SceneError(f"{path}: no building has LOD {want} geometry (LODs found: {found})" if want is not None
                          else f"{path}: no building has surface geometry")
-    model = CityGMLModel(path, reader.version, reader.crs, want, reader.gzip, st.st_size, st.st_mtime_ns,
-                         reader.rings, reader.gen_poly, reader.gen_ring, sorted(reader.lods_found))
-    return CityGMLRead(reader.buildings, reader.crs, model)
-
-
-def is_citygml(head: bytes) -> bool:
-    """Whether the first bytes of a file (decompressed) look like CityGML (an XML document naming
-    a CityGML namespace), for the content-based format choice."""
-    return head.lstrip(b"\xef\xbb\xbf \t\r\n").startswith(b"<") and b"www.opengis.net/citygml/" in head
+    doc = CityGMLDocument(path, reader.version, reader.gzip, st.st_size, st.st_mtime_ns, reader.rings,
+                          reader.gen_poly, reader.gen_ring)
+    stats = dict(reader.stats)
+    stats.update({
+        "city_objects": sum(reader.by_type.values()),
+        "objects_by_type": dict(sorted(reader.by_type.items())),
+        "textured_objects": len(reader.buildings),
+        "vertices": int(sum(len(b.vertices) for b in reader.buildings)),
+        "lods_found": dict(sorted(reader.lods_found.items())),
+        "lods_used": dict(sorted(reader.lods_used.items())),
+        "objects_without_lod2": reader.without_lod2,
+        "gzip": reader.gzip,
+    })
+    return CityModel(format="CityGML", version=reader.version, path=path, crs=reader.crs, buildings=reader.buildings,
+                     document=doc, lod=None if want is None else str(want), stats=stats)
 
 
 def open_source(path: Path):
     """A binary stream of the file, decompressed when it is gzip (by its magic number)."""
-    f = open(path, "rb")
+    f = open(path, "rb")  # noqa: SIM115 (handed to the caller, who closes it)
     if f.read(2) == b"\x1f\x8b":
         f.seek(0)
         return gzip.GzipFile(fileobj=f, mode="rb"), True
@@ -168,8 +169,10 @@ def open_source(path: Path):
 
 
 def parse_crs(name: str) -> str | None:
-    """"EPSG:xxxx" (compound "EPSG:h+v") of an srsName in the EPSG:, urn:ogc:def:crs and
-    opengis.net/def/crs forms; None for a form not known."""
+    """"EPSG:xxxx" of an srsName in the EPSG:, urn:ogc:def:crs, opengis.net/def/crs and
+    opengis.net/gml/srs/epsg.xml# forms; of a compound one (urn:ogc:def:crs,crs:EPSG::h,crs:EPSG::v
+    or def/crs-compound?1=...&2=...) the first, horizontal code, as citymodel.epsg_from_reference
+    gives it for CityJSON; None for a form not known."""
     s = name.strip()
     m = re.fullmatch(r"(?i)epsg:(\d+)", s) or re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs:epsg:[\d.]*:(\d+)", s) \
         or re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s) \
@@ -178,11 +181,11 @@ def parse_crs(name: str) -> str | None:
         return f"EPSG:{m.group(1)}"
     m = re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs,crs:epsg:[\d.]*:(\d+),crs:epsg:[\d.]*:(\d+)", s)
     if m:
-        return f"EPSG:{m.group(1)}+{m.group(2)}"
+        return f"EPSG:{m.group(1)}"
     m = re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs-compound\?1=https?://www\.opengis\.net/def/crs/epsg/"
                      r"[\d.]+/(\d+)&(?:amp;)?2=https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s)
     if m:
-        return f"EPSG:{m.group(1)}+{m.group(2)}"
+        return f"EPSG:{m.group(1)}"
     return None
 
 
@@ -206,7 +209,7 @@ def _gml_id(el) -> str | None:
 class _Poly:
     """One polygon as read: id, semantic, line, and per ring (id or None, tokens)."""
 
-    __slots__ = ("id", "semantic", "semantic_id", "line", "rings")
+    __slots__ = ("id", "line", "rings", "semantic", "semantic_id")
 
     def __init__(self, pid, semantic, semantic_id, line, rings):
         self.id, self.semantic, self.semantic_id, self.line, self.rings = pid, semantic, semantic_id, line, rings
@@ -215,7 +218,7 @@ class _Poly:
 class _Pending:
     """An xlink:href to a polygon outside its building: resolved by the second pass."""
 
-    __slots__ = ("ref", "semantic", "semantic_id", "line")
+    __slots__ = ("line", "ref", "semantic", "semantic_id")
 
     def __init__(self, ref, semantic, semantic_id, line):
         self.ref, self.semantic, self.semantic_id, self.line = ref, semantic, semantic_id, line
@@ -234,7 +237,13 @@ class _Reader:
         self.rings: list[PolygonRings] = []
         self.gen_poly: dict[tuple[int, int], str] = {}
         self.gen_ring: dict[tuple[str, int], str] = {}
-        self.lods_found: set[str] = set()
+        self.lods_found: dict[str, int] = {}
+        self.lods_used: dict[str, int] = {}
+        self.batch: list[tuple] = []
+        self.batch_polygons = 0
+        self.stats: dict = {}
+        self.by_type: dict[str, int] = {}
+        self.without_lod2 = 0
 
     # ------------------------------------------------------------------ the streamed pass
     def run(self) -> None:
@@ -332,13 +341,18 @@ class _Reader:
                 for env in c:
                     if env.get("srsName"):
                         self._srs(env.get("srsName"), env.sourceline)
-        self.lods_found.update(str(k) for k in found if k > 0)
-        lods = [k for k in found if k > 0]
+        lods = sorted(k for k in found if k > 0)
+        for k in lods:
+            self.lods_found[str(k)] = self.lods_found.get(str(k), 0) + 1
+        self.by_type[_local(obj.tag)] = self.by_type.get(_local(obj.tag), 0) + 1
         if not lods:
             return
+        if 2 not in lods:
+            self.without_lod2 += 1
         k = self.want if self.want is not None else (2 if 2 in lods else max(lods))
         if k not in found:
             return
+        self.lods_used[str(k)] = self.lods_used.get(str(k), 0) + 1
         polys: list = []
         seen: dict[str, int] = {}
         for prop, sem, sem_id in found[k]:
@@ -348,7 +362,7 @@ class _Reader:
             if prop.get(XLINK_HREF):
                 self._surfaces(prop, sem, sem_id, ids, gen, polys, seen)
         attributes = _attributes(props)
-        self.objects.append((oid, obj.sourceline, attributes, polys))
+        self.objects.append((oid, _local(obj.tag), obj.sourceline, attributes, polys))
         self.buildings.append(None)          # placeholder: finished now or after the second pass
         self.rings.append(None)
         if not any(isinstance(p, _Pending) for p in polys):
@@ -373,9 +387,9 @@ class _Reader:
             raise SceneError(f"{self.path}:{el.sourceline}: geometry nested over 64 levels (an xlink:href cycle?)")
         ref = el.get(XLINK_HREF)
         if ref is not None and len(el) == 0:
-            target = ids.get(ref[1:] if ref.startswith("#") else ref)
+            target = ids.get(ref.removeprefix("#"))
             if target is None:
-                pid = ref[1:] if ref.startswith("#") else ref
+                pid = ref.removeprefix("#")
                 if pid in seen:
                     return
                 seen[pid] = len(polys)
@@ -457,7 +471,7 @@ class _Reader:
 
     # ------------------------------------------------------------------ second pass and building
     def resolve_pending(self) -> None:
-        wanted = {p.ref for _, _, _, polys in self.objects for p in polys if isinstance(p, _Pending)}
+        wanted = {p.ref for *_, polys in self.objects for p in polys if isinstance(p, _Pending)}
         if not wanted:
             return
         found: dict[str, tuple] = {}
@@ -470,8 +484,8 @@ class _Reader:
                     found[gid] = (el.sourceline, self._rings(el, gid))
                 if next(el.iterancestors(*POLYGON_TAGS), None) is None:
                     _release(el)
-        for i, (oid, line, attributes, polys) in enumerate(self.objects):
-            if self.buildings[i] is not None:
+        for i, (oid, _, _, _, polys) in enumerate(self.objects):
+            if not any(isinstance(p, _Pending) for p in polys):
                 continue
             for j, p in enumerate(polys):
                 if isinstance(p, _Pending):
@@ -484,13 +498,15 @@ class _Reader:
 
     def compact(self) -> None:
         """Leave out the objects whose polygons gave no triangle (all degenerate)."""
+        self.flush()
         keep = [i for i, b in enumerate(self.buildings) if b is not False]
         self.buildings = [self.buildings[i] for i in keep]
         self.rings = [self.rings[i] for i in keep]
 
     def _finish(self, i: int) -> None:
-        oid, line, attributes, polys = self.objects[i]
-        self.objects[i] = (oid, line, attributes, ())          # the tokens are no longer needed
+        """Parse object i's coordinates and queue its polygons for make_buildings (in batches)."""
+        oid, otype, line, attributes, polys = self.objects[i]
+        self.objects[i] = (oid, otype, line, attributes, ())     # the tokens are no longer needed
         path = self.path
         tokens: list[str] = []
         sizes, ids, lines, poly_rings = [], [], [], []
@@ -556,33 +572,84 @@ class _Reader:
                 keys[key] = k
         if drop.any():
             ring_keep = np.repeat(~drop, poly_rings)
-            corner_keep = np.repeat(ring_keep, open_sizes)
-            polys = [p for k, p in enumerate(polys) if not drop[k]]
-            corners, open_sizes = corners[corner_keep], open_sizes[ring_keep]
+            corners = corners[np.repeat(ring_keep, open_sizes)]
+            open_sizes = open_sizes[ring_keep]
             ids = [r for r, k in zip(ids, ring_keep) if k]
             closed = closed[ring_keep]
             poly_rings = poly_rings[~drop]
-            used = np.unique(corners)
-            remap = np.full(len(vertices), -1, np.int64)
-            remap[used] = np.arange(len(used))
-            vertices, corners = vertices[used], remap[corners]
+            polys = [p for k, p in enumerate(polys) if not drop[k]]
         plines = np.array([p.line for p in polys], np.int64)
-        tri, tri_poly, _ = triangulate_polygons(
-            vertices, corners, open_sizes, poly_rings,
-            describe=lambda q: f"{path}:{plines[q]}: building {oid}: polygon {polys[q].id}")
-        if len(tri) == 0:
-            self.buildings[i] = False
+        surfaces = [SourceSurface(p.id, p.semantic, p.semantic_id) for p in polys]
+        self.batch.append((i, vertices, corners, open_sizes, poly_rings, ids, closed, surfaces, plines))
+        self.batch_polygons += len(polys)
+        if self.batch_polygons >= BATCH_POLYGONS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Buildings of the queued objects (make_buildings: triangulation, non-planarity), each
+        ring's points mapped to its building's vertices for the writer."""
+        batch, self.batch, self.batch_polygons = self.batch, [], 0
+        if not batch:
             return
-        self.buildings[i] = Building(
-            name=oid, vertices=vertices, faces=tri, source=f"{path.name}:{line}: building {oid}",
-            face_lines=plines[tri_poly], object_id=oid, attributes=attributes,
-            surfaces=tuple(SourceSurface(p.id, p.semantic, p.semantic_id) for p in polys), face_surface=tri_poly)
-        self.rings[i] = PolygonRings(corners, open_sizes, poly_rings, ids, closed)
+        path = self.path
+        objs = [self.objects[b[0]] for b in batch]
+        infos = [CityObjectInfo(oid, otype, attributes, f"{path.name}:{line}: {otype} {oid}")
+                 for oid, otype, line, attributes, _ in objs]
+        vbase = np.cumsum([0] + [len(b[1]) for b in batch])
+        V = np.concatenate([b[1] for b in batch])
+        corners = np.concatenate([b[2] + vbase[k] for k, b in enumerate(batch)])
+        sizes = np.concatenate([b[3] for b in batch])
+        poly_rings = np.concatenate([b[4] for b in batch])
+        poly_object = np.repeat(np.arange(len(batch)), [len(b[4]) for b in batch])
+        surfaces = [s for b in batch for s in b[7]]
+        plines = np.concatenate([b[8] for b in batch])
+
+        def describe(q: int) -> str:
+            return f"{path}:{plines[q]}: {infos[poly_object[q]].type} {infos[poly_object[q]].object_id}: polygon {surfaces[q].id}"
+
+        buildings, stats = make_buildings(path, V, corners, sizes, poly_rings, poly_object, surfaces, infos, plines,
+                                          describe)
+        self._add_stats(stats)
+        j = 0
+        for k, (i, vertices, corners_k, sizes_k, poly_rings_k, ids, closed, _, _) in enumerate(batch):
+            if j < len(buildings) and buildings[j].object_id == infos[k].object_id:
+                b = buildings[j]
+                j += 1
+                self.buildings[i] = b
+                self.rings[i] = PolygonRings(_vertex_index(b.vertices, vertices, corners_k), sizes_k, poly_rings_k,
+                                             ids, closed)
+            else:
+                self.buildings[i] = False                  # every polygon degenerate: no triangles
+
+    def _add_stats(self, stats: dict) -> None:
+        t = self.stats
+        for key in ("polygons", "holes", "degenerate_polygons"):
+            t[key] = t.get(key, 0) + stats[key]
+        by = t.setdefault("surfaces_by_semantic", {})
+        for key, n in stats["surfaces_by_semantic"].items():
+            by[key] = by.get(key, 0) + n
+        if stats["non_planarity_worst"] is not None and stats["non_planarity_max_m"] >= t.get("non_planarity_max_m", -1.0):
+            t["non_planarity_max_m"] = stats["non_planarity_max_m"]
+            t["non_planarity_worst"] = stats["non_planarity_worst"]
+
+
+def _vertex_index(building_vertices: np.ndarray, vertices: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(K,) int64 index into ``building_vertices`` of each corner's point ``vertices[corners]``
+    (make_buildings keeps the vertices its triangles use, in order), -1 where a point is in no
+    triangle (only on a degenerate polygon, never textured)."""
+    bv = np.ascontiguousarray(building_vertices, np.float64).view(np.dtype((np.void, 24))).ravel()
+    cv = np.ascontiguousarray(vertices[corners], np.float64).view(np.dtype((np.void, 24))).ravel()
+    order = np.argsort(bv)
+    pos = np.minimum(np.searchsorted(bv[order], cv), max(len(bv) - 1, 0))
+    if len(bv) == 0:
+        return np.full(len(corners), -1, np.int64)
+    idx = order[pos]
+    return np.where(bv[idx] == cv, idx, -1).astype(np.int64)
 
 
 def _known_crs(path: Path, line: int, name: str, crs: str) -> None:
     """SceneError unless pyproj knows the EPSG code(s) of ``crs``."""
-    import pyproj    # function-local: ~0.1 s to import, only for files that name a CRS
+    import pyproj  # function-local: ~0.1 s to import, only for files that name a CRS
 
     try:
         pyproj.CRS.from_user_input(crs)
