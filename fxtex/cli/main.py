@@ -10,6 +10,7 @@ import sys
 
 from ..errors import FxtexError
 from . import bake, commands
+from . import register as register_cmd
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -23,6 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands.register(sub)
     bake.register(sub)
     bake.register_merge(sub)
+    register_cmd.register(sub)
     return parser
 
 

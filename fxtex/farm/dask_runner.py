@@ -23,7 +23,8 @@ from ..settings import BakeSettings
 from .cache import PhotoCache, parse_bytes
 from .chunks import BALANCE_DIR, CHUNK_DIR, CHUNK_RETRIES, bake_chunk, chunk_stats
 from .manifest import LOCKS_DIR, _record_chunk, update_manifest
-from .plan import Plan, Say, plan_bake
+from .plan import Plan, Say, load_scene_lenient, plan_bake
+from .registration import stored_scene
 from .summary import FarmSummary
 
 log = logging.getLogger(__name__)
@@ -171,8 +172,11 @@ def _run_task(spec: dict) -> dict:
     key = json.dumps({k: spec[k] for k in ("scene", "settings", "n", "facades", "photos")}, sort_keys=True)
     for fresh in (False, True):
         if fresh or _WORKER.get("key") != key:
-            _WORKER["plan"] = plan_bake(spec["scene"], BakeSettings(**spec["settings"]), spec["n"],
-                                        facade_ids=spec["facades"], photo_ids=spec["photos"])
+            settings = BakeSettings(**spec["settings"])
+            scene, skipped = load_scene_lenient(spec["scene"])
+            scene = stored_scene(scene, settings, Path(spec["work"]))   # the driver's registration, not fitted again
+            _WORKER["plan"] = plan_bake(spec["scene"], settings, spec["n"], facade_ids=spec["facades"],
+                                        photo_ids=spec["photos"], scene=scene, load_skipped=skipped)
             _WORKER["key"] = key
         plan = _WORKER["plan"]
         plan.gains = None if spec.get("gains") is None else np.asarray(spec["gains"], np.float64)

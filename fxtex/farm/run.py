@@ -51,6 +51,7 @@ from .manifest import (
 )
 from .merge import merge
 from .plan import MANIFEST_FORMAT, Plan, Progress, Say, load_scene_lenient, plan_bake, scene_file_of
+from .registration import prepare_scene
 from .summary import FarmSummary
 
 log = logging.getLogger(__name__)
@@ -60,7 +61,7 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
               facade_ids=None, photo_ids=None, overwrite: bool = False, photo_cache_bytes: int | str = "2GB",
               facade_pngs: bool = False, progress: Progress | None = None, say: Say = log.info,
               scene: Scene | None = None, load_skipped: list[dict] | None = None,
-              stats_wait: float | None = None) -> FarmSummary:
+              stats_wait: float | None = None, exterior: str | Path | None = None) -> FarmSummary:
     """``fxtex bake SCENE -o OUT --chunk K/N``: bake one chunk into OUT (for a scheduler's array
     job); ``merge(OUT)`` once all are done. Resumes like a whole run: a current chunk is skipped.
 
@@ -68,7 +69,11 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
     waits for every other chunk's in OUT (the array's other tasks; at most ``stats_wait`` seconds,
     default STATS_WAIT_S, logged), solves the city's gains and bakes. When the wait runs out it
     returns with ``pending`` set (exit 0): ``fxtex merge`` bakes such chunks itself, from the kept
-    samples, once every chunk's statistics are there; no task needs to run twice."""
+    samples, once every chunk's statistics are there; no task needs to run twice.
+
+    Registration (settings.register) runs first, once for the whole array: the first task fits and
+    writes OUT/registration.json, the others wait for it (farm.registration.prepare_scene).
+    exterior : an Omega-Phi-Kappa file whose orientations replace the scene's (``--exterior``)."""
 
     t0 = time.perf_counter()
     if not 1 <= k <= n:
@@ -84,6 +89,13 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
                           "to start again with the new split")
     if state == "replace" and not same_scene:
         outdir.remove_fxtex_entries(out)    # another scene's fxtex OUT (_claim refused one with others' files)
+
+    def mark(m: dict) -> None:  # OUT made now, as the array's other tasks expect it (joined, not refused)
+        if not m:
+            m.update(format=MANIFEST_FORMAT, scene=str(scene_file), chunks=n)
+    update_manifest(out, mark, create=True)
+    settings = settings or scene.settings
+    scene = prepare_scene(scene, settings, out, exterior=exterior, say=say, progress=progress)
     plan = plan_bake(scene_path, settings, n, facade_ids=facade_ids, photo_ids=photo_ids, scene=scene,
                      load_skipped=load_skipped)
     update_manifest(out, _init_manifest(plan, facade_pngs), create=True)
@@ -92,7 +104,7 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
         for old in (out / CHUNK_DIR).glob("*-of-*"):
             if not old.name.endswith(f"-of-{n}"):
                 remove_path(old, missing_ok=True)
-    summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
+    summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped), registration=scene.registration)
     cache = PhotoCache(photo_cache_bytes)
     if plan.needs_gains:
         if overwrite or not stats_are_current(plan, k, out):
@@ -157,7 +169,8 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
              chunks: int | None = None, workers: int | None = None, scheduler: str | None = None,
              facade_ids=None, photo_ids=None, overwrite: bool = False, photo_cache_bytes: int | str = "2GB",
              facade_pngs: bool = False, progress: Progress | None = None, say: Say = log.info,
-             scene: Scene | None = None, load_skipped: list[dict] | None = None) -> FarmSummary:
+             scene: Scene | None = None, load_skipped: list[dict] | None = None,
+             exterior: str | Path | None = None) -> FarmSummary:
     """``fxtex bake SCENE -o OUT``: every chunk (in this process, or as Dask tasks with
     ``workers`` local processes or on the cluster at ``scheduler``), then ``merge``.
 
@@ -165,7 +178,10 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
     skipped), or anything else with ``overwrite`` (built beside it and swapped in at the end).
     chunks : N (default: the resumed OUT's, else one per AUTO_CHUNK_TEXELS texels, at least one
     per Dask worker). A chunk that still fails after CHUNK_RETRIES retries is reported in
-    ``failed``; the others complete, and OUT is not merged (a replaced OUT is left as it was)."""
+    ``failed``; the others complete, and OUT is not merged (a replaced OUT is left as it was).
+    Registration (settings.register) runs first, once, over the whole city (reused from
+    OUT/registration.json while its inputs are unchanged); exterior : an Omega-Phi-Kappa file whose
+    orientations replace the scene's (``--exterior``)."""
     t0 = time.perf_counter()
     out = _real_out(out)
     if scene is None:
@@ -182,6 +198,8 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         if chunks is None and manifest is not None:
             chunks = manifest.get("chunks")
         run_name = register_run(work)
+        settings = settings or scene.settings
+        scene = prepare_scene(scene, settings, work, exterior=exterior, say=say, progress=progress)
         slots = 1
         if scheduler:       # an existing cluster: at least one chunk per worker thread
             client, cluster = _dask_client(None, scheduler, say)
@@ -193,7 +211,7 @@ def run_bake(scene_path: str | Path, out: str | Path, settings: BakeSettings | N
         n = len(plan.chunks)
         update_manifest(work, _init_manifest(plan, facade_pngs), create=True)
         _clean_work(work, n)
-        summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped))
+        summary = FarmSummary(out, n, skipped_photos=list(plan.load_skipped), registration=scene.registration)
         if plan.needs_gains:        # phase 1: every chunk's colour statistics, then the city's gains
             todo = [c.k for c in plan.chunks if not stats_are_current(plan, c.k, work)]
             if todo:

@@ -25,6 +25,8 @@ class FarmSummary:
     #: a --chunk run of a balanced city that wrote its statistics but left its bake to the merge (the
     #: others' did not come within --stats-wait)
     pending: bool = False
+    #: where the orientations came from (Scene.registration: fxtex.registration.apply's record)
+    registration: dict | None = None
 
     @property
     def coverage(self) -> float:
@@ -32,7 +34,8 @@ class FarmSummary:
 
     @property
     def warnings(self) -> list[str]:
-        return [f"{s['file']}: {s['reason']} (photo {s['photo']} skipped)" for s in self.skipped_photos]
+        return ([f"{s['file']}: {s['reason']} (photo {s['photo']} skipped)" for s in self.skipped_photos]
+                + registration_warnings(self.registration))
 
     def add(self, s: dict) -> None:
         """Count a baked or skipped chunk's summary ``s`` (bake_chunk's) in."""
@@ -49,7 +52,20 @@ class FarmSummary:
 
     def line(self) -> str:
         """The final summary line."""
-        n_warn = len(self.skipped_photos) + len(self.failed)
+        n_warn = len(self.skipped_photos) + len(self.failed) + len(registration_warnings(self.registration))
         return (f"baked {self.facades} facades from {self.photos} photos: {self.covered}/{self.texels} texels covered "
                 f"({100.0 * self.coverage:.1f}%) in {self.seconds:.1f} s, {n_warn} warning{'s' * (n_warn != 1)}"
                 f" -> {self.out}")
+
+
+def registration_warnings(record: dict | None) -> list[str]:
+    """One line per photo whose registration was refused (it keeps its published orientation),
+    from a Scene.registration record (or report.json's "registration" and photo records)."""
+    if not record:
+        return []
+    photos = record.get("photos") or {}
+    out = []
+    for pid in record.get("photos_refused") or []:
+        why = (photos.get(pid) or {}).get("reason") or "refused"
+        out.append(f"registration: photo {pid} keeps its published orientation ({why})")
+    return out
