@@ -46,6 +46,12 @@ def register(sub) -> None:
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
+    reg = p.add_argument_group("registration (each photo's orientation refined against the model first)")
+    reg.add_argument("--exterior", default=None, metavar="FILE",
+                     help="take the orientations from this Omega-Phi-Kappa file (e.g. `fxtex register`'s) instead of "
+                          "the scene's; registration is then off unless --register is given")
+    reg.add_argument("--register", dest="register", action="store_const", const=True, default=None,
+                     help="refine the orientations (the default, except with --exterior); --no-register: do not")
     farm = p.add_argument_group("render farm")
     farm.add_argument("--chunk", default=None, metavar="K/N",
                       help="bake only chunk K of N into OUT/chunks/ (array jobs); then run `fxtex merge OUT`")
@@ -133,6 +139,18 @@ def merged_scene_warnings(out) -> list[str]:
     return _less_skipped([str(w) for w in warnings], report.get("skipped") or [])
 
 
+def merged_registration(out) -> dict | None:
+    """The registration record of a merged OUT, rebuilt from report.json ("registration" and each
+    photo's "registration"), for its warnings; None where there is none."""
+    try:
+        report = json.loads((Path(out) / REPORT_FILE).read_text(encoding="utf-8"))
+        top = report["registration"]
+        photos = {p["id"]: p.get("registration") for p in report.get("photos", [])}
+        return {"photos_refused": list(top.get("photos_refused") or []), "photos": photos}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
 def settings_from_flags(args, base: BakeSettings | None = None) -> tuple[dict, BakeSettings]:
     """The bake settings given on the command line: ({field: value}, ``base`` with them applied).
     Each is checked by the validator of every source (settings.check_setting); a bad one raises
@@ -175,6 +193,8 @@ def run(args) -> int:
         if getattr(args, name) is not None and getattr(args, name) < 1:
             raise FxtexError(f"--{name}: expected a positive number, got {getattr(args, name)}")
     overrides, _ = settings_from_flags(args)         # bad values fail before the scene is read
+    if args.exterior is not None:
+        overrides.setdefault("register", False)     # a refined file is used as it is, unless --register
     facade_ids = None
     if args.facades:
         try:
@@ -189,7 +209,8 @@ def run(args) -> int:
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]
     common = dict(facade_ids=facade_ids, photo_ids=photo_ids, overwrite=args.overwrite, photo_cache_bytes=cache_bytes,
-                  facade_pngs=args.facade_pngs, progress=_progress(), say=_say, scene=scene, load_skipped=load_skipped)
+                  facade_pngs=args.facade_pngs, progress=_progress(), say=_say, scene=scene, load_skipped=load_skipped,
+                  exterior=args.exterior)
     if chunk is not None:
         summary = farm.run_chunk(args.scene, args.out, *chunk, settings, stats_wait=args.stats_wait, **common)
     else:
@@ -205,5 +226,6 @@ def run_merge(args) -> int:
     totals = farm.merge(args.out, say=_say)
     summary = farm.FarmSummary(Path(args.out), 0, facades=totals["facades"], texels=totals["texels"],
                                covered=totals["covered_texels"], photos=totals["photos"],
-                               skipped_photos=totals["skipped"], seconds=time.perf_counter() - t0, merged=True)
+                               skipped_photos=totals["skipped"], seconds=time.perf_counter() - t0, merged=True,
+                               registration=merged_registration(args.out))
     return _finish(summary, merged_scene_warnings(args.out))

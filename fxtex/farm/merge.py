@@ -41,7 +41,8 @@ from .chunks import (
     stats_are_current,
 )
 from .manifest import MANIFEST_FILE, _record_chunk, merge_lock, read_manifest, update_manifest
-from .plan import Plan, Say, plan_bake
+from .plan import Plan, Say, load_scene_lenient, plan_bake
+from .registration import stored_scene
 
 log = logging.getLogger(__name__)
 
@@ -68,8 +69,11 @@ def _plan_of(out: Path, plan: Plan | None) -> Plan:
     if manifest is None:
         raise OutputError(f"{out}: no fxtex farm manifest ({MANIFEST_FILE}); bake into it with --chunk K/N first")
     if plan is None:
-        plan = plan_bake(manifest["scene"], BakeSettings(**manifest["settings"]), manifest["chunks"],
-                         facade_ids=manifest.get("facades"), photo_ids=manifest.get("photos"))
+        settings = BakeSettings(**manifest["settings"])
+        scene, skipped = load_scene_lenient(manifest["scene"])
+        scene = stored_scene(scene, settings, out)      # the orientations the chunks were baked from
+        plan = plan_bake(manifest["scene"], settings, manifest["chunks"], facade_ids=manifest.get("facades"),
+                         photo_ids=manifest.get("photos"), scene=scene, load_skipped=skipped)
     return plan
 
 

@@ -33,7 +33,7 @@ HOST = socket.gethostname()
 
 #: The entries of an output folder that fxtex writes (export, qa, the farm); anything else is the user's.
 FXTEX_ENTRY = re.compile(r"model\.(obj|mtl|glb)|atlas_\d+\.png|report\.(json|html)|qa|facades|chunks|balance"
-                         r"|manifest\.json|\.manifest\.lock|\.locks|\.(merge|manifest\.json)\.tmp-.+")
+                         r"|manifest\.json|registration\.json|\.manifest\.lock|\.locks|\.(merge|manifest\.json)\.tmp-.+")
 #: fxtex's temporary names: ``.<base>.<tmp|old>-<host>-<pid>[.npz]`` (older versions: ``-<pid>`` only)
 LEFTOVER = re.compile(r"\.(?P<base>.+?)\.(?P<kind>tmp|old)-(?:(?P<host>.+)-)?(?P<pid>\d+)(?:\.npz)?")
 
