@@ -123,40 +123,42 @@ def document(version: str = "2.0") -> str:
         return (f'<{geom_ns}:lod2Solid><gml:Solid srsDimension="3"><gml:exterior>{shell_open}{members}{shell_close}'
                 f"</gml:exterior></gml:Solid></{geom_ns}:lod2Solid>")
 
-    def func(value):
-        return f"<bldg:function>{value}</bldg:function>"
+    def func(value, early):
+        # 1.0/2.0: bldg:function before the geometry; 3.0: after it (AbstractBuilding after AbstractSpace)
+        return f"<bldg:function>{value}</bldg:function>" if early != v3 else ""
 
     height = "" if v3 else '<bldg:measuredHeight uom="m">6.0</bldg:measuredHeight>'
     height2 = "" if v3 else '<bldg:measuredHeight uom="m">7.0</bldg:measuredHeight>'
     con_decl = f' xmlns:con="{con}"' if v3 else ""
-    b1 = (f'<bldg:Building gml:id="b1"><gml:name>Haus 1</gml:name>'
+    b1 = ('<bldg:Building gml:id="b1"><gml:name>Haus 1</gml:name>'
           + attr("string", "street", "Musterweg 1") + attr("int", "storeys", "2") + attr("double", "area", "80.5")
-          + func("31001_1000") + height
-          + solid(refs=list(GEOMETRY))
+          + func("31001_1000", True) + height
+          + ("" if v3 else solid(refs=list(GEOMETRY)))
           + surface("GroundSurface", "b1_gs", [_polygon("b1_ground", B1["ground"], ext_id="b1_ground_r")])
           + surface("RoofSurface", "b1_rs", [_polygon("b1_roof", B1["roof"], use_pos=True)])
           + surface("WallSurface", "b1_ws_s", [_polygon("b1_south", B1["south"], [B1_HOLE], ext_id="b1_south_r",
                                                          hole_ids=("b1_window",))])
           + surface("WallSurface", "b1_ws_e", [_polygon("b1_east", B1["east"])])
           + surface("WallSurface", None, [_polygon("b1_north", B1["north"]), _polygon("b1_west", B1["west"], dim=False)])
-          + "</bldg:Building>")
-    b2p1 = (f'<bldg:BuildingPart gml:id="b2p1">'
+          + (solid(refs=list(GEOMETRY)) if v3 else "")      # 3.0: core:boundary before core:lod2Solid
+          + func("31001_1000", False) + "</bldg:Building>")
+    b2p1 = ('<bldg:BuildingPart gml:id="b2p1">'
             + solid(inline=[_polygon(None, B2P1[k]) for k in ("ground", "roof", "south", "east", "north", "west")])
             + "</bldg:BuildingPart>")
-    b2 = (f'<bldg:Building gml:id="b2">' + attr("string", "street", "Musterweg 3") + func("31001_2000")
+    b2 = ('<bldg:Building gml:id="b2">' + attr("string", "street", "Musterweg 3") + func("31001_2000", True)
           + surface("GroundSurface", None, [_polygon(None, B2["ground"])])
           + surface("RoofSurface", None, [_polygon(None, B2["roof"])])
           + surface("WallSurface", None, [_polygon(None, B2[k]) for k in ("south", "east", "north")])
           + f'<{boundary}><{ts_ns}:WallSurface gml:id="b2_party"><{geom_ns}:lod2MultiSurface><gml:MultiSurface>'
             f'<gml:surfaceMember xlink:href="#b1_east"/></gml:MultiSurface></{geom_ns}:lod2MultiSurface>'
             f"</{ts_ns}:WallSurface></{boundary}>"
-          + f"<{part}>{b2p1}</{part}>"
+          + func("31001_2000", False) + f"<{part}>{b2p1}</{part}>"
           + "</bldg:Building>")
-    b3 = (f'<bldg:Building gml:id="b3">' + func("31001_1010") + height2
+    b3 = ('<bldg:Building gml:id="b3">' + func("31001_1010", True) + height2
           + surface("GroundSurface", None, [_polygon("b3_ground", B3["ground"])])
           + surface("WallSurface", None, [_polygon(f"b3_{k}", B3[k]) for k in ("south", "north", "east", "west")])
           + surface("RoofSurface", None, [_polygon(f"b3_{k}", B3[k]) for k in ("roof_s", "roof_n")])
-          + "</bldg:Building>")
+          + func("31001_1010", False) + "</bldg:Building>")
     envelope = ('<gml:boundedBy><gml:Envelope srsName="urn:ogc:def:crs:EPSG::25832" srsDimension="3">'
                 f"<gml:lowerCorner>{X0} {Y0} {Z0}</gml:lowerCorner>"
                 f"<gml:upperCorner>{X0 + 38} {Y0 + 8} {Z0 + 7}</gml:upperCorner></gml:Envelope></gml:boundedBy>")
