@@ -60,24 +60,27 @@ def scene_copy(city, tmp_path):
 @pytest.fixture
 def fake_fit(city, monkeypatch):
     """fit.register replaced by a deterministic fake: every photo "refined" to its true pose, those
-    named in ``refuse`` kept published; ``calls`` counts the fits."""
+    named in ``refuse`` kept published (refused after 4 iterations), those in ``untried`` too (0
+    iterations: not fitted); ``calls`` counts the fits."""
     truth = load_truth(city)
 
     class Fake:
         calls = 0
         refuse: set = set()
+        untried: set = set()
 
         def __call__(self, scene, settings=None, *, progress=None):
             Fake.calls += 1
             photos = []
             for p in scene.photos:
                 t = truth.true_exteriors[p.id]
-                kept = p.id not in self.refuse
+                kept = p.id not in self.refuse | self.untried
                 ref = ExteriorOrientation(t.position, t.rotation) if kept else p.exterior
                 d_ang = np.subtract(opk_from_rotation(ref.rotation), opk_from_rotation(p.exterior.rotation))
+                why = "" if kept else ("too few model edges" if p.id in self.untried else "would move more than the cap")
                 photos.append(PhotoRegistration(p.id, p.exterior, ref, tuple(ref.position - p.exterior.position),
-                                                tuple(d_ang), 2.5, 0.2 if kept else float("nan"), kept,
-                                                "" if kept else "would move more than the cap", 4))
+                                                tuple(d_ang), 2.5, 0.2 if kept else float("nan"), kept, why,
+                                                0 if p.id in self.untried else 4))
             return RegistrationResult(photos, 0.01, {"fake": True})
 
     fake = Fake()
@@ -118,7 +121,7 @@ def test_synth_perturbs_the_published_poses_and_keeps_the_true_ones(city):
 
 def test_synth_cli_pose_options(tmp_path, monkeypatch, capsys):
     seen = {}
-    monkeypatch.setattr(cli_commands, "write_synthetic_scene", lambda out, spec, overwrite=False: seen.update(spec=spec) or out)
+    monkeypatch.setattr(cli_commands, "write_synthetic_scene", lambda out, spec, **kw: seen.update(spec=spec) or out)
     assert main(["synth", str(tmp_path / "x"), "--pose-sigma", "0.3,0.02", "--gross-error", "2"]) == 0
     spec = seen["spec"]
     assert (spec.position_noise_m, spec.angle_noise_deg, spec.gross_error_photo) == (0.3, 0.02, 2)
@@ -254,14 +257,25 @@ def test_bake_exterior_no_register_and_the_report(city, tmp_path, fake_fit):
 
 
 def test_bake_warns_about_refused_photos(city, tmp_path, fake_fit, capsys):
+    """A refinement the fit refused is a warning (exit 3); a photo it did not try (0 iterations)
+    is named in report.json, not a warning."""
+    fake_fit.untried = {"OBL_N01"}
+    out, out2 = tmp_path / "out", tmp_path / "out2"
+    assert main(["bake", str(city), "-o", str(out), "--no-balance", "--no-consensus"]) == 0
+    err = capsys.readouterr().err
+    assert "warning" not in err and "not fitted (published orientation kept): OBL_N01 (too few model edges)" in err
+    assert report(out)["registration"]["photos_refused"] == ["OBL_N01"]
     fake_fit.refuse = {"OBL_E01"}
-    out = tmp_path / "out"
-    assert main(["bake", str(city), "-o", str(out), "--no-balance", "--no-consensus"]) == 3
-    assert "fxtex: warning: registration: photo OBL_E01 keeps its published orientation" in capsys.readouterr().err
-    rep = report(out)
-    assert rep["registration"]["photos_refused"] == ["OBL_E01"]
+    assert main(["bake", str(city), "-o", str(out2), "--no-balance", "--no-consensus"]) == 3
+    err = capsys.readouterr().err
+    assert "fxtex: warning: registration: photo OBL_E01 keeps its published orientation" in err
+    assert "warning: registration: photo OBL_N01" not in err
+    rep = report(out2)
+    assert rep["registration"]["photos_refused"] == ["OBL_E01", "OBL_N01"]
     rec = {p["id"]: p["registration"] for p in rep["photos"]}
     assert rec["OBL_E01"]["kept"] is False and rec["OBL_E01"]["residual_after_px"] is None
+    assert main(["merge", str(out2)]) == 3        # merge names them again, from report.json
+    assert "warning: registration: photo OBL_E01" in capsys.readouterr().err
 
 
 # --------------------------------------------------------------------------- render farm

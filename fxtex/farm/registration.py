@@ -201,8 +201,12 @@ def prepare_scene(scene: Scene, settings: BakeSettings, work: Path, *, exterior:
         scene_out = apply_registration(base, result, exterior=None if path is None else path.name)
         _write(work, _doc(result, digest, path, scene_out.registration))
         refused = result.refused
+        untried = [p for p in refused if not p.iterations]
         say(f"registration: {len(result.photos) - len(refused)} photos refined, {len(refused)} kept their published "
             f"orientation, in {result.seconds:.1f} s")
+        if untried:
+            say(f"registration: not fitted (published orientation kept): "
+                f"{', '.join(f'{p.photo} ({p.reason})' for p in untried[:10])}{' ...' if len(untried) > 10 else ''}")
         return scene_out
     finally:
         release(work, REGISTER_CLAIM)

@@ -59,13 +59,16 @@ class FarmSummary:
 
 
 def registration_warnings(record: dict | None) -> list[str]:
-    """One line per photo whose registration was refused (it keeps its published orientation),
-    from a Scene.registration record (or report.json's "registration" and photo records)."""
+    """One line per photo whose refinement the fit refused (it keeps its published orientation: the
+    cost did not go down, no convergence, over the cap), from a Scene.registration record (or
+    report.json's "registration" and photo records). A photo the fit did not try at all (0
+    iterations: too few model edges in view) is not a warning: report.json names it, with why."""
     if not record:
         return []
     photos = record.get("photos") or {}
     out = []
     for pid in record.get("photos_refused") or []:
-        why = (photos.get(pid) or {}).get("reason") or "refused"
-        out.append(f"registration: photo {pid} keeps its published orientation ({why})")
+        rec = photos.get(pid) or {}
+        if rec.get("iterations", 1):
+            out.append(f"registration: photo {pid} keeps its published orientation ({rec.get('reason') or 'refused'})")
     return out
