@@ -4,8 +4,9 @@ The input file (Scene.source_model: the CityModel of fxtex.scene.formats.citygml
 written uncompressed) is copied byte for byte -- geometry coordinates, other LODs, attributes,
 other appearances, comments and layout untouched -- with two kinds of insertions:
 
-- a ``gml:id`` on each textured polygon and ring that has none (the ids the reader gave them:
-  "<object id>_poly<k>", "<polygon id>_ring<j>"), so that the appearance can point at them;
+- a ``gml:id`` on each polygon of the buildings read and on each ring of a textured polygon that
+  has none (the ids the reader gave them: "<object id>_poly<k>", "<polygon id>_ring<j>"), so that
+  the appearance can point at them and the file read again gives every polygon the same id;
 - one appearance member of the CityModel, before its end tag (before gml:featureMembers /
   core:adeOfCityModel where the file has them, as the schemas order them): ``app:Appearance``
   with ``app:theme`` (settings.theme, default "fxtex") and one ``app:ParameterizedTexture`` per
@@ -259,7 +260,7 @@ class _Copier:
                 obj = self.objects[-1]
                 pid = self.doc.generated_polygon_ids.get((obj[0], obj[1]))
                 obj[1] += 1
-                if pid is not None and pid in self.textures:
+                if pid is not None:       # every polygon the reader named: its ids stay those on reading back
                     self._insert_id(at, name, pid, scope, uri)
             self.polygon = [pid, 0, self.depth]
         elif uri in GML_NAMESPACES and local == "LinearRing" and self.polygon is not None:

@@ -438,7 +438,8 @@ class _Reader:
                 if rid is None:
                     rid = f"{pid}_ring{j}"
                     self.gen_ring[(pid, j)] = rid
-                rings.append((rid, r.sourceline, self._positions(r, pid)))
+                first = next((c for c in r if isinstance(c.tag, str)), r)     # the coordinates' line
+                rings.append((rid, first.sourceline, self._positions(r, pid)))
         if not rings:
             raise SceneError(f"{self.path}:{poly.sourceline}: polygon {pid} has no gml:exterior ring")
         return rings
