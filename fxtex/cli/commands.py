@@ -188,6 +188,9 @@ def register_synth(sub) -> None:
                         "degrees per angle, e.g. 0.3,0.02; the true ones stay in truth/truth.json (seeded)")
     p.add_argument("--gross-error", type=int, metavar="K", default=None,
                    help="give photo K (0-based, exterior.txt order) a gross orientation error: 5 m and 1 degree")
+    p.add_argument("--model-format", choices=("obj", "cityjson", "citygml"), default="obj",
+                   help="cityjson / citygml: the city also as buildings.city.json (CityJSON 2.0; vertices on its "
+                        "millimetre grid) / buildings.gml (CityGML 2.0), named by scene.toml; default obj")
     p.add_argument("--overwrite", action="store_true", help="replace an existing non-empty OUT")
     p.set_defaults(func=_cli_synth)
 
@@ -212,6 +215,7 @@ def _cli_synth(args) -> int:
         spec = SynthSpec.preset(args.size, **over)
     except ValueError as exc:
         raise FxtexError(str(exc)) from None
-    out = write_synthetic_scene(args.out, spec, overwrite=args.overwrite)
+    out = write_synthetic_scene(args.out, spec, overwrite=args.overwrite,
+                                model_format=getattr(args, "model_format", "obj"))
     print(out)
     return 0

@@ -399,7 +399,7 @@ def extract_facades(buildings: list[Building], texel_size: float) -> list[Facade
         if semantic is not None:                  # the city model's semantic type decides where given
             first = np.full(k, len(label), np.int64)
             np.minimum.at(first, label, np.arange(len(label)))
-            given = semantic[1][semantic[0][first]]
+            given = [semantic[1][c] for c in semantic[0][first].tolist()]
             kinds = [g or kd for g, kd in zip(given, kinds)]
         tris = np.split(order, bounds[1:-1])
         normals, origins, us, vs = list(normal.copy()), list(origin), list(u.copy()), list(v.copy())

@@ -58,11 +58,14 @@ MIN_VIEWS_PER_WALL = 2
 # --------------------------------------------------------------------------------------------
 # The scene writer
 # --------------------------------------------------------------------------------------------
-def write_synthetic_scene(out: Path, spec: SynthSpec | None = None, overwrite: bool = False) -> Path:
+def write_synthetic_scene(out: Path, spec: SynthSpec | None = None, overwrite: bool = False,
+                          model_format: str = "obj") -> Path:
     """Write a synthetic scene folder and its ground truth to ``out``; returns ``out``.
 
     The folder is assembled in a temporary sibling and renamed into place, so ``out`` is never left
-    half written. An existing non-empty ``out`` is refused (OutputError) unless ``overwrite``."""
+    half written. An existing non-empty ``out`` is refused (OutputError) unless ``overwrite``.
+    model_format "cityjson": the city also as buildings.city.json, which scene.toml names
+    (fxtex.synth.citymodel_files; the vertices then lie on its millimetre grid)."""
     _cv2()
     spec = spec or SynthSpec()
     out = Path(out)
@@ -74,7 +77,7 @@ def write_synthetic_scene(out: Path, spec: SynthSpec | None = None, overwrite: b
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
     try:
         os.chmod(tmp, 0o755)
-        _write_scene_into(tmp, spec)
+        _write_scene_into(tmp, spec, model_format)
         if out.exists():
             old = out.with_name(f".{out.name}.old-{os.getpid()}")
             out.rename(old)
@@ -111,9 +114,12 @@ def _plan(spec: SynthSpec):
     return city, cams, cal, faces, occluders
 
 
-def _write_scene_into(root: Path, spec: SynthSpec) -> None:
+def _write_scene_into(root: Path, spec: SynthSpec, model_format: str = "obj") -> None:
     t0 = time.perf_counter()
     city, cams, cal, faces, occluders = _plan(spec)
+    if model_format != "obj":                 # issue 13: one geometry for the OBJ and the city model
+        from . import citymodel_files
+        city, faces = citymodel_files.on_model_grid(spec, city, faces, model_format)
     cams = _with_gross_error(spec, cams)
     origin = city.origin
     log.info("layout: %d buildings, %d faces, %d photos (%.1f s)", len(city.buildings), len(faces), len(cams), time.perf_counter() - t0)
@@ -126,6 +132,8 @@ def _write_scene_into(root: Path, spec: SynthSpec) -> None:
     _write_calibration(root / "calibration.xml", cal)
     _write_exterior(root / "exterior.txt", cams)
     _write_toml(root / "scene.toml", spec)
+    if model_format != "obj":
+        citymodel_files.write_city_model(root, spec, city, written, model_format)
 
     ts = spec.truth_texel_m
     textures: dict[str, np.ndarray] = {}

@@ -1,0 +1,250 @@
+"""The synthetic city as a city model (issue 13): ``fxtex synth --model-format cityjson|citygml``
+(CityGML: citygml_files.write_citygml_city, float64 coordinates as they are).
+
+``on_model_grid(spec, city, faces)`` puts every vertex on the city model's millimetre grid
+(CityJSON stores integer vertices: ``world = i * 0.001 + translate``, computed as the CityJSON
+reader computes it), before anything is written or photographed, so buildings.obj, the city
+model, the photos and the truth are one geometry, bit for bit; ``write_city_model`` writes
+``buildings.city.json`` (CityJSON 2.0: one Building per synthetic building, LOD 2 MultiSurface
+with WallSurface / RoofSurface / GroundSurface semantics, the polygons in buildings.obj's order and
+winding, a quad buildings.obj splits in two triangles as one quad) and points scene.toml's
+``[buildings] path`` at it. buildings.obj is written as always (truth.json's obj_line refers to it).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import FxtexError
+from .city import _City
+from .spec import SynthSpec
+from .truth import _face_records
+
+MODEL_FORMATS = ("obj", "cityjson", "citygml")
+CITYJSON_FILE = "buildings.city.json"
+#: metres per integer step of the written vertices (CityJSON transform.scale)
+GRID_M = 0.001
+SEMANTIC = {"wall": "WallSurface", "roof": "RoofSurface", "floor": "GroundSurface"}
+
+
+def check_model_format(model_format: str) -> str:
+    if model_format not in MODEL_FORMATS:
+        raise FxtexError(f"--model-format: expected one of {', '.join(MODEL_FORMATS)}, got {model_format!r}")
+    return model_format
+
+
+def _translate(city: _City) -> np.ndarray:
+    """The transform's translate: the city's minimum corner, floored to whole metres."""
+    lo = np.min([b.vertices.min(axis=0) for b in city.buildings], axis=0)
+    return np.floor(lo)
+
+
+def on_model_grid(spec: SynthSpec, city: _City, faces: list[dict], model_format: str = "cityjson"
+                  ) -> tuple[_City, list[dict]]:
+    """``city`` with every vertex moved to the nearest point of the millimetre grid (at most
+    0.87 mm), and its truth face records recomputed (each keeps the old record's ``seen_by``)."""
+    check_model_format(model_format)
+    if model_format != "cityjson":            # OBJ and CityGML keep float64 coordinates as they are
+        return city, faces
+    t = _translate(city)
+    scale = np.full(3, GRID_M)
+    blds = []
+    for b in city.buildings:
+        q = np.round((b.vertices - t) / scale)
+        blds.append(dataclasses.replace(b, vertices=q * scale + t))    # the CityJSON reader's arithmetic
+    out = dataclasses.replace(city, buildings=blds)
+    new = _face_records(out, spec.truth_texel_m)
+    for old, f in zip(faces, new):
+        if "seen_by" in old:
+            f["seen_by"] = old["seen_by"]
+    return out, new
+
+
+def write_city_model(root: Path, spec: SynthSpec, city: _City, written: dict, model_format: str) -> None:
+    """buildings.city.json into the scene folder ``root`` and scene.toml pointed at it."""
+    check_model_format(model_format)
+    if model_format == "obj":
+        return
+    if model_format == "citygml":
+        from .citygml_files import write_citygml_city
+        write_citygml_city(root, spec, city, written)
+        return
+    t = _translate(city)
+    vertices: list = []
+    objects = {}
+    for bi, b in enumerate(city.buildings):
+        base = len(vertices)
+        q = np.round((b.vertices - t) / GRID_M).astype(np.int64)
+        vertices += q.tolist()
+        boundaries, values, kinds = [], [], []
+        for pi, p in enumerate(b.polys):
+            flipped, _ = written[(bi, pi)]
+            vs = list(p.verts)
+            if flipped:                          # as buildings.obj writes it (same triangles)
+                vs = [vs[0]] + vs[1:][::-1]
+            if p.concave:
+                vs = vs[1:] + vs[:1]
+            boundaries.append([[base + i for i in vs]])
+            kind = SEMANTIC[p.kind]
+            if kind not in kinds:
+                kinds.append(kind)
+            values.append(kinds.index(kind))
+        objects[b.name] = {
+            "type": "Building",
+            "attributes": {"shape": b.shape, "roofType": b.shape, "measuredHeight": round(float(b.top_z - b.ground_z), 3)},
+            "geometry": [{"type": "MultiSurface", "lod": "2", "boundaries": boundaries,
+                          "semantics": {"surfaces": [{"type": k} for k in kinds], "values": values}}]}
+    doc = {"type": "CityJSON", "version": "2.0",
+           "transform": {"scale": [GRID_M] * 3, "translate": [float(x) for x in t]},
+           "metadata": {"title": f"fxtex synthetic city (seed {spec.seed})"},
+           "CityObjects": objects, "vertices": vertices}
+    (root / CITYJSON_FILE).write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+    toml = root / "scene.toml"
+    text = toml.read_text()
+    toml.write_text(text.replace('path = "buildings.obj"', f'path = "{CITYJSON_FILE}"', 1))
+
+
+# --------------------------------------------------------------------------------------------
+# Photographing a given city model (the real samples of issue 13)
+# --------------------------------------------------------------------------------------------
+#: buildings closer than this (metres, bounding boxes) are photographed together
+CLUSTER_GAP_M = 25.0
+#: the photos' flying distance is at least this many cluster radii (the footprint covers it)
+RANGE_PER_RADIUS = 2.6
+
+
+def _clusters(boxes: np.ndarray) -> np.ndarray:
+    """(n,) int64 cluster of each building bounding box ((n, 2, 3) float64 metres): buildings
+    whose boxes come within CLUSTER_GAP_M horizontally are in one cluster."""
+    from ..scene.topology import edge_components
+
+    lo, hi = boxes[:, 0, :2], boxes[:, 1, :2]
+    gap = np.maximum(0.0, np.maximum(lo[:, None] - hi[None, :], lo[None, :] - hi[:, None])).max(axis=2)
+    a, b = np.nonzero(np.triu(gap <= CLUSTER_GAP_M, 1))
+    return edge_components(len(boxes), a, b)
+
+
+def _triangle_set_frame(P: np.ndarray, tris: np.ndarray, ts: float):
+    """Texture frame of a set of triangles (a city-model polygon): origin, u, v, (w, h) texels and
+    its corners in texture metres (k, 2), as city._frame does for an ordered planar polygon."""
+    ref = P.min(axis=0)
+    Q = P - ref
+    n = np.cross(Q[tris[:, 1]] - Q[tris[:, 0]], Q[tris[:, 2]] - Q[tris[:, 0]]).sum(axis=0)
+    n /= np.linalg.norm(n)
+    u = np.cross([0.0, 0.0, 1.0], n)
+    if np.linalg.norm(u) < 1e-9:
+        u = np.array([1.0, 0.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(n, u)
+    v /= np.linalg.norm(v)
+    pu, pv = Q @ u, Q @ v
+    m = 2 * ts
+    umin, vmin = pu.min() - m, pv.min() - m
+    w = int(np.ceil((pu.max() + m - umin) / ts))
+    h = int(np.ceil((pv.max() + m - vmin) / ts))
+    origin = ref + umin * u + vmin * v
+    return origin, u, v, n, (w, h), np.column_stack([pu - umin, pv - vmin])
+
+
+def photograph_city_model(model: Path, out: Path, spec: SynthSpec | None = None) -> dict:
+    """A scene folder ``out`` whose photos show the buildings of the city model file ``model``
+    (CityJSON or CityGML, copied byte for byte as out/<its name>), textured with the synthetic
+    city's procedural textures: every polygon with triangles gets a wall texture (WallSurface and
+    polygons without semantics), a pitched or flat roof texture (RoofSurface, OuterFloorSurface);
+    ground surfaces are drawn grey. Buildings are photographed in clusters (CLUSTER_GAP_M): per
+    cluster ``spec``'s camera pattern (fxtex.synth.photographer) around its centre, flying high
+    enough for the footprint to cover it; photos named "C<cluster>_<label>". Writes scene.toml,
+    calibration.xml, exterior.txt, images/*.jpg. Returns {"clusters", "photos", "polygons"}.
+
+    The geometry comes from fxtex's reader (the model is the input under test, as buildings.obj
+    is for the synthetic city); the cameras, textures and photos are the photographer's own."""
+    import shutil
+    from types import SimpleNamespace
+
+    from ..scene.formats.mesh import read_model
+    from .photographer import _calibration, _DrawItem, _make_cameras, _photograph, _textured_triangles
+    from .scene_files import _write_calibration, _write_exterior
+    from .textures import TEXTURE_LEVEL_STEP, _flat_roof_texture, _pitched_roof_texture, _smooth_noise, _to_u8, _wall_texture
+    from .city import _Building, _building_style
+    from .spec import _rng
+
+    spec = spec or SynthSpec(width=800, height=600, photos_per_direction=1, truth_texel_m=0.05, supersample=1)
+    model, out = Path(model), Path(out)
+    buildings, _ = read_model(model)
+    out.mkdir(parents=True, exist_ok=False)
+    (out / "images").mkdir()
+    shutil.copyfile(model, out / model.name)
+    boxes = np.array([[b.vertices.min(axis=0), b.vertices.max(axis=0)] for b in buildings])
+    cluster = _clusters(boxes)
+    lo_all = boxes[:, 0].min(axis=0)
+    origin = np.round(0.5 * (lo_all + boxes[:, 1].max(axis=0)))
+    ts = spec.truth_texel_m
+    textures: dict[str, np.ndarray] = {}
+    items: list = []
+    n_poly = 0
+    grey = np.full((8, 8, 3), 120, np.uint8)
+    textures["grey"] = grey
+    for bi, b in enumerate(buildings):
+        rng = _rng(spec.seed, 21, bi)
+        z0, z1 = float(b.vertices[:, 2].min()), float(b.vertices[:, 2].max())
+        fake = _Building(b.name, "flat", b.vertices, [], z0, z0 + 0.8 * (z1 - z0), z1, _building_style(rng, "flat"))
+        fs = np.asarray(b.face_surface, np.int64)
+        order = np.argsort(fs, kind="stable")
+        cut = np.flatnonzero(np.r_[True, fs[order][1:] != fs[order][:-1]])
+        for tri_idx in np.split(order, cut[1:]):
+            s = int(fs[tri_idx[0]])
+            sem = b.surfaces[s].semantic
+            tris = b.faces[tri_idx]
+            used, local = np.unique(tris, return_inverse=True)
+            P = b.vertices[used]
+            local = local.reshape(-1, 3)
+            if sem in ("GroundSurface", "OuterCeilingSurface"):
+                items.append(_DrawItem(_textured_triangles(P, local, np.zeros((len(P), 2)), origin), "grey"))
+                continue
+            o, u, v, n, size, poly2d = _triangle_set_frame(P, local, ts)
+            prng = _rng(spec.seed, 22, bi, s)
+            if sem in ("RoofSurface", "OuterFloorSurface") or (sem is None and abs(n[2]) > 0.26):
+                img = _pitched_roof_texture(prng, size, ts, poly2d, fake) if abs(n[2]) < 0.97 else \
+                    _flat_roof_texture(prng, size, ts, poly2d, fake)
+            else:
+                img = _wall_texture(prng, size, ts, poly2d, float(o[2] - z0), fake)
+            key = f"b{bi}_s{s}"
+            textures[key] = _to_u8(img, TEXTURE_LEVEL_STEP)
+            w, h = size
+            uv = np.column_stack([poly2d[:, 0] / (w * ts), 1.0 - poly2d[:, 1] / (h * ts)])
+            items.append(_DrawItem(_textured_triangles(P, local, uv, origin), key))
+            n_poly += 1
+    # a ground plane under everything (slightly below the lowest vertex)
+    lo, hi = boxes[:, 0].min(axis=0) - 200.0, boxes[:, 1].max(axis=0) + 200.0
+    zg = lo_all[2] - 0.3
+    Pg = np.array([[lo[0], lo[1], zg], [hi[0], lo[1], zg], [hi[0], hi[1], zg], [lo[0], hi[1], zg]])
+    ground = (np.clip(110 + 25 * _smooth_noise(_rng(spec.seed, 23), 256, 256, 16), 0, 255)[..., None]
+              * np.array([1.0, 1.0, 0.95])).astype(np.uint8)
+    textures["ground"] = ground
+    uvg = (Pg[:, :2] - Pg[0, :2]) / 40.0
+    items.insert(0, _DrawItem(_textured_triangles(Pg, np.array([[0, 1, 2], [0, 2, 3]]), uvg, origin), "ground", ground=True))
+
+    cal = _calibration(spec)
+    cams = []
+    for c in range(int(cluster.max()) + 1):
+        sel = cluster == c
+        clo, chi = boxes[sel, 0].min(axis=0), boxes[sel, 1].max(axis=0)
+        centre = np.array([(clo[0] + chi[0]) / 2, (clo[1] + chi[1]) / 2, clo[2]])
+        radius = max(float(np.linalg.norm((chi - clo)[:2])) / 2, 10.0)
+        cspec = dataclasses.replace(spec, gsd_m=max(spec.gsd_m, RANGE_PER_RADIUS * radius / spec.focal),
+                                    seed=spec.seed + c)
+        for cam in _make_cameras(cspec, SimpleNamespace(centre=centre, radius=radius)):
+            cams.append(dataclasses.replace(cam, label=f"C{c:02d}_{cam.label}"))
+    _photograph(spec, cal, cams, items, textures, origin, {"ground"}, out / "images")
+    _write_calibration(out / "calibration.xml", cal)
+    _write_exterior(out / "exterior.txt", cams)
+    (out / "scene.toml").write_text(
+        f"# Synthetic photos of {model.name} (fxtex.synth.citymodel_files.photograph_city_model)\n"
+        f'[buildings]\npath = "{model.name}"\n\n'
+        '[[sensors]]\ncalibration = "calibration.xml"\nimages = "images/*.jpg"\n\n'
+        '[exterior]\npath = "exterior.txt"\n\n'
+        f"[bake]\ntexel_size = {max(0.05, round(min(spec.gsd_m, 0.25), 2))!r}\nregister = false\n")
+    return {"clusters": int(cluster.max()) + 1, "photos": len(cams), "polygons": n_poly}
