@@ -10,6 +10,7 @@
                  colour balancing over the scene                            (balance.py)
                  consensus of 3+ photos against unmodelled occluders        (consensus.py)
     mosaic       master + fill in score order, IDW-blended seams (2.6)      (blend.py, mosaic.py)
+                 the hole policy, the per-texel quality layer               (holes.py, output/quality.py)
     export       atlas pages, OBJ/MTL, GLB, report.json, report.html        (atlas.py, export.py, qa.py)
 """
 from __future__ import annotations
@@ -29,6 +30,7 @@ from .errors import OutputError, SceneError
 from .estimate import check_size
 from .gl.context import GLContext
 from .output.export import write_output
+from .output.quality import facade_quality
 from .output.result import BakeResult, PhotoReport
 from .scene.facades import Facade, extract_facades, texel_masks
 from .scene.model import Photo, Scene
@@ -38,6 +40,7 @@ from .stages.atlas import AtlasLayout, pack_charts
 from .stages.balance import balance_samples
 from .stages.blend import blend_facades
 from .stages.consensus import consensus_samples
+from .stages.holes import deliver
 from .stages.mosaic import FacadeSample, mosaic_facade, photo_score
 from .stages.render import DepthIdRenderer, facade_mesh
 from .stages.resample import STATUS_USABLE, Resampler
@@ -202,6 +205,12 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             textures = blend_facades(gl, {f.id: samples[f.id] for f in local}, masks, settings)
         else:
             textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
+        # what the model shows where no photo saw (issue 15; per facade, so chunks stay identical)
+        # and the per-texel quality layer (source photo, incidence, GSD, status)
+        for f in local:
+            tex = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes, settings.hole_colour)
+            tex.quality = facade_quality(f, tex, scene.photos)
+            textures[f.id] = tex
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,

@@ -145,7 +145,8 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
         for fid in chunk.facades:
             tex = result.textures[fid]
             arrays.update({f"rgba_{fid}": tex.rgba, f"source_{fid}": tex.source, f"mask_{fid}": tex.mask,
-                           f"chart_{fid}": chart_block(tex.rgba, plan.layout.gutter)})
+                           f"chart_{fid}": chart_block(tex.rgba, plan.layout.gutter),
+                           f"quality_{fid}": tex.quality})      # the quality layer's chart (issue 15)
         np.savez_compressed(tmp / TEXTURES_FILE, **arrays)
         del arrays
         summary = {"chunk": chunk.name, "k": chunk.k, "n": chunk.n, "hash": digest, "facades": len(chunk.facades),

@@ -29,6 +29,7 @@ from ..output.export import (
     write_report,
 )
 from ..output.outdir import remove_path
+from ..output.quality import write_quality_pages
 from ..output.result import BakeResult, PhotoReport
 from ..settings import BakeSettings
 from .chunks import (
@@ -160,6 +161,8 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                     yield png_bytes(img)
 
             write_model_files(result, tmp, pages())
+            # the quality layer (issue 15): each chart's block as its chunk computed it
+            write_quality_pages(tmp, lay, lambda c: npz[where[plan.targets[c]]][f"quality_{plan.targets[c]}"])
             if manifest.get("facade_pngs"):
                 (tmp / "facades").mkdir()
                 for fid in plan.targets:
@@ -175,14 +178,16 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
             qa.write_qa_report(tmp)
             # into OUT: the model files, the pages (and no stale page of an earlier merge), report.json last
             n_pages = len(lay.page_sizes)
+            extras = sorted(p.name for p in tmp.glob("atlas_*_*.png"))     # quality layers, alpha masks
             for old in out.glob("atlas_*.png"):
-                if old.stem.split("_")[-1].isdigit() and int(old.stem.split("_")[-1]) >= n_pages:
+                if (old.stem.split("_")[1].isdigit() and int(old.stem.split("_")[1]) >= n_pages) or (
+                        "_" in old.stem[6:] and old.name not in extras):
                     old.unlink()
             for folder in ("facades", qa.QA_FOLDER):
                 remove_path(out / folder, missing_ok=True)
                 if (tmp / folder).exists():
                     os.rename(tmp / folder, out / folder)
-            for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, qa.REPORT_HTML]:
+            for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [GLB_FILE, qa.REPORT_HTML]:
                 os.replace(tmp / name, out / name)
             os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
         except OSError as exc:
@@ -196,7 +201,7 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
         for z in npz:
             z.close()
 
-    written = ([OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + [GLB_FILE, REPORT_FILE, qa.REPORT_HTML,
+    written = ([OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [GLB_FILE, REPORT_FILE, qa.REPORT_HTML,
                                                                                      qa.QA_FOLDER]
                + (["facades"] if manifest.get("facade_pngs") else []))
 

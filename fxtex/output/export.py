@@ -39,7 +39,10 @@ from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
 from ..stages.mosaic import NO_PHOTO, FacadeTexture
 from . import outdir, qa, texcoords
+from .alpha import ALPHA_CUTOFF, mask_file, write_alpha_masks
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
+from .quality import report_files as quality_report_files
+from .quality import write_quality_pages
 
 if TYPE_CHECKING:
     from .result import BakeResult
@@ -126,6 +129,7 @@ def _check_replace(out: Path, overwrite: bool) -> bool:
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
     pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
     write_model_files(result, folder, (png_bytes(page) for page in pages))
+    write_quality_pages(folder, result.layout, lambda c: result.textures[result.atlas_facades[c]].quality)
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
         for fid in result.atlas_facades:
@@ -142,14 +146,15 @@ def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[byte
     pieces = facade_pieces(result)
     n_pages = len(result.layout.page_sizes)
     (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
-    (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces)), encoding="utf-8")
     pngs = []
     for k, data in enumerate(page_pngs):
         (folder / f"atlas_{k}.png").write_bytes(data)
         pngs.append(data)
     if len(pngs) != n_pages:
         raise ValueError(f"page_pngs: expected {n_pages} pages, got {len(pngs)}")
-    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs))
+    masked = write_alpha_masks(result, folder, pngs)     # holes = mask: the pages with holes (issue 15)
+    (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces), masked), encoding="utf-8")
+    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked))
 
 
 def write_report(folder: Path, content: dict) -> None:
@@ -291,13 +296,14 @@ def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def mtl_text(n_pages: int, untextured: bool) -> str:
-    """model.mtl: ``atlas_<k>`` per page (map_Kd atlas_<k>.png, white, opaque) and, when used,
-    ``untextured`` (grey, opaque)."""
+def mtl_text(n_pages: int, untextured: bool, masked: Iterable[int] = ()) -> str:
+    """model.mtl: ``atlas_<k>`` per page (map_Kd atlas_<k>.png, white, opaque; a ``masked`` page
+    also map_d atlas_<k>_mask.png, output/alpha.py) and, when used, ``untextured`` (grey, opaque)."""
     lines = ["# fxtex " + fxtex_version()]
+    masked = set(masked)
     for k in range(n_pages):
         lines += ["", f"newmtl atlas_{k}", "Ka 1 1 1", "Kd 1 1 1", "Ks 0 0 0", "d 1", "illum 1",
-                  f"map_Kd atlas_{k}.png"]
+                  f"map_Kd atlas_{k}.png"] + ([f"map_d {mask_file(k)}"] if k in masked else [])
     if untextured:
         r, g, b = UNTEXTURED_RGB
         lines += ["", f"newmtl {UNTEXTURED}", f"Ka {r} {g} {b}", f"Kd {r} {g} {b}", "Ks 0 0 0", "d 1", "illum 1"]
@@ -333,7 +339,7 @@ class _Bin:
         return data + b"\0" * ((-len(data)) % 4)
 
 
-def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes]) -> bytes:
+def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], masked: Iterable[int] = ()) -> bytes:
     """model.glb: one mesh, one primitive per atlas page (material with the page's PNG as
     baseColorTexture) plus one untextured primitive; POSITION float32 = vertex - scene.origin
     (E, N, H metres), NORMAL the facade's (flat), TEXCOORD_0 (u = X / W, v = Y / H), uint32
@@ -360,6 +366,8 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes]) 
     materials = [{"name": f"atlas_{k}", "pbrMetallicRoughness": {"baseColorTexture": {"index": k},
                                                                   "metallicFactor": 0.0, "roughnessFactor": 1.0}}
                  for k in range(len(sizes))]
+    for k in masked:        # holes = mask: the viewer cuts out the unseen texels (output/alpha.py)
+        materials[k].update(alphaMode="MASK", alphaCutoff=ALPHA_CUTOFF)
     primitives = []
     for page in sorted(k for k in groups if k >= 0) + ([-1] if -1 in groups else []):
         group = groups[page]
@@ -453,7 +461,8 @@ def facade_report(result: BakeResult, facade: Facade, chart: int) -> dict:
              "kind": facade.kind, "area_m2": float(facade.area), "texel_size_m": float(facade.texel_size),
              "size_texels": [int(facade.size[0]), int(facade.size[1])], "baked": chart >= 0, "chart": None,
              "polygon_texels": 0, "covered_texels": 0, "coverage": 0.0, "master_photo": None,
-             "photos_used": [], "texels_by_photo": {}, "mean_incidence_deg": None, "mean_gsd_m": None}
+             "photos_used": [], "texels_by_photo": {}, "mean_incidence_deg": None, "mean_gsd_m": None,
+             "hole_texels": 0, "filled_texels": 0, "completed_texels": 0}
     tex: FacadeTexture | None = result.textures.get(facade.id)
     if chart < 0 or tex is None:
         return entry
@@ -472,7 +481,11 @@ def facade_report(result: BakeResult, facade: Facade, chart: int) -> dict:
         photos_used=[photos[p].id for p in used],
         texels_by_photo={photos[p].id: int(counts[p]) for p in used},
         mean_incidence_deg=_finite(_weighted_mean(counts, {p: m[0] for p, m in means.items()})),
-        mean_gsd_m=_finite(_weighted_mean(counts, {p: m[1] for p, m in means.items()})))
+        mean_gsd_m=_finite(_weighted_mean(counts, {p: m[1] for p, m in means.items()})),
+        # the hole policy (issue 15): polygon texels no photo saw, those given the policy's
+        # content, those copied from the facade's structure (complete)
+        hole_texels=int(tex.hole_texels), filled_texels=int(tex.filled_texels),
+        completed_texels=int(tex.completed_texels))
     return entry
 
 
@@ -513,7 +526,12 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
                       for b in result.scene.buildings],
         "files": {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
                   "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
-                            for k, (w, h) in enumerate(lay.page_sizes)]},
+                            for k, (w, h) in enumerate(lay.page_sizes)],
+                  # per-texel quality layer (output/quality.py): R = index into quality_photos + 1 (issue 15)
+                  "quality": quality_report_files(lay), "quality_photos": [p.id for p in result.scene.photos]},
+        "holes": {"policy": result.settings.holes,      # what the model shows where no photo saw (issue 15)
+                  "colour": [int(c) for c in result.settings.hole_colour.split(",")] if result.settings.hole_colour
+                  else None},
         "totals": {"facades": len(baked), "facades_in_scene": len(facades), "texels": int(texels),
                    "covered_texels": int(covered), "coverage": covered / texels if texels else 0.0,
                    "photos": len(photo_reports), "atlas_pages": len(lay.page_sizes)},

@@ -20,12 +20,13 @@ Per texel, the policy's content is a CONTENT_* code and the reason a polygon tex
 REASON_* code (``unseen_reasons``); the quality layer (fxtex.output.quality) stores both."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Sequence
 
 import numpy as np
 
 from .atlas import EMPTY_CHART_RGB, fill_chart
+from .mosaic import NO_PHOTO, FacadeTexture
 from .resample import STATUS_REJECTED, STATUS_TRIMMED
 
 #: how each texel's RGB came about (quality layer, high byte of A)
@@ -125,6 +126,16 @@ def apply_policy(rgba: np.ndarray, mask: np.ndarray, policy: str, colour: str | 
         content[copied] = CONTENT_COMPLETED
         return HoleFill(out, content, n, n, int(copied.sum()))
     raise ValueError(f"policy: expected one of fill, colour, mask, complete, got {policy!r}")
+
+
+def deliver(tex: FacadeTexture, statuses: Sequence[np.ndarray], policy: str, colour: str = "") -> FacadeTexture:
+    """``tex`` (the mosaic's) under the hole policy: a new FacadeTexture with the delivered rgba,
+    the per-texel content and reason codes and the hole counts (source, mask, ranking as they were).
+    statuses : the kept samples' status arrays (``unseen_reasons``)."""
+    done = apply_policy(tex.rgba, tex.mask, policy, colour)
+    reason = unseen_reasons(statuses, tex.mask, tex.source != NO_PHOTO)
+    return replace(tex, rgba=done.rgba, content=done.content, reason=reason, hole_texels=done.holes,
+                   filled_texels=done.filled, completed_texels=done.completed)
 
 
 def _parse_rgb(colour) -> tuple[int, int, int] | None:

@@ -43,13 +43,25 @@ class FacadeTexture:
     rgba : (h, w, 4) uint8, alpha 255 where a photo supplied the texel, 0 elsewhere.
     source : (h, w) int32 photo index per texel, NO_PHOTO where none.
     mask : (h, w) bool, texels whose centre lies in the facade polygon.
-    ranking : photo indices in score order (master first)."""
+    ranking : photo indices in score order (master first).
+
+    After the hole policy (stages/holes.py ``deliver``; issue 15): rgba holds what the model
+    delivers (policy colour/complete: the unseen polygon texels' content at alpha 255; mask: alpha
+    255 outside the polygon), content and reason are (h, w) uint8 holes.CONTENT_* / REASON_* per
+    texel, the counts are of polygon texels (unseen; given the policy's content; copied from the
+    facade's structure), quality is the texture's (h, w, 4) uint16 quality layer (output/quality.py)."""
 
     rgba: np.ndarray
     source: np.ndarray
     mask: np.ndarray
     ranking: list[int] = field(default_factory=list)
     scores: list[float] = field(default_factory=list)
+    content: np.ndarray | None = None
+    reason: np.ndarray | None = None
+    hole_texels: int = 0
+    filled_texels: int = 0
+    completed_texels: int = 0
+    quality: np.ndarray | None = None
 
     @property
     def coverage(self) -> float:
