@@ -23,7 +23,8 @@ from fxtex.synth.evaluate import occluder_leak
 
 #: issue 4 "Done when": leak behind occluders, where 3+ photos see the facade, falls by at least this
 MIN_LEAK_REDUCTION = 0.70
-SETTINGS = BakeSettings(consensus=True)
+#: the vote alone (steps 1-5); the occluder marking (steps 6-8) has tests/test_occluder_holes.py
+SETTINGS = BakeSettings(consensus=True, consensus_occluder_holes=False)
 
 
 def _wall(rng, h=40, w=50):
@@ -271,7 +272,7 @@ def test_consensus_cuts_occluder_leak_by_70_percent(occluder_scene, gl):
     least 70%, and the bake covers as much as without the pass. The other passes as in the settings."""
     scene = load_scene(occluder_scene)
     truth = load_truth(occluder_scene)
-    base = replace(scene.settings, consensus=False)
+    base = replace(scene.settings, consensus=False, consensus_occluder_holes=False)
     plain = bake(scene, base, gl=gl)
     voted = bake(scene, replace(base, consensus=True), gl=gl)
     leak = occluder_leak(plain, [plain, voted], truth, stride=3)

@@ -30,7 +30,28 @@ median pass decodes sRGB through a 256-entry table, sorts by a sorting network
 skips texels where no distance exceeds the threshold and writes its decisions as bits. numpy twin
 ``consensus_reference``; the twin test states the tolerance (``GPU_TOLERANCE_DELTA_E``).
 
-The measure of leaks behind trees and cars on a synthetic scene is ``fxtex.synth.evaluate.occluder_leak``."""
+The measure of leaks behind trees and cars on a synthetic scene is ``fxtex.synth.evaluate.occluder_leak``.
+
+Unseen through an occluder (issue 15 point 3; ``settings.consensus_occluder_holes``). The vote
+cannot help where every photo of a texel shows the tree, nor where only one or two photos see
+it; there the tree would be painted on the wall. But the vote tells what the occluders in front of
+a building look like: the samples it rejected. Per pool (a building: ``pools``; a farm chunk holds
+whole buildings, so a chunk decides as the whole city), after the vote:
+
+6. two histograms of the CIELAB colours (bins of OCCLUDER_BIN_DELTA_E, ``lab_bins``) of the
+   pool's samples: O, those the vote rejected; W, those it kept at decided texels; each bin's counts
+   summed over the 3 x 3 x 3 bins around it; a colour's occluder share is O / (O + W) where that O
+   holds at least OCCLUDER_MIN_EVIDENCE samples, else 0 (``occluder_share_table``);
+7. a usable sample is foreign where the mean of its colour's share over the 3 x 3 texels around
+   (where the same sample is usable) exceeds ``settings.consensus_occluder_share``: wall colours
+   are rejected once in hundreds of samples (edges), foliage once in a few;
+8. foreign samples are rejected (STATUS_REJECTED) at every texel, whatever the count; where every
+   sample the vote kept is foreign (the occluder won the vote), the non-foreign samples it rejected
+   there are restored. A texel left with no usable sample is a hole for the hole policy: "unseen
+   through an occluder" rather than the tree on the wall.
+
+Steps 6-8 are numpy over the usable samples (bincount, a 3 x 3 box mean: ``occluder_reference``);
+the figure is ``fxtex.synth.evaluate.few_view_leak`` (benchmarks/occluder_holes.py)."""
 from __future__ import annotations
 
 import logging
@@ -64,6 +85,15 @@ MAX_DISPATCH_SAMPLE_TEXELS = 1 << 22
 _GROUP = 8
 #: the median shader is compiled for a sample count rounded up to a multiple of this (few variants)
 _SAMPLES_STEP = 8
+
+#: occluder colours (steps 6-8): side of a CIELAB histogram bin, CIE76 units (L* 0..104 in 13 bins,
+#: a* and b* -104..104 in 26 each; beyond: the last bin)
+OCCLUDER_BIN_DELTA_E = 8.0
+_L_BINS, _AB_BINS = 13, 26
+N_LAB_BINS = _L_BINS * _AB_BINS * _AB_BINS
+#: rejected samples a colour's 3 x 3 x 3 bins must hold before the colour may be an occluder's
+#: (a few stray rejections at edges do not make a wall colour foreign)
+OCCLUDER_MIN_EVIDENCE = 10
 
 #: CIELAB white point (D65, 2 degrees) and the sRGB -> XYZ matrix (IEC 61966-2-1)
 LAB_WHITE_D65 = np.array([0.95047, 1.0, 1.08883])
@@ -162,6 +192,69 @@ def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max
     no_consensus = (reject.sum(axis=0) == decided.sum(axis=0)) & decided.any(axis=0)
     reject &= ~no_consensus[None]
     return Consensus(median, count, delta_e, smoothed, reject)
+
+
+def lab_bins(rgb: np.ndarray) -> np.ndarray:
+    """rgb : (n, 3) uint8 sRGB -> (n,) int64 index of each colour's CIELAB bin (OCCLUDER_BIN_DELTA_E
+    on a side; L* outer index, then a*, then b*; values beyond the range in the last bins)."""
+    q = np.floor(srgb_to_lab(rgb) / OCCLUDER_BIN_DELTA_E).astype(np.int64)
+    li = np.clip(q[:, 0], 0, _L_BINS - 1)
+    ai = np.clip(q[:, 1] + _AB_BINS // 2, 0, _AB_BINS - 1)
+    bi = np.clip(q[:, 2] + _AB_BINS // 2, 0, _AB_BINS - 1)
+    return (li * _AB_BINS + ai) * _AB_BINS + bi
+
+
+def _bin_neighbourhood_sum(hist: np.ndarray) -> np.ndarray:
+    """(N_LAB_BINS,) counts -> each bin's sum over the 3 x 3 x 3 bins around it (clipped)."""
+    h = np.pad(hist.reshape(_L_BINS, _AB_BINS, _AB_BINS), 1)
+    out = np.zeros((_L_BINS, _AB_BINS, _AB_BINS))
+    for dl in range(3):
+        for da in range(3):
+            for db in range(3):
+                out += h[dl:dl + _L_BINS, da:da + _AB_BINS, db:db + _AB_BINS]
+    return out.ravel()
+
+
+def occluder_share_table(rejected: np.ndarray, kept: np.ndarray,
+                         min_evidence: int = OCCLUDER_MIN_EVIDENCE) -> np.ndarray:
+    """(N_LAB_BINS,) float64 occluder share of each colour bin (step 6): O / (O + W) of the counts
+    summed over the 3 x 3 x 3 bins around, 0 where that O is below ``min_evidence``.
+
+    rejected, kept : (N_LAB_BINS,) counts of the pool's samples the vote rejected / kept at
+    decided texels (np.bincount of ``lab_bins``)."""
+    o = _bin_neighbourhood_sum(np.asarray(rejected, np.float64))
+    w = _bin_neighbourhood_sum(np.asarray(kept, np.float64))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(o >= min_evidence, o / (o + w), 0.0)
+
+
+def _vote_histograms(rgba: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray,
+                     min_photos: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rejected, kept) bin counts of one facade's samples (step 6)."""
+    decided = usable & (usable.sum(axis=0) >= min_photos)[None]
+    rej = vote_reject & usable
+    kept = decided & ~rej
+    return (np.bincount(lab_bins(rgba[..., :3][rej]), minlength=N_LAB_BINS),
+            np.bincount(lab_bins(rgba[..., :3][kept]), minlength=N_LAB_BINS))
+
+
+def occluder_reference(rgba: np.ndarray, mask: np.ndarray, vote_reject: np.ndarray, share: np.ndarray,
+                       threshold: float, radius: int = NEIGHBOURHOOD_RADIUS) -> tuple[np.ndarray, np.ndarray]:
+    """Steps 7-8 of the module docstring for one facade: (reject, foreign), both (K, h, w) bool.
+
+    rgba : (K, h, w, 4) uint8 samples before the vote (alpha = STATUS_*); mask : (h, w) polygon
+    texels; vote_reject : (K, h, w) bool, the vote's rejections; share : (N_LAB_BINS,) the pool's
+    ``occluder_share_table``; threshold : settings.consensus_occluder_share. reject is the final
+    rejection: the foreign samples, and the vote's except where the occluder won it."""
+    rgba, mask = _check_stack(rgba, mask)
+    usable = (rgba[..., 3] == STATUS_USABLE) & mask[None]
+    score = np.zeros(usable.shape)
+    score[usable] = share[lab_bins(rgba[..., :3][usable])]
+    foreign = usable & (np.nan_to_num(_box_mean(score, usable, radius)) > threshold)
+    kept = usable & ~vote_reject
+    elected = kept.any(axis=0) & ~(kept & ~foreign).any(axis=0)   # every sample the vote kept is foreign
+    reject = foreign | (vote_reject & usable & ~elected[None])
+    return reject, foreign
 
 
 def srgb8_decode_table() -> np.ndarray:
@@ -405,15 +498,21 @@ def consensus_gpu(gl: GLContext, rgba: np.ndarray, mask: np.ndarray, min_photos:
 
 
 def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
-                      masks: Mapping[int, np.ndarray] | Sequence[np.ndarray], settings) -> dict[int, list[FacadeSample]]:
-    """Reject the samples that disagree with the consensus of their facade's photos (module docstring).
+                      masks: Mapping[int, np.ndarray] | Sequence[np.ndarray], settings,
+                      pools: Mapping[int, int] | None = None) -> dict[int, list[FacadeSample]]:
+    """Reject the samples that disagree with the consensus of their facade's photos, then those
+    that show an occluder's colour (module docstring, steps 1-5 and 6-8).
 
     samples : {facade id: [FacadeSample]}, alpha = STATUS_*; masks : polygon texels per facade,
     ``masks[facade id]`` (h, w) bool; settings : BakeSettings (consensus_min_photos,
-    consensus_max_delta_e). Returns new samples (new rgba arrays): rejected texels get alpha
+    consensus_max_delta_e, consensus_occluder_holes, consensus_occluder_share); pools : {facade
+    id: pool key} (the bake: its building), the facades whose vote teaches the occluder colours
+    (default: each facade alone). Returns new samples (new rgba arrays): rejected texels get alpha
     STATUS_REJECTED and each coverage is recomputed (usable polygon texels / polygon texels)."""
     min_photos = int(settings.consensus_min_photos)
     max_de = float(settings.consensus_max_delta_e)
+    holes = bool(getattr(settings, "consensus_occluder_holes", False))
+    share_max = float(getattr(settings, "consensus_occluder_share", 0.03))
     if min_photos < 2:
         raise ValueError(f"consensus_min_photos = {min_photos}: a consensus needs at least 2 photos")
     if not max_de > 0:
@@ -452,6 +551,28 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
         gl.check("consensus")
     finally:
         buffers.release()
+    if holes:
+        # steps 6-8 also judge the facades too few photos see for a vote (their stacks: copies)
+        for fid in sorted(samples):
+            group = samples[fid]
+            if fid in stacks or not group:
+                continue
+            mask = fmasks.setdefault(fid, _check_group(group, masks[fid]))
+            if mask.size:
+                stacks[fid] = np.stack([s.rgba for s in group])
+                rejects[fid] = np.zeros(stacks[fid].shape[:3], bool)
+        pool_of = (lambda f: f) if pools is None else (lambda f: pools[f])
+        hists: dict = {}
+        for fid, stack in stacks.items():
+            usable = (stack[..., 3] == STATUS_USABLE) & fmasks[fid][None]
+            o, w = _vote_histograms(stack, usable, rejects[fid], min_photos)
+            acc = hists.setdefault(pool_of(fid), [np.zeros(N_LAB_BINS, np.int64), np.zeros(N_LAB_BINS, np.int64)])
+            acc[0] += o
+            acc[1] += w
+        shares = {key: occluder_share_table(o, w) for key, (o, w) in hists.items()}
+        # the final rejections replace the vote's (those the occluder won are not applied)
+        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], share_max)[0]
+                   for fid, stack in stacks.items()}
     rejected = considered = 0
     for fid, stack in stacks.items():
         reject, mask = rejects[fid], fmasks[fid]

@@ -19,7 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..camera import incidence_angle
+from ..camera import Camera, ExteriorOrientation, incidence_angle, project
 from ..output.result import BakeResult
 from ..stages.mosaic import NO_PHOTO
 from .truth import Truth
@@ -214,3 +214,110 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
                 counts[key][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
     lc = {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
     return OccluderLeak(behind_total, lc["seen"], lc["seen_model"], lc["model_unseen"])
+
+
+# --------------------------------------------------------------------------------------------
+# Issue 15 point 3: leaks where few photos (or none) see the wall past an occluder
+# --------------------------------------------------------------------------------------------
+#: the sets of few_view_leak: (name, fewest, most photos that see the wall texel, occluders included)
+FEW_VIEW_SETS = (("seen by none", 0, 0), ("seen by 1-2", 1, 2))
+
+
+def few_view_leak(reference, results: Sequence, truth, *, stride: int = 1) -> dict[str, LeakCount]:
+    """Leaks behind occluders where a consensus of 3+ photos cannot help: {set name: LeakCount}
+    for the sets of FEW_VIEW_SETS, i.e. the texels behind an occluder (as in ``occluder_leak``:
+    the ray to the reference bake's master photo of the facade crosses an occluder and nothing
+    else) that no photo, or only one or two photos, see (oracle with the occluders, incidence below
+    max_incidence_deg), while one or more photos would see them were there no occluders (what the
+    bake's building model says). "seen by 1-2" is the issue's measure: the share of delivered
+    (covered) texels there that show the tree (luminance more than LEAK_LUMINANCE from the truth's,
+    low-passed as in evaluate_bake) instead of the wall that one or two photos do show; "seen by
+    none" is where no choice of photo can show the wall (a hole is the honest answer). The sets are
+    those of the reference, the same for every result."""
+    model_only = Truth(truth.folder, dict(truth.data, occluders=[]))
+    spheres = []
+    for oc in truth.data.get("occluders", []):
+        v = np.asarray(oc["vertices"], np.float64)
+        c = v.mean(axis=0)
+        spheres.append((c, float(np.linalg.norm(v - c, axis=1).max())))
+    max_inc = reference.settings.max_incidence_deg
+    facades = {f.id: f for f in reference.facades}
+    counts = {name: [0, np.zeros(len(results), np.int64), np.zeros(len(results), np.int64)]
+              for name, _, _ in FEW_VIEW_SETS}
+    for fid in sorted(reference.textures):
+        tex = reference.textures[fid]
+        if tex.master < 0 or not spheres:
+            continue
+        fa = facades[fid]
+        photo = reference.scene.photos[tex.master]
+        centre = photo.camera.exterior.position
+        rows, cols = np.nonzero(tex.mask)
+        rows, cols = rows[::stride], cols[::stride]
+        pts = fa.texel_centres()[rows, cols]
+        near = np.zeros(len(pts), bool)
+        for c, r in spheres:
+            near |= _segment_point_distance(centre, pts, c) <= r
+        idx = np.flatnonzero(near)
+        if idx.size == 0:
+            continue
+        normals = np.broadcast_to(fa.normal, (idx.size, 3))
+        behind = (model_only.visible(pts[idx], photo.id, normals) & ~truth.visible(pts[idx], photo.id, normals)
+                  & (truth.face_at(pts[idx], normals) >= 0))
+        idx = idx[behind]
+        if idx.size == 0:
+            continue
+        P = pts[idx]
+        normals = np.broadcast_to(fa.normal, P.shape)
+        n_seen = np.zeros(len(P), np.int64)
+        n_model = np.zeros(len(P), np.int64)
+        for cam in truth.cameras:
+            ok = incidence_angle(P, fa.normal, cam.position) < max_inc
+            n_seen += truth.visible(P, cam.label, normals) & ok
+            n_model += model_only.visible(P, cam.label, normals) & ok
+        gsds = [g for (_, g) in reference.photo_means.get(fid, {}).values() if np.isfinite(g)]
+        sigma = 0.5 * max(fa.texel_size, float(np.mean(gsds)) if gsds else fa.texel_size)
+        ref = truth.sample_lowpass(P, normals, sigma)
+        for name, lo, hi in FEW_VIEW_SETS:
+            sel = (n_seen >= lo) & (n_seen <= hi) & (n_model >= 1) & np.isfinite(ref).all(axis=1)
+            counts[name][0] += int(sel.sum())
+            r, c = rows[idx[sel]], cols[idx[sel]]
+            for i, res in enumerate(results):
+                t = res.textures[fid]
+                cov = t.source[r, c] != NO_PHOTO
+                err = t.rgba[r, c, :3][cov].astype(np.float64) - ref[sel][cov]
+                counts[name][1][i] += int(cov.sum())
+                counts[name][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
+    return {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
+
+
+def pose_reprojection_errors(scene, truth: Truth, orientations=None) -> dict[str, float]:
+    """Per photo: the mean pixel distance between the projections, through the true pose and
+    through ``orientations[photo id]`` (an ExteriorOrientation; default the scene's published
+    ones), of the model's vertices that the photo sees (``Truth.visible``: in frame, unhidden by
+    any scene triangle, trees and cars included). Both through fxtex.camera (float64, the
+    scene's calibration, distortion included). NaN for a photo that sees no vertex."""
+    verts = np.unique(np.concatenate([b.vertices for b in scene.buildings]), axis=0)
+    out: dict[str, float] = {}
+    for photo in scene.photos:
+        cam = truth.camera(photo.id)
+        seen = truth.visible(verts, photo.id)
+        if not seen.any():
+            out[photo.id] = float("nan")
+            continue
+        ext = orientations[photo.id] if orientations is not None else photo.exterior
+        true_uv = project(verts[seen], Camera(photo.calibration, ExteriorOrientation(cam.position, cam.rotation)))
+        uv = project(verts[seen], Camera(photo.calibration, ext))
+        out[photo.id] = float(np.nanmean(np.linalg.norm(uv - true_uv, axis=1)))
+    return out
+
+
+def error_median(errors: dict[str, float]) -> float:
+    """Median over photos of pose_reprojection_errors (NaN photos left out), pixels."""
+    v = np.array([x for x in errors.values() if np.isfinite(x)])
+    return float(np.median(v)) if v.size else float("nan")
+
+
+def error_p95(errors: dict[str, float]) -> float:
+    """95th percentile over photos of pose_reprojection_errors (NaN photos left out), pixels."""
+    v = np.array([x for x in errors.values() if np.isfinite(x)])
+    return float(np.percentile(v, 95)) if v.size else float("nan")

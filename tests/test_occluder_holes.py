@@ -1,0 +1,158 @@
+"""Unseen-through-occluder marking (issue 15 point 3, fxtex/stages/consensus.py steps 6-8): the
+colours the vote rejects on a building mark the same colours elsewhere on it, where no vote can
+help (every photo shows the tree, or only one or two photos see the texel)."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from fxtex.errors import SceneError
+from fxtex.settings import BakeSettings, validate_settings
+from fxtex.stages import consensus
+from fxtex.stages.consensus import N_LAB_BINS, consensus_samples, lab_bins, occluder_share_table
+from fxtex.stages.mosaic import FacadeSample
+from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE
+
+ON = BakeSettings(consensus=True, consensus_occluder_holes=True)
+OFF = replace(ON, consensus_occluder_holes=False)
+TREE = (40, 86, 34)     # foliage green, CIE76 > 50 from the wall
+
+
+def _wall(rng, h=40, w=60):
+    yy, xx = np.mgrid[0:h, 0:w]
+    base = np.array([196.0, 178.0, 150.0])
+    return base + 14 * np.sin(xx / 4.0)[..., None] + 10 * np.cos(yy / 5.0)[..., None]
+
+
+def _photos(rng, wall, k, noise=2.5):
+    h, w = wall.shape[:2]
+    out = np.empty((k, h, w, 4), np.uint8)
+    out[..., :3] = np.clip(np.rint(wall[None] + rng.normal(0, noise, (k, h, w, 3))), 0, 255)
+    out[..., 3] = STATUS_USABLE
+    return out
+
+
+def _disc(shape, centre, radius):
+    yy, xx = np.mgrid[0:shape[0], 0:shape[1]]
+    return (yy - centre[0]) ** 2 + (xx - centre[1]) ** 2 <= radius ** 2
+
+
+def _tree(stack, k, where, rng):
+    """Paint a foliage blob (a little texture) into photo k's sample at ``where``."""
+    n = int(where.sum())
+    stack[k, where, :3] = np.clip(np.array(TREE) * (1 + 0.1 * rng.standard_normal((n, 1))), 0, 255)
+
+
+def _samples(stacks):
+    return {fid: [FacadeSample(i, s.copy(), 1.0, 30.0, 0.1) for i, s in enumerate(st)] for fid, st in stacks.items()}
+
+
+def _rejected(out, fid):
+    return np.stack([s.rgba[..., 3] == STATUS_REJECTED for s in out[fid]])
+
+
+def _scene(rng):
+    """Facade 0, four photos: at A one photo shows a tree (the vote rejects it: the evidence); at B
+    every photo shows the tree (the vote keeps it); at C three of four show it (the vote elects
+    it, the one wall sample is rejected). Facade 1 (same building), two photos: at D one shows it."""
+    wall = _wall(rng)
+    shape = wall.shape[:2]
+    a, b, c = _disc(shape, (12, 12), 7), _disc(shape, (26, 44), 7), _disc(shape, (28, 16), 5)
+    s0 = _photos(rng, wall, 4)
+    _tree(s0, 1, a, rng)
+    for k in range(4):
+        _tree(s0, k, b, rng)
+    for k in (0, 2, 3):
+        _tree(s0, k, c, rng)
+    s1 = _photos(rng, wall, 2)
+    d = _disc(shape, (20, 30), 6)
+    _tree(s1, 0, d, rng)
+    masks = {0: np.ones(shape, bool), 1: np.ones(shape, bool)}
+    return {0: s0, 1: s1}, masks, dict(a=a, b=b, c=c, d=d)
+
+
+def test_texels_every_photo_sees_through_a_tree_become_holes(gl_clean):
+    rng = np.random.default_rng(1)
+    stacks, masks, r = _scene(rng)
+    off = consensus_samples(gl_clean, _samples(stacks), masks, OFF, pools={0: 0, 1: 0})
+    on = consensus_samples(gl_clean, _samples(stacks), masks, ON, pools={0: 0, 1: 0})
+    rej_off, rej_on = _rejected(off, 0), _rejected(on, 0)
+    # the vote alone: A rejected in photo 1, B kept in every photo, C: the wall sample rejected
+    assert rej_off[1][r["a"]].mean() > 0.9 and not rej_off[:, r["b"]].any()
+    assert rej_off[1][r["c"]].mean() > 0.9 and not rej_off[[0, 2, 3]][:, r["c"]].any()
+    # with the marking: B has no usable sample left (a hole for the hole policy) ...
+    usable_on = np.stack([s.rgba[..., 3] == STATUS_USABLE for s in on[0]])
+    inner_b = _disc(r["b"].shape, (26, 44), 5)
+    assert not usable_on[:, inner_b].any()
+    # ... at C the tree samples go and the one wall sample comes back ...
+    inner_c = _disc(r["c"].shape, (28, 16), 3)
+    assert rej_on[[0, 2, 3]][:, inner_c].all() and usable_on[1][inner_c].all()
+    # ... and the wall elsewhere is untouched (a little halo at the blobs' outline at most)
+    near = np.zeros_like(r["a"])
+    for key in "abc":
+        near |= _disc(r[key].shape, *{"a": ((12, 12), 9), "b": ((26, 44), 9), "c": ((28, 16), 7)}[key])
+    assert not rej_on[:, ~near].any()
+    # coverage recomputed
+    assert on[0][0].coverage == pytest.approx(usable_on[0].mean())
+
+
+def test_a_texel_two_photos_see_loses_the_tree_and_keeps_the_wall(gl_clean):
+    """Facade 1 has no vote (two photos); its building's other facade taught the tree's colour."""
+    rng = np.random.default_rng(2)
+    stacks, masks, r = _scene(rng)
+    on = consensus_samples(gl_clean, _samples(stacks), masks, ON, pools={0: 0, 1: 0})
+    rej = _rejected(on, 1)
+    inner = _disc(r["d"].shape, (20, 30), 4)
+    assert rej[0][inner].all() and not rej[1].any()
+    assert not rej[0][~_disc(r["d"].shape, (20, 30), 8)].any()
+    # in another building (pool) the same facade has nothing to learn from: unchanged
+    alone = consensus_samples(gl_clean, _samples(stacks), masks, ON, pools={0: 0, 1: 1})
+    for s, before in zip(alone[1], stacks[1]):
+        np.testing.assert_array_equal(s.rgba, before)
+
+
+def test_without_rejections_to_learn_from_nothing_changes(gl_clean):
+    rng = np.random.default_rng(3)
+    wall = _wall(rng)
+    stack = _photos(rng, wall, 4)
+    other = _photos(rng, wall, 2)
+    mask = np.ones(wall.shape[:2], bool)
+    stack[..., 3] = np.where(rng.random(stack.shape[:3]) < 0.9, STATUS_USABLE, STATUS_OCCLUDED)
+    on = consensus_samples(gl_clean, _samples({0: stack, 1: other}), {0: mask, 1: mask}, ON)
+    off = consensus_samples(gl_clean, _samples({0: stack, 1: other}), {0: mask, 1: mask}, OFF)
+    for fid in (0, 1):
+        for a, b in zip(on[fid], off[fid]):
+            np.testing.assert_array_equal(a.rgba, b.rgba)
+            assert a.coverage == b.coverage
+
+
+def test_the_share_table_needs_evidence_and_measures_the_share():
+    colours = np.array([TREE, (196, 178, 150)], np.uint8)
+    tree, wall = lab_bins(colours)
+    rejected = np.zeros(N_LAB_BINS, np.int64)
+    kept = np.zeros(N_LAB_BINS, np.int64)
+    rejected[tree], kept[tree] = 40, 60
+    rejected[wall], kept[wall] = 5, 100_000
+    share = occluder_share_table(rejected, kept)
+    assert share[tree] == pytest.approx(0.4)
+    assert share[wall] == 0.0                 # 5 < OCCLUDER_MIN_EVIDENCE
+    rejected[wall] = 50
+    assert occluder_share_table(rejected, kept)[wall] == pytest.approx(50 / 100_050)
+    # the 3 x 3 x 3 bins around count too
+    assert occluder_share_table(rejected, kept, min_evidence=1)[tree + 1] == pytest.approx(0.4)
+
+
+def test_lab_bins_are_the_documented_cells():
+    lab = consensus.srgb_to_lab(np.array([TREE], np.uint8))[0]
+    q = np.floor(lab / consensus.OCCLUDER_BIN_DELTA_E).astype(int)
+    want = (q[0] * 26 + q[1] + 13) * 26 + q[2] + 13
+    assert lab_bins(np.array([TREE], np.uint8))[0] == want
+    assert lab_bins(np.array([[0, 255, 0], [0, 0, 255], [255, 255, 255]], np.uint8)).max() < N_LAB_BINS
+
+
+def test_the_share_setting_is_checked():
+    with pytest.raises(SceneError, match="consensus_occluder_share"):
+        validate_settings({"consensus_occluder_share": 0.0}, lambda k: "scene.toml:3")
+    with pytest.raises(SceneError, match="consensus_occluder_share"):
+        validate_settings({"consensus_occluder_share": 1.5}, lambda k: "scene.toml:3")
+    assert validate_settings({"consensus_occluder_share": 0.1}, lambda k: "x").consensus_occluder_share == 0.1
