@@ -256,26 +256,22 @@ def test_bake_exterior_no_register_and_the_report(city, tmp_path, fake_fit):
     assert main(["bake", str(city), "-o", str(tmp_path / "x"), "--exterior", str(bad)]) == 2
 
 
-def test_bake_warns_about_refused_photos(city, tmp_path, fake_fit, capsys):
-    """A refinement the fit refused is a warning (exit 3); a photo it did not try (0 iterations)
-    is named in report.json, not a warning."""
-    fake_fit.untried = {"OBL_N01"}
-    out, out2 = tmp_path / "out", tmp_path / "out2"
+def test_bake_names_refused_photos_without_a_warning(city, tmp_path, fake_fit, capsys):
+    """A photo whose refinement the fit refused (or did not try) is named and recorded, and baked
+    from its published orientation as without registration: not a warning, exit 0."""
+    fake_fit.refuse, fake_fit.untried = {"OBL_E01"}, {"OBL_N01"}
+    out = tmp_path / "out"
     assert main(["bake", str(city), "-o", str(out), "--no-balance", "--no-consensus"]) == 0
     err = capsys.readouterr().err
-    assert "warning" not in err and "not fitted (published orientation kept): OBL_N01 (too few model edges)" in err
-    assert report(out)["registration"]["photos_refused"] == ["OBL_N01"]
-    fake_fit.refuse = {"OBL_E01"}
-    assert main(["bake", str(city), "-o", str(out2), "--no-balance", "--no-consensus"]) == 3
-    err = capsys.readouterr().err
-    assert "fxtex: warning: registration: photo OBL_E01 keeps its published orientation" in err
-    assert "warning: registration: photo OBL_N01" not in err
-    rep = report(out2)
+    assert "warning" not in err
+    assert "fxtex: registration: photo OBL_E01 keeps its published orientation (would move more than the cap)" in err
+    assert "fxtex: registration: photo OBL_N01 keeps its published orientation (too few model edges)" in err
+    rep = report(out)
     assert rep["registration"]["photos_refused"] == ["OBL_E01", "OBL_N01"]
     rec = {p["id"]: p["registration"] for p in rep["photos"]}
     assert rec["OBL_E01"]["kept"] is False and rec["OBL_E01"]["residual_after_px"] is None
-    assert main(["merge", str(out2)]) == 3        # merge names them again, from report.json
-    assert "warning: registration: photo OBL_E01" in capsys.readouterr().err
+    assert rec["OBL_N01"]["iterations"] == 0 and rec["OBL_S01"]["kept"] is True
+    assert main(["merge", str(out)]) == 0
 
 
 # --------------------------------------------------------------------------- render farm

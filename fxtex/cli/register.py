@@ -3,10 +3,10 @@ and write them in the scene's own Omega-Phi-Kappa format (same PhotoIDs, columns
 lines: a file to feed back into the photogrammetry software, or to ``fxtex bake --exterior``).
 
 Prints per photo the correction (dX dY dZ in metres, d-omega d-phi d-kappa in degrees) and the
-image-space residual before and after; a photo whose refinement the fit refused (it keeps its
-published orientation) is a ``fxtex: warning:`` line and the exit status is 3; a photo the fit did
-not try (0 iterations: too few model edges in view) is named on stderr, not a warning. Bad input
-exits 2."""
+image-space residual before and after; a photo whose refinement the fit refused or did not try
+(it keeps its published orientation: its line is written as it was) is a ``fxtex: warning:`` line
+and the exit status is 3. Bad input exits 2. (``fxtex bake`` names such photos too, but they are
+no warning there: they are baked from their published orientation, as without registration.)"""
 from __future__ import annotations
 
 import math
@@ -78,13 +78,9 @@ def run_register(args) -> int:
     sys.stdout.write("\n".join(format_registration(result)) + "\n")
     warnings = [f"{s['file']}: {s['reason']} (photo {s['photo']} skipped; its line is written unchanged)" for s in skipped]
     warnings += [f"registration: photo {p.photo} keeps its published orientation ({p.reason or 'refused'})"
-                 for p in result.refused if p.iterations]
+                 for p in result.refused]
     for w in warnings:
         print(f"fxtex: warning: {w}", file=sys.stderr)
-    for p in result.refused:
-        if not p.iterations:        # never tried (too few model edges): written as published, no warning
-            print(f"fxtex: registration: photo {p.photo} not fitted ({p.reason or 'no fit'}); its published "
-                  "orientation is written", file=sys.stderr)
     print(f"registered {len(result.photos) - len(result.refused)} of {len(result.photos)} photos in "
           f"{result.seconds:.1f} s -> {out}")
     return EXIT_WARNINGS if warnings else 0

@@ -174,14 +174,14 @@ def prepare_scene(scene: Scene, settings: BakeSettings, work: Path, *, exterior:
     doc = read_registration(work)
     if _current(doc, digest, path):
         say(f"registration: reused ({work / REGISTRATION_FILE})")
-        return _apply(base, doc, path)
+        return _apply(base, doc, path, say)
     waited_since = time.monotonic()
     told = False
     while (holder := claim(work, REGISTER_CLAIM)) is not None:
         doc = read_registration(work)
         if _current(doc, digest, path):
             say("registration: fitted by another run")
-            return _apply(base, doc, path)
+            return _apply(base, doc, path, say)
         waited = time.monotonic() - waited_since
         if waited >= wait_s:
             say(f"registration: still being fitted by another run ({describe_holder(holder)}) after {wait_s:g} s; "
@@ -195,25 +195,38 @@ def prepare_scene(scene: Scene, settings: BakeSettings, work: Path, *, exterior:
     try:
         doc = read_registration(work)
         if _current(doc, digest, path):     # fitted by the holder we waited for
-            return _apply(base, doc, path)
+            return _apply(base, doc, path, say)
         say(f"registration: fitting {len(base.photos)} photo orientations to the building model")
         result = fit.register(base, settings, progress=progress)
         scene_out = apply_registration(base, result, exterior=None if path is None else path.name)
         _write(work, _doc(result, digest, path, scene_out.registration))
         refused = result.refused
-        untried = [p for p in refused if not p.iterations]
         say(f"registration: {len(result.photos) - len(refused)} photos refined, {len(refused)} kept their published "
             f"orientation, in {result.seconds:.1f} s")
-        if untried:
-            say(f"registration: not fitted (published orientation kept): "
-                f"{', '.join(f'{p.photo} ({p.reason})' for p in untried[:10])}{' ...' if len(untried) > 10 else ''}")
+        _name_refused(result, say)
         return scene_out
     finally:
         release(work, REGISTER_CLAIM)
 
 
-def _apply(base: Scene, doc: dict, path: Path | None) -> Scene:
-    return apply_registration(base, _result_of(doc), exterior=None if path is None else path.name)
+#: refused photos named one per line up to this many, then a count
+NAMED_REFUSALS = 20
+
+
+def _name_refused(result: RegistrationResult, say: Say) -> None:
+    """One line per photo that keeps its published orientation (the fit refused or did not try its
+    refinement), with why. Not a warning of the bake: such a photo is baked as without registration."""
+    refused = result.refused
+    for p in refused[:NAMED_REFUSALS]:
+        say(f"registration: photo {p.photo} keeps its published orientation ({p.reason or 'refused'})")
+    if len(refused) > NAMED_REFUSALS:
+        say(f"registration: ... and {len(refused) - NAMED_REFUSALS} more (report.json)")
+
+
+def _apply(base: Scene, doc: dict, path: Path | None, say: Say = log.info) -> Scene:
+    result = _result_of(doc)
+    _name_refused(result, say)
+    return apply_registration(base, result, exterior=None if path is None else path.name)
 
 
 def stored_scene(scene: Scene, settings: BakeSettings, work: Path) -> Scene:

@@ -25,7 +25,9 @@ class FarmSummary:
     #: a --chunk run of a balanced city that wrote its statistics but left its bake to the merge (the
     #: others' did not come within --stats-wait)
     pending: bool = False
-    #: where the orientations came from (Scene.registration: fxtex.registration.apply's record)
+    #: where the orientations came from (Scene.registration: fxtex.registration.apply's record; its
+    #: refused photos are named by the registration phase, not warnings: they are baked from their
+    #: published orientation, as without registration)
     registration: dict | None = None
 
     @property
@@ -34,8 +36,7 @@ class FarmSummary:
 
     @property
     def warnings(self) -> list[str]:
-        return ([f"{s['file']}: {s['reason']} (photo {s['photo']} skipped)" for s in self.skipped_photos]
-                + registration_warnings(self.registration))
+        return [f"{s['file']}: {s['reason']} (photo {s['photo']} skipped)" for s in self.skipped_photos]
 
     def add(self, s: dict) -> None:
         """Count a baked or skipped chunk's summary ``s`` (bake_chunk's) in."""
@@ -52,23 +53,7 @@ class FarmSummary:
 
     def line(self) -> str:
         """The final summary line."""
-        n_warn = len(self.skipped_photos) + len(self.failed) + len(registration_warnings(self.registration))
+        n_warn = len(self.skipped_photos) + len(self.failed)
         return (f"baked {self.facades} facades from {self.photos} photos: {self.covered}/{self.texels} texels covered "
                 f"({100.0 * self.coverage:.1f}%) in {self.seconds:.1f} s, {n_warn} warning{'s' * (n_warn != 1)}"
                 f" -> {self.out}")
-
-
-def registration_warnings(record: dict | None) -> list[str]:
-    """One line per photo whose refinement the fit refused (it keeps its published orientation: the
-    cost did not go down, no convergence, over the cap), from a Scene.registration record (or
-    report.json's "registration" and photo records). A photo the fit did not try at all (0
-    iterations: too few model edges in view) is not a warning: report.json names it, with why."""
-    if not record:
-        return []
-    photos = record.get("photos") or {}
-    out = []
-    for pid in record.get("photos_refused") or []:
-        rec = photos.get(pid) or {}
-        if rec.get("iterations", 1):
-            out.append(f"registration: photo {pid} keeps its published orientation ({rec.get('reason') or 'refused'})")
-    return out
