@@ -322,3 +322,43 @@ def test_output_is_schema_valid(tmp_path, version):
     out.mkdir()
     write_citygml(_fake_bake(read_citygml(src)), out)
     assert schema.validate(etree.parse(str(out / "model.gml"))), schema.error_log
+
+
+# --------------------------------------------------------------------------- the synthetic city as CityGML
+
+def test_synthetic_city_as_citygml_bakes_the_same_textures_as_obj(tmp_path, gl):
+    """Done-when (issue 13): the same synthetic city as OBJ and as CityGML 2.0 gives the same
+    textures, texel for texel; the CityGML bake writes model.gml, textured."""
+    import shutil
+
+    from fxtex.pipeline import bake
+    from fxtex.scene.load import load_scene
+    from fxtex.synth import SynthSpec, scene_files, write_synthetic_scene
+    from fxtex.synth.citygml_files import CITYGML_FILE, write_citygml_city
+
+    spec = SynthSpec(n_buildings=4, width=320, height=240, gsd_m=0.25, truth_texel_m=0.05, photos_per_direction=1, seed=5)
+    obj_scene = tmp_path / "obj"
+    write_synthetic_scene(obj_scene, spec)
+    gml_scene = tmp_path / "gml"
+    shutil.copytree(obj_scene, gml_scene)
+    city, *_ = scene_files._plan(spec)                      # the same city (same spec, same seed)
+    write_citygml_city(gml_scene, spec, city, scene_files._written_polys(spec, city))
+    assert f'path = "{CITYGML_FILE}"' in (gml_scene / "scene.toml").read_text()
+
+    a, b = load_scene(obj_scene), load_scene(gml_scene)
+    assert b.source_model.format == "CityGML" and b.crs == "EPSG:25832"
+    assert [x.name for x in a.buildings] == [x.object_id for x in b.buildings]
+    ra = bake(a, gl=gl)
+    rb = bake(b, out=tmp_path / "out", gl=gl)
+    assert ra.atlas_facades == rb.atlas_facades and len(ra.atlas_facades) > 20
+    for fid in ra.atlas_facades:
+        assert np.array_equal(ra.textures[fid].rgba, rb.textures[fid].rgba), fid
+
+    # the CityGML written: same buildings read back, every wall and roof polygon textured
+    out = read_citygml(tmp_path / "out" / "model.gml")
+    assert [s for x in out.buildings for s in x.surfaces] == [s for x in b.buildings for s in x.surfaces]
+    ns = {"app": "http://www.opengis.net/citygml/appearance/2.0"}
+    tree = etree.parse(str(tmp_path / "out" / "model.gml"))
+    targets = tree.xpath("//app:Appearance[app:theme='fxtex']//app:target/@uri", namespaces=ns)
+    walls_roofs = [s.id for x in b.buildings for s in x.surfaces if s.semantic in ("WallSurface", "RoofSurface")]
+    assert sorted(t[1:] for t in targets) == sorted(walls_roofs)
