@@ -42,7 +42,7 @@ from . import outdir, qa, texcoords
 from .alpha import ALPHA_CUTOFF, mask_file, write_alpha_masks
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 from .quality import report_files as quality_report_files
-from .quality import write_quality_pages
+from .quality import texture_quality, write_quality_pages
 
 if TYPE_CHECKING:
     from .result import BakeResult
@@ -129,7 +129,7 @@ def _check_replace(out: Path, overwrite: bool) -> bool:
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
     pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
     write_model_files(result, folder, (png_bytes(page) for page in pages))
-    write_quality_pages(folder, result.layout, lambda c: result.textures[result.atlas_facades[c]].quality)
+    write_quality_pages(folder, result.layout, lambda c: texture_quality(result.textures[result.atlas_facades[c]]))
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
         for fid in result.atlas_facades:

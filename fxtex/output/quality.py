@@ -229,3 +229,15 @@ def report_files(layout: AtlasLayout) -> list[dict]:
     """report.json ``files.quality``: per page its quality file, size and encoding."""
     return [{"file": quality_file(k), "width": int(w), "height": int(h), "encoding": ENCODING}
             for k, (w, h) in enumerate(layout.page_sizes)]
+
+
+def texture_quality(tex: FacadeTexture) -> np.ndarray:
+    """``tex.quality`` (what the bake computed), else the layer of what ``tex`` itself says (source
+    photo and status; no incidence or GSD): a FacadeTexture made by hand, not by ``bake()``."""
+    if tex.quality is not None:
+        return tex.quality
+    seen = tex.source != NO_PHOTO
+    reason = tex.reason if tex.reason is not None else np.where(seen, REASON_SEEN, REASON_OUTSIDE).astype(np.uint8)
+    content = tex.content if tex.content is not None else np.full(seen.shape, CONTENT_PHOTO, np.uint8)
+    nan = np.full(seen.shape, np.nan)
+    return encode(tex.source, nan, nan, reason, content)
