@@ -47,6 +47,7 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
     "blend_band_texels": (0, math.inf, True, False, "texels"),
     "consensus_min_photos": (2, math.inf, True, False, "photos"),
     "consensus_max_delta_e": (0.0, math.inf, False, False, "CIE76 delta E"),
+    "consensus_occluder_share": (0.0, 1.0, False, True, "a share of a colour's samples"),
     "register_max_shift_m": (0.0, math.inf, False, False, "metres"),
     "register_max_rotation_deg": (0.0, 45.0, False, True, "degrees"),
     "register_edge_spacing_px": (1.0, 256.0, True, True, "pixels"),
@@ -166,12 +167,15 @@ class BakeSettings:
     # Consensus of 3+ photos
     consensus_min_photos: int = _knob(3, "below this many photos the paper's master + fill rule applies")
     consensus_max_delta_e: float = _knob(20.0, "CIE76 distance to the per-texel median beyond which a sample is rejected")
+    consensus_occluder_holes: bool = _knob(True, "samples showing a colour the building's vote rejects as an occluder's are "
+                                                 "rejected everywhere: texels every photo sees through a tree become holes (consensus.py)")
+    consensus_occluder_share: float = _knob(0.03, "a colour is an occluder's when more than this share of its samples "
+                                                  "the vote judged were rejected")
 
     # Registration (issue 12): each photo's exterior orientation refined against the model before the bake
     register: bool = _knob(True, "refine each photo's orientation against the model's edges before the bake (fxtex.registration)")
-    # caps at 3 sigma of the issue's harder case (1 m / 0.1 deg per axis); 2 m / 0.3 deg refused 2 of 8 photos there
-    register_max_shift_m: float = _knob(3.0, "a refinement moving the perspective centre further is refused (published kept)")
-    register_max_rotation_deg: float = _knob(0.5, "a refinement turning the camera further is refused (published kept)")
+    register_max_shift_m: float = _knob(2.0, "a refinement moving the perspective centre further is refused (published kept)")
+    register_max_rotation_deg: float = _knob(0.3, "a refinement turning the camera further is refused (published kept)")
     register_edge_spacing_px: float = _knob(6.0, "pixels between the model-edge points matched to the photo's edges")
     register_max_iterations: int = _knob(12, "Gauss-Newton iterations per pyramid level")
 
