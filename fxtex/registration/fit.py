@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import time
+from functools import lru_cache
 from dataclasses import dataclass, replace
 from typing import Callable
 
@@ -44,9 +45,12 @@ LEVELS = 3
 SEARCH_RADIUS = 6
 #: points per photo at most (the spacing grows to fit); 6 parameters need far fewer
 MAX_POINTS = 1500
-#: the depth + ID pass is rendered at least this many times smaller than the photo (visibility
-#: needs no finer grid; it is the pass's cost per pixel that matters)
-MIN_RENDER_REDUCTION = 2
+#: the depth + ID pass is rendered this many times smaller than the photo (visibility needs no
+#: finer grid; it is the pass's cost per pixel, and its read-back, that matter)
+RENDER_REDUCTION = 4
+#: the visibility is rendered again for the finest level when the points moved more than this
+#: (median, pixels) since it was rendered
+REVISIT_PX = 2.0
 #: side pixels looked at on either side of an edge point, pixels of the depth pass's grid
 SIDE_OFFSET = 1.5
 #: a surface this much nearer than the edge point (metres, plus 2 pixel footprints) hides it
@@ -56,11 +60,14 @@ MIN_GRADIENT = 3.0
 PEAK_SHARE = 0.5
 #: an edge's points take only peaks of the edge's polarity (image.edge_offsets)
 POLARITY = True
+REVOTE = True
 #: Tukey's constant (times the robust sigma) and the sigma's floor, pixels of the level
 TUKEY_C = 4.685
 MIN_SIGMA = 0.5
 #: the fit has converged when the last step moved the points by less than this (median, pixels of level 0)
 CONVERGED_PX = 0.02
+#: ... on the coarser levels, pixels of the level (they only need to bring it within reach of the next)
+CONVERGED_COARSE = 0.1
 #: at least this many matched points (inliers) on the finest level
 MIN_POINTS = 40
 #: weak prior on the correction (it only fixes directions the edges leave free): one pixel of
@@ -70,6 +77,8 @@ PRIOR_ROTATION_RAD = np.radians(1.0)
 #: the safety cost: Tukey's rho of the finest level's normal distances with this constant,
 #: pixels of the photo (an unmatched point costs the most)
 SAFETY_C_PX = 3.0
+#: ... and the refinement is kept only when it lowers that cost by at least this share
+MIN_GAIN = 0.10
 
 
 def register(scene: Scene, settings: BakeSettings | None = None, *, progress: Progress | None = None,
@@ -132,6 +141,11 @@ def rotation_vector_matrix(w: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(th) / th * K + (1 - np.cos(th)) / th ** 2 * (K @ K)
 
 
+@lru_cache(maxsize=64)
+def _foldback_r2(cal: Calibration) -> float:
+    return cal.foldback_r2          # np.roots: ~1 ms, once per calibration and level
+
+
 def project_jacobian(points: np.ndarray, cal: Calibration, C: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Pixels (m, 2) of world ``points`` through (C, M) (as fxtex.camera.project) and their
     derivatives (m, 2, 6) with respect to (dC (metres, world), dw (radians)) of the pose
@@ -161,18 +175,15 @@ def project_jacobian(points: np.ndarray, cal: Calibration, C: np.ndarray, M: np.
     J = np.stack([(cal.f + cal.b1) * dxd + cal.b2 * dyd, cal.f * dyd], axis=1)
     uv = np.stack([u, v], axis=1)
     r2 = x * x + y * y
-    bad = ~(z > 0) | ~(r2 < cal.foldback_r2)
+    bad = ~(z > 0) | ~(r2 < _foldback_r2(cal))
     uv[bad] = np.nan
     return uv, J
 
 
-def _image_normals(points: np.ndarray, direction: np.ndarray, J_point: np.ndarray | None, cal, C, M) -> np.ndarray:
-    """Unit image normals (m, 2) of the projected edges (the tangent from a short step along the
-    edge, turned 90 degrees)."""
-    step = 0.05 * np.maximum(np.linalg.norm(points - C, axis=1), 1.0) / cal.f   # ~0.05 px
-    a, _ = project_jacobian(points - step[:, None] * direction, cal, C, M)
-    b, _ = project_jacobian(points + step[:, None] * direction, cal, C, M)
-    t = b - a
+def image_normals(J: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """Unit image normals (m, 2) of the projected edges from project_jacobian's J: the image
+    tangent is d(uv)/dP . direction = -d(uv)/dC . direction, turned 90 degrees."""
+    t = -np.einsum("mkp,mp->mk", J[:, :, :3], direction)
     t /= np.linalg.norm(t, axis=1, keepdims=True)
     return np.stack([-t[:, 1], t[:, 0]], axis=1)
 
@@ -196,7 +207,7 @@ class _Level:
 
 def _visible(pts: EdgePoints, cal: Calibration, C: np.ndarray, M: np.ndarray, gl, mesh, renderers, origin) -> np.ndarray:
     """(m,) bool: edge points the depth + ID pass at (C, M) shows unhidden (see the module doc)."""
-    s = MIN_RENDER_REDUCTION
+    s = RENDER_REDUCTION
     rcal = reduced_calibration(cal, s)
     key = (rcal.width, rcal.height)
     if key not in renderers:
@@ -204,8 +215,8 @@ def _visible(pts: EdgePoints, cal: Calibration, C: np.ndarray, M: np.ndarray, gl
     rend = renderers[key]
     rend.render(Camera(rcal, ExteriorOrientation(C, M)), origin)
     ids, dist = rend.read()
-    uv, _ = project_jacobian(pts.points, rcal, C, M)
-    nrm = _image_normals(pts.points, pts.direction, None, rcal, C, M)
+    uv, J = project_jacobian(pts.points, rcal, C, M)
+    nrm = image_normals(J, pts.direction)
     rng = np.linalg.norm(pts.points - C, axis=1)
     tol = HIDE_TOLERANCE_M + 2.0 * rng / rcal.f
     ok = np.isfinite(uv).all(axis=1)
@@ -227,18 +238,24 @@ def _visible(pts: EdgePoints, cal: Calibration, C: np.ndarray, M: np.ndarray, gl
     return ok & shows
 
 
-def _match(level: _Level, pts: EdgePoints, cal: Calibration, C, M):
+def _visible_points(edges: ModelEdges, settings: BakeSettings, cal: Calibration, C, M, gl, mesh, renderers, origin) -> EdgePoints:
+    """Edge points every register_edge_spacing_px pixels at (C, M), those visible there."""
+    pts = sample_edges(edges, Camera(cal, ExteriorOrientation(C, M)), settings.register_edge_spacing_px, MAX_POINTS)
+    return pts.subset(_visible(pts, cal, C, M, gl, mesh, renderers, origin)) if len(pts) else pts
+
+
+def _match(level: _Level, pts: EdgePoints, cal: Calibration, C, M, polarity: np.ndarray | None = None):
     """Normal distances at (C, M): (residual (m,) pixels of level 0, NaN unmatched; Jacobian rows
-    (m, 6) of the residual; uv (m, 2) level-0 pixels)."""
+    (m, 6) of the residual; polarity (m,) of each point's edge, as given or voted here)."""
     uv, J = project_jacobian(pts.points, cal, C, M)
-    nrm = _image_normals(pts.points, pts.direction, None, cal, C, M)
+    nrm = image_normals(J, pts.direction)
     s = level.scale
-    off, _ = edge_offsets(level.img, uv / s, nrm, SEARCH_RADIUS, min_gradient=MIN_GRADIENT, peak_share=PEAK_SHARE,
-                          groups=pts.edge if POLARITY else None)
+    off, _, polarity = edge_offsets(level.img, uv / s, nrm, SEARCH_RADIUS, min_gradient=MIN_GRADIENT,
+                                    peak_share=PEAK_SHARE, groups=pts.edge if POLARITY else None, polarity=polarity)
     # the point should move by +off along the normal: residual = n . (uv - edge) = -off
     res = -off * s
     Jn = np.einsum("mk,mkp->mp", nrm, J)
-    return res, Jn, uv
+    return res, Jn, polarity
 
 
 def _tukey_weights(res: np.ndarray, sigma_floor: float) -> tuple[np.ndarray, float]:
@@ -271,19 +288,27 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     prior = np.r_[np.full(3, 1.0 / PRIOR_SHIFT_M), np.full(3, 1.0 / PRIOR_ROTATION_RAD)]
     iterations = 0
     converged = False
-    pts = None
+    # points on the finest level's spacing, visible at the published pose; coarser levels take
+    # every 2^L-th (the spacing in their own pixels stays the same)
+    pts_all = _visible_points(edges, settings, cal, C, M, gl, mesh, renderers, origin)
+    uv_seen = project_jacobian(pts_all.points, cal, C, M)[0]
+    polarity = None
     for L in range(LEVELS - 1, -1, -1):
         s = 2 ** L
         level = _Level(pyr[L], s)
-        pts = sample_edges(edges, Camera(cal, ExteriorOrientation(C, M)), settings.register_edge_spacing_px * s, MAX_POINTS)
-        if len(pts):
-            pts = pts.subset(_visible(pts, cal, C, M, gl, mesh, renderers, origin))
+        if L == 0:
+            moved = np.nanmedian(np.linalg.norm(project_jacobian(pts_all.points, cal, C, M)[0] - uv_seen, axis=1))
+            if moved > REVISIT_PX:       # visibility of the finest level at the pose reached
+                pts_all = _visible_points(edges, settings, cal, C, M, gl, mesh, renderers, origin)
+        pts = pts_all.subset(slice(None, None, s))
         if len(pts) < MIN_POINTS:
-            return _refused(photo, f"too few model edges in view ({len(pts)} points)")
+            return _refused(photo, f"too few model edges in view ({len(pts_all)} points)")
         converged = False
+        polarity = None
+        tol = CONVERGED_PX if L == 0 else CONVERGED_COARSE * s
         for _ in range(settings.register_max_iterations):
             iterations += 1
-            res, Jn, uv = _match(level, pts, cal, C, M)
+            res, Jn, polarity = _match(level, pts, cal, C, M, None if REVOTE else polarity)
             w, sigma = _tukey_weights(res, MIN_SIGMA * s)
             if (w > 0).sum() < MIN_POINTS:
                 break
@@ -305,15 +330,16 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
                 step *= lim / med_move
             C = C + step[:3]
             M = rotation_vector_matrix(step[3:]) @ M
-            if med_move < CONVERGED_PX * max(1, s):
+            if med_move < tol:
                 converged = True
                 break
     refined = ExteriorOrientation(C, _orthonormal(M))
     # safety: the same points (visible at the refined pose) on the full-resolution photo
     level0 = _Level(pyr[0], 1)
-    res_after, _, _ = _match(level0, pts, cal, C, M)
-    res_before, _, _ = _match(level0, pts, cal, C0, M0)
+    res_after, _, _ = _match(level0, pts, cal, C, M, polarity)
+    res_before, _, _ = _match(level0, pts, cal, C0, M0, polarity)
     cost_after, cost_before = _safety_cost(res_after), _safety_cost(res_before)
+    log.debug("%s cost %.4f -> %.4f", photo.id, cost_before, cost_after)
     before = _median_abs(res_before)
     after = _median_abs(res_after)
     shift = float(np.linalg.norm(C - C0))
@@ -326,8 +352,11 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     if angle > settings.register_max_rotation_deg:
         return _refused(photo, f"correction {angle:.3f} deg over the cap {settings.register_max_rotation_deg:g} deg",
                         before, after, iterations, refined)
-    if not cost_after < cost_before:
-        return _refused(photo, "no lower cost", before, after, iterations, refined)
+    if not cost_after < (1.0 - MIN_GAIN) * cost_before:
+        # an exact orientation moves by the fit's own bias (0.1-0.3 px on synthetic cities) for a
+        # gain of 0-9 % (M scene of benchmarks/bake.py); a pixel of error costs 30 % and more
+        return _refused(photo, f"no significantly lower cost ({cost_before:.3f} -> {cost_after:.3f})",
+                        before, after, iterations, refined)
     d_pos, d_ang = _corrections(ext0, refined)
     return PhotoRegistration(photo.id, ext0, refined, d_pos, d_ang, before, after, True, "", iterations)
 

@@ -47,7 +47,8 @@ def bilinear(img: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def edge_offsets(img: np.ndarray, uv: np.ndarray, normal: np.ndarray, radius: int, *, min_gradient: float,
-                 peak_share: float, groups: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                 peak_share: float, groups: np.ndarray | None = None,
+                 polarity: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Signed distance along ``normal`` from each point to the image edge nearest to it.
 
     uv : (m, 2) level pixels; normal : (m, 2) unit image normals; radius : search half-width,
@@ -57,8 +58,10 @@ def edge_offsets(img: np.ndarray, uv: np.ndarray, normal: np.ndarray, radius: in
     a Gaussian through the three magnitudes. groups : (m,) int64 model edge of each point: an
     edge's points take only peaks of the edge's polarity (dark to bright along the normal or the
     reverse), the sign of the sum of their nearest peaks' signed derivatives, so that the other
-    side of a thin bright or dark line (a roof's coping, a gutter) is not taken for the edge.
-    Returns (offset (m,) float64 level pixels, NaN where no edge; strength (m,) its derivative)."""
+    side of a thin bright or dark line (a roof's coping, a gutter) is not taken for the edge;
+    polarity : (m,) those signs (+1, -1; 0 takes nothing) from an earlier call, instead of a vote.
+    Returns (offset (m,) float64 level pixels, NaN where no edge; strength (m,) its derivative;
+    the polarity used, None when neither groups nor polarity were given)."""
     m = len(uv)
     # half-pixel steps, the derivative over one pixel: the two sides of a line 1.5 px wide stay
     # two peaks instead of cancelling into a third edge's favour
@@ -75,11 +78,14 @@ def edge_offsets(img: np.ndarray, uv: np.ndarray, normal: np.ndarray, radius: in
     cand = peak & strong
     tt = t[1:-1]
     r = np.arange(m)
-    j = _nearest(cand, tt)
-    if groups is not None and m:
+    if polarity is None and groups is not None and m:
+        j = _nearest(cand, tt)
         vote = np.bincount(groups, weights=np.where(j >= 0, gs[r, np.maximum(j, 0)], 0.0))
-        pol = np.sign(vote)[groups]
-        same = np.sign(gs) == pol[:, None]
+        polarity = np.sign(vote)[groups]
+    if polarity is None:
+        j = _nearest(cand, tt)
+    else:
+        same = np.sign(gs) == polarity[:, None]
         cand = peak & same & (g >= np.maximum(min_gradient, peak_share * np.where(same, g, 0).max(axis=1, keepdims=True)))
         j = _nearest(cand, tt)
     found = j >= 0
@@ -93,7 +99,7 @@ def edge_offsets(img: np.ndarray, uv: np.ndarray, normal: np.ndarray, radius: in
     with np.errstate(divide="ignore", invalid="ignore"):
         delta = np.where(den < 0, 0.5 * (a - c) / den, 0.0)
     off = tt[j] + h * np.clip(delta, -0.5, 0.5)
-    return np.where(found, off, np.nan), np.where(found, g[r, j], 0.0)
+    return np.where(found, off, np.nan), np.where(found, g[r, j], 0.0), polarity
 
 
 def _nearest(cand: np.ndarray, t: np.ndarray) -> np.ndarray:
