@@ -178,7 +178,7 @@ class BakeSettings:
     register_max_shift_m: float = _knob(3.0, "a refinement moving the perspective centre further is refused (published kept)")
     register_max_rotation_deg: float = _knob(0.5, "a refinement turning the camera further is refused (published kept)")
     register_edge_spacing_px: float = _knob(6.0, "pixels between the model-edge points matched to the photo's edges")
-    register_max_iterations: int = _knob(12, "Gauss-Newton iterations per pyramid level")
+    register_max_iterations: int = _knob(20, "Gauss-Newton iterations per pyramid level (most photos need 3-8)")
 
     # What the delivered model shows where no photo supplied a texel (issue 15, stages/holes.py)
     holes: str = _knob("fill", "unseen texels: fill (pull-push of the facade's colours), colour (one flat colour "
