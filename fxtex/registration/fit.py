@@ -24,7 +24,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..camera import FLIP, Calibration, Camera, ExteriorOrientation, _distortion_jacobian, distort, opk_from_rotation
+from ..camera import Calibration, Camera, ExteriorOrientation, _distortion_jacobian, distort, opk_from_rotation
 from ..errors import SceneError
 from ..gl.context import GLContext
 from ..scene.model import Photo, Scene
