@@ -184,7 +184,8 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
                                                     load=photo_cache.get if photo_cache is not None else Photo.load,
                                                     prune=prune)
-        samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer)
+        samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer,
+                              pools={f.id: f.building for f in local})
     else:
         missing = [f.id for f in targets if f.id not in resampled.samples]
         if missing:
@@ -197,7 +198,8 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                 timer.seconds[stage] = timer.seconds.get(stage, 0.0) + seconds
         t_all -= resampled.timings.get("total", 0.0) - resampled.timings.get("mosaic", 0.0)
         # trim ran when the samples were kept
-        samples = post_passes(gl, samples, masks, replace(settings, trim=False), len(scene.photos), gains, timer)
+        samples = post_passes(gl, samples, masks, replace(settings, trim=False), len(scene.photos), gains, timer,
+                              pools={f.id: f.building for f in local})
     with timer.stage("mosaic"):
         if settings.blend:
             # all facades at once: two batched distance passes and one blend dispatch per group
@@ -344,10 +346,12 @@ def _render_depth(renderer: DepthIdRenderer, camera, origin: np.ndarray, box) ->
 
 
 def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],
-                settings: BakeSettings, n_photos: int, gains, timer: "_Timer") -> dict[int, list[FacadeSample]]:
+                settings: BakeSettings, n_photos: int, gains, timer: "_Timer",
+                pools: dict[int, int] | None = None) -> dict[int, list[FacadeSample]]:
     """The passes over every photo's samples (issue 4), in order, each switchable; all off leaves
     the samples as resampled (master + fill). Each takes and returns {facade: [FacadeSample]}
-    (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself."""
+    (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself. pools :
+    {facade: building}, over which the consensus learns occluder colours (consensus.py)."""
     if settings.trim:
         with timer.stage("trim"):
             samples = trim_samples(gl, samples, masks, settings)
@@ -357,7 +361,7 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
                                       **({"gains": gains} if gains is not None else {}))
     if settings.consensus:
         with timer.stage("consensus"):
-            samples = consensus_samples(gl, samples, masks, settings)
+            samples = consensus_samples(gl, samples, masks, settings, pools=pools)
     return samples
 
 
