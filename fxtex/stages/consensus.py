@@ -194,14 +194,34 @@ def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max
     return Consensus(median, count, delta_e, smoothed, reject)
 
 
-def lab_bins(rgb: np.ndarray) -> np.ndarray:
-    """rgb : (n, 3) uint8 sRGB -> (n,) int64 index of each colour's CIELAB bin (OCCLUDER_BIN_DELTA_E
-    on a side; L* outer index, then a*, then b*; values beyond the range in the last bins)."""
+def _lab_bins_exact(rgb: np.ndarray) -> np.ndarray:
     q = np.floor(srgb_to_lab(rgb) / OCCLUDER_BIN_DELTA_E).astype(np.int64)
     li = np.clip(q[:, 0], 0, _L_BINS - 1)
     ai = np.clip(q[:, 1] + _AB_BINS // 2, 0, _AB_BINS - 1)
     bi = np.clip(q[:, 2] + _AB_BINS // 2, 0, _AB_BINS - 1)
     return (li * _AB_BINS + ai) * _AB_BINS + bi
+
+
+#: bin of every 24-bit sRGB colour met so far (-1: not yet), filled as colours come: a lookup
+#: instead of a CIELAB conversion per sample (32 MiB; concurrent fills write the same values)
+_BIN_LUT: np.ndarray | None = None
+
+
+def lab_bins(rgb: np.ndarray) -> np.ndarray:
+    """rgb : (n, 3) uint8 sRGB -> (n,) int64 index of each colour's CIELAB bin (OCCLUDER_BIN_DELTA_E
+    on a side; L* outer index, then a*, then b*; values beyond the range in the last bins)."""
+    global _BIN_LUT
+    rgb = np.asarray(rgb, np.uint8).reshape(-1, 3)
+    if _BIN_LUT is None:
+        _BIN_LUT = np.full(1 << 24, -1, np.int16)
+    key = (rgb[:, 0].astype(np.int32) << 16) | (rgb[:, 1].astype(np.int32) << 8) | rgb[:, 2]
+    got = _BIN_LUT[key]
+    miss = got < 0
+    if miss.any():
+        new = np.unique(key[miss])
+        _BIN_LUT[new] = _lab_bins_exact(np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1).astype(np.uint8))
+        got = _BIN_LUT[key]
+    return got.astype(np.int64)
 
 
 def _bin_neighbourhood_sum(hist: np.ndarray) -> np.ndarray:
@@ -228,28 +248,37 @@ def occluder_share_table(rejected: np.ndarray, kept: np.ndarray,
         return np.where(o >= min_evidence, o / (o + w), 0.0)
 
 
-def _vote_histograms(rgba: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray,
+def _sample_bins(rgba: np.ndarray, usable: np.ndarray) -> np.ndarray:
+    """(K, h, w) int64 ``lab_bins`` of the usable samples, -1 elsewhere."""
+    bins = np.full(usable.shape, -1, np.int64)
+    bins[usable] = lab_bins(rgba[..., :3][usable])
+    return bins
+
+
+def _vote_histograms(bins: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray,
                      min_photos: int) -> tuple[np.ndarray, np.ndarray]:
-    """(rejected, kept) bin counts of one facade's samples (step 6)."""
+    """(rejected, kept) bin counts of one facade's samples (step 6); bins : ``_sample_bins``."""
     decided = usable & (usable.sum(axis=0) >= min_photos)[None]
     rej = vote_reject & usable
     kept = decided & ~rej
-    return (np.bincount(lab_bins(rgba[..., :3][rej]), minlength=N_LAB_BINS),
-            np.bincount(lab_bins(rgba[..., :3][kept]), minlength=N_LAB_BINS))
+    return np.bincount(bins[rej], minlength=N_LAB_BINS), np.bincount(bins[kept], minlength=N_LAB_BINS)
 
 
 def occluder_reference(rgba: np.ndarray, mask: np.ndarray, vote_reject: np.ndarray, share: np.ndarray,
-                       threshold: float, radius: int = NEIGHBOURHOOD_RADIUS) -> tuple[np.ndarray, np.ndarray]:
+                       threshold: float, radius: int = NEIGHBOURHOOD_RADIUS,
+                       bins: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Steps 7-8 of the module docstring for one facade: (reject, foreign), both (K, h, w) bool.
 
     rgba : (K, h, w, 4) uint8 samples before the vote (alpha = STATUS_*); mask : (h, w) polygon
     texels; vote_reject : (K, h, w) bool, the vote's rejections; share : (N_LAB_BINS,) the pool's
     ``occluder_share_table``; threshold : settings.consensus_occluder_share. reject is the final
-    rejection: the foreign samples, and the vote's except where the occluder won it."""
+    rejection: the foreign samples, and the vote's except where the occluder won it. bins : the
+    samples' ``_sample_bins`` when known."""
     rgba, mask = _check_stack(rgba, mask)
     usable = (rgba[..., 3] == STATUS_USABLE) & mask[None]
+    bins = _sample_bins(rgba, usable) if bins is None else bins
     score = np.zeros(usable.shape)
-    score[usable] = share[lab_bins(rgba[..., :3][usable])]
+    score[usable] = share[bins[usable]]
     foreign = usable & (np.nan_to_num(_box_mean(score, usable, radius)) > threshold)
     kept = usable & ~vote_reject
     elected = kept.any(axis=0) & ~(kept & ~foreign).any(axis=0)   # every sample the vote kept is foreign
@@ -563,15 +592,18 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
                 rejects[fid] = np.zeros(stacks[fid].shape[:3], bool)
         pool_of = (lambda f: f) if pools is None else (lambda f: pools[f])
         hists: dict = {}
+        bins = {}
         for fid, stack in stacks.items():
             usable = (stack[..., 3] == STATUS_USABLE) & fmasks[fid][None]
-            o, w = _vote_histograms(stack, usable, rejects[fid], min_photos)
+            bins[fid] = _sample_bins(stack, usable)
+            o, w = _vote_histograms(bins[fid], usable, rejects[fid], min_photos)
             acc = hists.setdefault(pool_of(fid), [np.zeros(N_LAB_BINS, np.int64), np.zeros(N_LAB_BINS, np.int64)])
             acc[0] += o
             acc[1] += w
         shares = {key: occluder_share_table(o, w) for key, (o, w) in hists.items()}
         # the final rejections replace the vote's (those the occluder won are not applied)
-        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], share_max)[0]
+        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], share_max,
+                                           bins=bins.pop(fid))[0]
                    for fid, stack in stacks.items()}
     rejected = considered = 0
     for fid, stack in stacks.items():
