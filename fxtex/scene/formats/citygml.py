@@ -62,10 +62,11 @@ ENVELOPE_TAGS = tuple(f"{{{ns}}}Envelope" for ns in GML_NAMESPACES)
 SEMANTIC_TYPES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface", "OuterCeilingSurface",
                   "OuterFloorSurface", "Window", "Door")
 _LOD_PROPERTY = re.compile(r"^lod([0-4])(Solid|MultiSurface|Geometry)$")
-#: geometry elements walked down to their polygons (Solid: its exterior shell only)
-_GEOMETRY_CONTAINERS = {"MultiSurface", "CompositeSurface", "Shell", "surfaceMember", "surfaceMembers",
-                        "exterior", "baseSurface", "OrientableSurface", "Solid", "TriangulatedSurface",
-                        "patches", "trianglePatches", "CompositeSolid", "solidMember"}
+#: what the geometry walk stops at: polygons, the properties that may refer to a surface by
+#: xlink:href, and surfaces it does not read (every shell of a solid is read, as for CityJSON)
+_WALK_TAGS = POLYGON_TAGS + tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES
+                                  for name in ("surfaceMember", "baseSurface", "solidMember", "Surface", "PolygonPatch"))
+_UNSUPPORTED_TAGS = tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES for name in ("Surface", "PolygonPatch"))
 _INT_ATTRIBUTES = {"yearOfConstruction", "yearOfDemolition", "storeysAboveGround", "storeysBelowGround"}
 _FLOAT_ATTRIBUTES = {"measuredHeight"}
 _TEXT_ATTRIBUTES = {"class", "function", "usage", "roofType", "storeyHeightsAboveGround",
@@ -198,12 +199,42 @@ def _parse_lod(path: Path, lod) -> int | None:
     return int(m.group(1))
 
 
+_LOCAL: dict = {}
+
+
+
 def _local(tag) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+    """An element's local name ("" for comments and processing instructions)."""
+    name = _LOCAL.get(tag)
+    if name is None:
+        name = _LOCAL[tag] = tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+    return name
 
 
 def _gml_id(el) -> str | None:
     return el.get(GML_ID[0]) or el.get(GML_ID[1])
+
+
+class _Ids:
+    """gml:id -> element of one top-level building: its polygons first, every element only when
+    an id is not among them (an xlink:href to a surface or solid, a generated id's check)."""
+
+    __slots__ = ("full", "map", "top")
+
+    def __init__(self, top):
+        self.top, self.map, self.full = top, {}, False
+
+    def get(self, key: str):
+        v = self.map.get(key)
+        if v is None and not self.full:
+            for e in self.top.iter():
+                if isinstance(e.tag, str):
+                    gid = e.get(GML_ID[0]) or e.get(GML_ID[1])
+                    if gid is not None:
+                        self.map.setdefault(gid, e)
+            self.full = True
+            v = self.map.get(key)
+        return v
 
 
 class _Poly:
@@ -298,11 +329,14 @@ class _Reader:
             self.version = version
         elif version != self.version:
             raise SceneError(f"{self.path}:{top.sourceline}: CityGML {version} building in a CityGML {self.version} file")
-        ids = {}
-        for e in top.iter():
-            gid = _gml_id(e)
-            if gid is not None:
-                ids[gid] = e
+        ids = _Ids(top)
+        idless = []
+        for p in top.iter(*POLYGON_TAGS):
+            gid = _gml_id(p)
+            if gid is None:
+                idless.append(p)
+            else:
+                ids.map.setdefault(gid, p)
         objects = [top] + list(top.iterdescendants(*OBJECT_TAGS))
         ordinal = {o: self.ordinal + k for k, o in enumerate(objects)}
         self.ordinal += len(objects)
@@ -312,17 +346,16 @@ class _Reader:
         # generated polygon ids: k-th polygon without gml:id of its innermost object
         gen: dict[Any, str] = {}
         counts: dict[Any, int] = {}
-        for p in top.iter(*POLYGON_TAGS):
-            if _gml_id(p) is None:
-                o = p if p.tag in OBJECT_TAGS else next(p.iterancestors(*OBJECT_TAGS))
-                k = counts.get(o, 0)
-                counts[o] = k + 1
-                pid = f"{oids[o]}_poly{k}"
-                while pid in ids:                   # never an id the building already uses
-                    pid += "_"
-                gen[p] = pid
-                ids[pid] = p
-                self.gen_poly[(ordinal[o], k)] = pid
+        for p in idless:                               # document order
+            o = next(p.iterancestors(*OBJECT_TAGS))
+            k = counts.get(o, 0)
+            counts[o] = k + 1
+            pid = f"{oids[o]}_poly{k}"
+            while ids.get(pid) is not None:            # never an id the building already uses
+                pid += "_"
+            gen[p] = pid
+            ids.map[pid] = p
+            self.gen_poly[(ordinal[o], k)] = pid
         for o in objects:
             self._object(o, oids[o], ids, gen)
 
@@ -383,43 +416,44 @@ class _Reader:
                     self._thematic(op, found)
 
     def _surfaces(self, el, sem, sem_id, ids, gen, polys, seen, depth=0) -> None:
+        """Append the polygons under geometry element ``el`` (or that its xlink:hrefs name) to
+        ``polys`` in document order, each once (``seen``: id -> index)."""
         if depth > 64:
             raise SceneError(f"{self.path}:{el.sourceline}: geometry nested over 64 levels (an xlink:href cycle?)")
-        ref = el.get(XLINK_HREF)
-        if ref is not None and len(el) == 0:
-            target = ids.get(ref.removeprefix("#"))
-            if target is None:
+        if el.get("srsName"):
+            self._srs(el.get("srsName"), el.sourceline)
+        walk = el.iter(*_WALK_TAGS)
+        if el.get(XLINK_HREF) is not None and len(el) == 0:
+            walk = (el,)
+        for e in walk:
+            tag = e.tag
+            if tag not in POLYGON_TAGS:
+                if tag in _UNSUPPORTED_TAGS:
+                    raise SceneError(f"{self.path}:{e.sourceline}: gml:{_local(tag)} is not supported (use gml:Polygon)")
+                ref = e.get(XLINK_HREF)
+                if ref is None or len(e):
+                    continue
                 pid = ref.removeprefix("#")
-                if pid in seen:
-                    return
-                seen[pid] = len(polys)
-                polys.append(_Pending(pid, sem, sem_id, el.sourceline))
-                return
-            el = target
-        tag = el.tag
-        if tag in POLYGON_TAGS:
-            pid = _gml_id(el) or gen[el]
+                target = ids.get(pid)
+                if target is None:
+                    if pid not in seen:
+                        seen[pid] = len(polys)
+                        polys.append(_Pending(pid, sem, sem_id, e.sourceline))
+                    continue
+                if target.tag not in POLYGON_TAGS:
+                    self._surfaces(target, sem, sem_id, ids, gen, polys, seen, depth + 1)
+                    continue
+                e = target
+            pid = _gml_id(e) or gen[e]
             if pid in seen:
                 prev = polys[seen[pid]]
                 if prev.semantic is None and sem is not None:
                     prev.semantic, prev.semantic_id = sem, sem_id
-                return
-            seen[pid] = len(polys)
-            polys.append(_Poly(pid, sem, sem_id, el.sourceline, self._rings(el, pid)))
-            if el.get("srsName"):
-                self._srs(el.get("srsName"), el.sourceline)
-            return
-        name = _local(tag)
-        if name not in _GEOMETRY_CONTAINERS:
-            if name in ("Surface", "PolygonPatch"):
-                raise SceneError(f"{self.path}:{el.sourceline}: gml:{name} is not supported (use gml:Polygon)")
-            return                                    # curves, points, implicit geometry: no surfaces
-        if el.get("srsName"):
-            self._srs(el.get("srsName"), el.sourceline)
-        for c in el:
-            if not isinstance(c.tag, str) or (name == "Solid" and _local(c.tag) == "interior"):
                 continue
-            self._surfaces(c, sem, sem_id, ids, gen, polys, seen, depth + 1)
+            seen[pid] = len(polys)
+            polys.append(_Poly(pid, sem, sem_id, e.sourceline, self._rings(e, pid)))
+            if e.get("srsName"):
+                self._srs(e.get("srsName"), e.sourceline)
 
     def _rings(self, poly, pid: str) -> list:
         rings = []
@@ -505,33 +539,55 @@ class _Reader:
         self.rings = [self.rings[i] for i in keep]
 
     def _finish(self, i: int) -> None:
-        """Parse object i's coordinates and queue its polygons for make_buildings (in batches)."""
+        """Queue object i's polygons for ``flush`` (numbers parsed and buildings made in batches)."""
         oid, otype, line, attributes, polys = self.objects[i]
-        self.objects[i] = (oid, otype, line, attributes, ())     # the tokens are no longer needed
+        self.objects[i] = (oid, otype, line, attributes, ())     # the polygons move to the batch
+        self.batch.append((i, polys))
+        self.batch_polygons += len(polys)
+        if self.batch_polygons >= BATCH_POLYGONS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Buildings of the queued objects, all at once: coordinates parsed (float64, exactly as
+        written), rings checked and opened, one vertex per distinct point of an object, polygons
+        given twice dropped, then make_buildings (triangulation, non-planarity); each ring's
+        points mapped to its building's vertices for the writer."""
+        batch, self.batch, self.batch_polygons = self.batch, [], 0
+        if not batch:
+            return
         path = self.path
         tokens: list[str] = []
-        sizes, ids, lines, poly_rings = [], [], [], []
-        for p in polys:
-            poly_rings.append(len(p.rings))
-            for rid, rline, t in p.rings:
-                tokens += t
-                sizes.append(len(t) // 3)
-                ids.append(rid)
-                lines.append(rline)
+        sizes, ring_ids, ring_lines, poly_rings, poly_lines, surfaces, poly_obj = [], [], [], [], [], [], []
+        for k, (_, polys) in enumerate(batch):
+            for p in polys:
+                poly_rings.append(len(p.rings))
+                poly_lines.append(p.line)
+                poly_obj.append(k)
+                surfaces.append(SourceSurface(p.id, p.semantic, p.semantic_id))
+                for rid, rline, t in p.rings:
+                    tokens += t
+                    sizes.append(len(t) // 3)
+                    ring_ids.append(rid)
+                    ring_lines.append(rline)
         try:
             P = np.array(tokens, dtype=np.float64).reshape(-1, 3)
         except ValueError:
-            for rid, rline, t in (r for p in polys for r in p.rings):
+            for rid, rline, t in (r for _, polys in batch for p in polys for r in p.rings):
                 try:
                     np.array(t, dtype=np.float64)
                 except ValueError:
                     raise SceneError(f"{path}:{rline}: ring {rid}: not a number in its coordinates") from None
             raise
+        del tokens
         sizes = np.array(sizes, np.int64)
+        poly_rings = np.array(poly_rings, np.int64)
+        poly_obj = np.array(poly_obj, np.int64)
+        ring_obj = np.repeat(poly_obj, poly_rings)
         if not np.isfinite(P).all() or (len(P) and np.abs(P).max() > MAX_COORDINATE_M):
             bad = int(np.flatnonzero(~(np.abs(P) <= MAX_COORDINATE_M).all(axis=1))[0])
             r = int(np.searchsorted(np.cumsum(sizes), bad, side="right"))
-            raise SceneError(f"{path}:{lines[r]}: ring {ids[r]}: coordinate not finite or beyond +-{MAX_COORDINATE_M:g} m")
+            raise SceneError(f"{path}:{ring_lines[r]}: ring {ring_ids[r]}: coordinate not finite or beyond "
+                             f"+-{MAX_COORDINATE_M:g} m")
         start = np.r_[0, np.cumsum(sizes)[:-1]].astype(np.int64)
         last = start + sizes - 1
         ok = sizes > 1
@@ -541,84 +597,59 @@ class _Reader:
         short = np.flatnonzero(open_sizes < 3)
         if len(short):
             r = int(short[0])
-            raise SceneError(f"{path}:{lines[r]}: ring {ids[r]} of building {oid} has {int(open_sizes[r])} "
+            oid = self.objects[batch[int(ring_obj[r])][0]][0]
+            raise SceneError(f"{path}:{ring_lines[r]}: ring {ring_ids[r]} of building {oid} has {int(open_sizes[r])} "
                              "distinct points (need at least 3)")
         keep = np.ones(len(P), bool)
         keep[last[closed]] = False
         P = P[keep]
-        # one vertex per distinct coordinate triple, in order of first appearance
-        uniq, first, inv = np.unique(P, axis=0, return_index=True, return_inverse=True)
+        # one vertex per distinct point of an object, in order of first appearance (objects in order)
+        point_obj = np.repeat(ring_obj, open_sizes)
+        key = np.column_stack([point_obj.astype(np.float64), P + 0.0])      # + 0.0: -0.0 is 0.0
+        _, first, inv = np.unique(np.ascontiguousarray(key).view(np.dtype((np.void, 32))).ravel(),
+                                  return_index=True, return_inverse=True)
         order = np.argsort(first, kind="stable")
         rank = np.empty(len(order), np.int64)
         rank[order] = np.arange(len(order))
-        vertices, corners = uniq[order], rank[inv.reshape(-1)]
-        poly_rings = np.array(poly_rings, np.int64)
-        # the same rings twice (a solid beside its boundedBy copies): one surface, the semantic one
-        ring_start = np.r_[0, np.cumsum(open_sizes)[:-1]]
-        first_ring = np.r_[0, np.cumsum(poly_rings)[:-1]]
-        keys: dict[tuple, int] = {}
-        drop = np.zeros(len(polys), bool)
-        for k, p in enumerate(polys):
-            r0, nr = int(first_ring[k]), int(poly_rings[k])
-            c0, c1 = int(ring_start[r0]), int(ring_start[r0 + nr - 1] + open_sizes[r0 + nr - 1])
-            key = (nr, tuple(sorted(corners[c0:c1].tolist())))
-            if key in keys:
-                other = polys[keys[key]]
-                if other.semantic is None and p.semantic is not None:
-                    drop[keys[key]] = True
-                    keys[key] = k
-                else:
-                    drop[k] = True
-            else:
-                keys[key] = k
-        if drop.any():
-            ring_keep = np.repeat(~drop, poly_rings)
-            corners = corners[np.repeat(ring_keep, open_sizes)]
-            open_sizes = open_sizes[ring_keep]
-            ids = [r for r, k in zip(ids, ring_keep) if k]
-            closed = closed[ring_keep]
-            poly_rings = poly_rings[~drop]
-            polys = [p for k, p in enumerate(polys) if not drop[k]]
-        plines = np.array([p.line for p in polys], np.int64)
-        surfaces = [SourceSurface(p.id, p.semantic, p.semantic_id) for p in polys]
-        self.batch.append((i, vertices, corners, open_sizes, poly_rings, ids, closed, surfaces, plines))
-        self.batch_polygons += len(polys)
-        if self.batch_polygons >= BATCH_POLYGONS:
-            self.flush()
-
-    def flush(self) -> None:
-        """Buildings of the queued objects (make_buildings: triangulation, non-planarity), each
-        ring's points mapped to its building's vertices for the writer."""
-        batch, self.batch, self.batch_polygons = self.batch, [], 0
-        if not batch:
-            return
-        path = self.path
-        objs = [self.objects[b[0]] for b in batch]
+        V = P[first[order]]
+        corners = rank[inv.reshape(-1)]
+        # the same rings twice (an object's solid beside its boundedBy copies): one surface, the semantic one
+        mixed = [k for k, (_, polys) in enumerate(batch) if _mixed(polys)]
+        if mixed:
+            drop = _duplicates(np.isin(poly_obj, mixed), corners, open_sizes, poly_rings, surfaces)
+            if drop.any():
+                ring_keep = np.repeat(~drop, poly_rings)
+                corners = corners[np.repeat(ring_keep, open_sizes)]
+                open_sizes, closed = open_sizes[ring_keep], closed[ring_keep]
+                ring_ids = [r for r, k in zip(ring_ids, ring_keep) if k]
+                poly_rings, poly_obj = poly_rings[~drop], poly_obj[~drop]
+                poly_lines = [x for x, k in zip(poly_lines, ~drop) if k]
+                surfaces = [x for x, k in zip(surfaces, ~drop) if k]
+        objs = [self.objects[i] for i, _ in batch]
         infos = [CityObjectInfo(oid, otype, attributes, f"{path.name}:{line}: {otype} {oid}")
                  for oid, otype, line, attributes, _ in objs]
-        vbase = np.cumsum([0] + [len(b[1]) for b in batch])
-        V = np.concatenate([b[1] for b in batch])
-        corners = np.concatenate([b[2] + vbase[k] for k, b in enumerate(batch)])
-        sizes = np.concatenate([b[3] for b in batch])
-        poly_rings = np.concatenate([b[4] for b in batch])
-        poly_object = np.repeat(np.arange(len(batch)), [len(b[4]) for b in batch])
-        surfaces = [s for b in batch for s in b[7]]
-        plines = np.concatenate([b[8] for b in batch])
+        plines = np.array(poly_lines, np.int64)
 
         def describe(q: int) -> str:
-            return f"{path}:{plines[q]}: {infos[poly_object[q]].type} {infos[poly_object[q]].object_id}: polygon {surfaces[q].id}"
+            o = infos[poly_obj[q]]
+            return f"{path}:{plines[q]}: {o.type} {o.object_id}: polygon {surfaces[q].id}"
 
-        buildings, stats = make_buildings(path, V, corners, sizes, poly_rings, poly_object, surfaces, infos, plines,
+        buildings, stats = make_buildings(path, V, corners, open_sizes, poly_rings, poly_obj, surfaces, infos, plines,
                                           describe)
         self._add_stats(stats)
+        # per object: its polygons, rings and corners
+        pstart = np.searchsorted(poly_obj, np.arange(len(batch) + 1))
+        rstart = np.r_[0, np.cumsum(poly_rings)][pstart]
+        cstart = np.r_[0, np.cumsum(open_sizes)][rstart]
         j = 0
-        for k, (i, vertices, corners_k, sizes_k, poly_rings_k, ids, closed, _, _) in enumerate(batch):
+        for k, (i, _) in enumerate(batch):
             if j < len(buildings) and buildings[j].object_id == infos[k].object_id:
                 b = buildings[j]
                 j += 1
+                r0, r1, c0, c1 = int(rstart[k]), int(rstart[k + 1]), int(cstart[k]), int(cstart[k + 1])
                 self.buildings[i] = b
-                self.rings[i] = PolygonRings(_vertex_index(b.vertices, vertices, corners_k), sizes_k, poly_rings_k,
-                                             ids, closed)
+                self.rings[i] = PolygonRings(_vertex_index(b.vertices, V, corners[c0:c1]), open_sizes[r0:r1],
+                                             poly_rings[pstart[k]:pstart[k + 1]], ring_ids[r0:r1], closed[r0:r1])
             else:
                 self.buildings[i] = False                  # every polygon degenerate: no triangles
 
@@ -632,6 +663,37 @@ class _Reader:
         if stats["non_planarity_worst"] is not None and stats["non_planarity_max_m"] >= t.get("non_planarity_max_m", -1.0):
             t["non_planarity_max_m"] = stats["non_planarity_max_m"]
             t["non_planarity_worst"] = stats["non_planarity_worst"]
+
+
+def _mixed(polys) -> bool:
+    """Whether an object's polygons came both with and without a semantic type (a solid written out
+    beside its thematic surfaces could then hold the same rings twice)."""
+    sem = {p.semantic is None for p in polys}
+    return len(sem) == 2
+
+
+def _duplicates(check: np.ndarray, corners: np.ndarray, sizes: np.ndarray, poly_rings: np.ndarray,
+                surfaces: list) -> np.ndarray:
+    """(P,) bool: polygons (among ``check``) whose rings use the same vertices as an earlier one
+    of the same object (vertex ids are per object), the one without a semantic type dropped."""
+    ring_start = np.r_[0, np.cumsum(sizes)[:-1]]
+    first_ring = np.r_[0, np.cumsum(poly_rings)[:-1]]
+    drop = np.zeros(len(poly_rings), bool)
+    keys: dict[tuple, int] = {}
+    for k in np.flatnonzero(check).tolist():
+        r0, nr = int(first_ring[k]), int(poly_rings[k])
+        c0, c1 = int(ring_start[r0]), int(ring_start[r0 + nr - 1] + sizes[r0 + nr - 1])
+        key = (nr, tuple(sorted(corners[c0:c1].tolist())))
+        if key in keys:
+            other = keys[key]
+            if surfaces[other].semantic is None and surfaces[k].semantic is not None:
+                drop[other] = True
+                keys[key] = k
+            else:
+                drop[k] = True
+        else:
+            keys[key] = k
+    return drop
 
 
 def _vertex_index(building_vertices: np.ndarray, vertices: np.ndarray, corners: np.ndarray) -> np.ndarray:
