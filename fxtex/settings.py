@@ -82,6 +82,28 @@ def _hole_colour(value: Any, where: str) -> str:
     return ",".join(str(c) for c in rgb)
 
 
+#: model formats a bake can write (setting ``formats``; issue 13)
+OUTPUT_FORMATS = ("obj", "glb", "cityjson", "citygml")
+
+
+def _formats(value: Any, where: str) -> str:
+    """``formats`` as "obj,glb,cityjson" (each of OUTPUT_FORMATS, once, in that order) or "" (the
+    default: obj, glb and the input city model's own format), from such a string or a sequence."""
+    if isinstance(value, str):
+        parts = [p.strip().lower() for p in value.split(",") if p.strip()]
+    elif isinstance(value, (list, tuple)) and all(isinstance(p, str) for p in value):
+        parts = [p.strip().lower() for p in value]
+    else:
+        raise SceneError(f"{where}: bake setting formats must be a comma-separated list of "
+                         f"{', '.join(OUTPUT_FORMATS)}, got {value!r}")
+    bad = [p for p in parts if p not in OUTPUT_FORMATS]
+    if bad:
+        close = difflib.get_close_matches(bad[0], OUTPUT_FORMATS, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise SceneError(f"{where}: bake setting formats: {bad[0]!r} is not one of {', '.join(OUTPUT_FORMATS)}{hint}")
+    return ",".join(f for f in OUTPUT_FORMATS if f in parts)
+
+
 def _range_text(lo, hi, lo_ok, hi_ok) -> str:
     return f"{'[' if lo_ok else '('}{lo:g}, {hi:g}{']' if hi_ok else ')'}"
 
@@ -98,6 +120,8 @@ def check_setting(key: str, value: Any, where: str) -> Any:
     default = defaults[key]
     if key == "hole_colour":
         return _hole_colour(value, where)
+    if key == "formats":
+        return _formats(value, where)
     is_bool = isinstance(value, bool) or type(value).__name__ == "bool_"
     if isinstance(default, bool):
         ok = is_bool
@@ -185,6 +209,11 @@ class BakeSettings:
                                "per facade), mask (transparent in viewers), complete (copied from the facade's "
                                "repeated storeys and window columns)")
     hole_colour: str = _knob("", "holes = colour: R,G,B (0-255) for every facade; empty: each facade's mean seen colour")
+
+    # Output models (issue 13): which files carry the textures, and the city models' theme name
+    formats: str = _knob("", "models written, comma-separated: obj, glb, cityjson, citygml; empty: obj, glb and "
+                             "the input city model's own format (model.city.json / model.gml)")
+    theme: str = _knob("fxtex", "appearance theme of the textures written into CityJSON / CityGML output")
 
     def __post_init__(self):
         # every construction path (API, replace(), TOML, CLI) is checked here, with one message

@@ -205,6 +205,8 @@ def run(args) -> int:
     settings = replace(scene.settings, **overrides)
     check_size(scene, settings, facade_ids, "--texel-size" if "texel_size" in overrides else
                ("--max-texels" if "max_texels" in overrides else scene.files.get("scene") or args.scene))
+    from ..output.export import model_formats
+    model_formats(settings, scene)                 # --formats cityjson of an OBJ scene fails before the bake
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]

@@ -29,8 +29,9 @@ INFO_MAX_WARNINGS = 20
 def register(sub) -> None:
     """Add every subcommand's parser to ``sub`` (argparse subparsers)."""
     p = sub.add_parser("info", help="summarise a scene folder: sensors, photos, buildings, facades, origin",
-                       description="Load a scene folder and print what fxtex sees in it.")
-    p.add_argument("scene", help="scene folder (or its scene.toml)")
+                       description="Load a scene folder and print what fxtex sees in it; for a city model "
+                                   "(CityJSON, CityGML): format, version, CRS, objects, surfaces, holes, LODs.")
+    p.add_argument("scene", help="scene folder (or its scene.toml), or a city model file")
     p.set_defaults(func=cmd_info)
 
     p = sub.add_parser("project", help="project world points into one photo (Metashape pixels)",
@@ -51,6 +52,15 @@ def register(sub) -> None:
 
 
 def cmd_info(args) -> int:
+    path = Path(args.scene)
+    if path.is_file() and path.suffix.lower() != ".toml":     # a city model on its own (issue 13)
+        from ..scene.formats.citymodel import summary_lines
+        from ..scene.formats.mesh import read_model
+        model = read_model(path)[1]
+        if model is None:
+            raise FxtexError(f"{path}: fxtex info takes a scene folder, its scene.toml or a city model file")
+        print("\n".join(summary_lines(model.summary())))
+        return 0
     scene = load_scene(args.scene)
     print(format_info(scene))
     return 0
@@ -73,6 +83,9 @@ def format_info(scene) -> str:
     n_vert = sum(len(b.vertices) for b in scene.buildings)
     src = f" from {scene.files['buildings']}" if scene.files.get("buildings") else ""
     out.append(f"buildings: {len(scene.buildings)} ({n_vert} vertices, {n_tri} triangles){src}")
+    if getattr(scene, "source_model", None) is not None:          # CityJSON / CityGML (issue 13)
+        from ..scene.formats.citymodel import summary_lines
+        out.extend("  " + line for line in summary_lines(scene.source_model.summary()))
     kinds = Counter(f.kind for f in scene.facades)
     out.append(f"facades: {sum(kinds.values())} (walls {kinds.get('wall', 0)}, roofs {kinds.get('roof', 0)}, "
                f"floors {kinds.get('floor', 0)}) at texel size {scene.settings.texel_size:g} m")

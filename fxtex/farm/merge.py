@@ -18,11 +18,9 @@ import numpy as np
 from ..errors import OutputError, write_error
 from ..output import outdir, qa
 from ..output.export import (
-    GLB_FILE,
-    MTL_FILE,
-    OBJ_FILE,
     REPORT_FILE,
     facade_report,
+    model_file_names,
     png_bytes,
     report_from_entries,
     write_model_files,
@@ -108,8 +106,8 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     # the chunks' inputs, and the photos each went without (a chunk re-baked once one is back)
     merged = hashlib.sha256("".join(plan.digest(c.k) + json.dumps(i.get("skipped_stamps", {}), sort_keys=True)
                                     for c, i in zip(plan.chunks, infos)).encode()).hexdigest()
-    if manifest.get("merged") == merged and all((out / f).is_file() for f in (OBJ_FILE, GLB_FILE, REPORT_FILE,
-                                                                                qa.REPORT_HTML)):
+    models = model_file_names(plan.settings, plan.scene)      # obj, glb, the city model (settings.formats)
+    if manifest.get("merged") == merged and all((out / f).is_file() for f in (*models, REPORT_FILE, qa.REPORT_HTML)):
         say("merge: up to date")
         report = json.loads((out / REPORT_FILE).read_text(encoding="utf-8"))
         return dict(report["totals"], skipped=report.get("skipped", []))
@@ -187,7 +185,7 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                 remove_path(out / folder, missing_ok=True)
                 if (tmp / folder).exists():
                     os.rename(tmp / folder, out / folder)
-            for name in [OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [GLB_FILE, qa.REPORT_HTML]:
+            for name in models + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [qa.REPORT_HTML]:
                 os.replace(tmp / name, out / name)
             os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
         except OSError as exc:
@@ -201,8 +199,7 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
         for z in npz:
             z.close()
 
-    written = ([OBJ_FILE, MTL_FILE] + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [GLB_FILE, REPORT_FILE, qa.REPORT_HTML,
-                                                                                     qa.QA_FOLDER]
+    written = (models + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [REPORT_FILE, qa.REPORT_HTML, qa.QA_FOLDER]
                + (["facades"] if manifest.get("facade_pngs") else []))
 
     def done(m: dict) -> None:

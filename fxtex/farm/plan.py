@@ -267,7 +267,7 @@ def _photo_digest(photo) -> bytes:
 
 #: settings that decide whether a bake runs, never what it writes: left out of the chunk hash, so
 #: a resumed run with another value (e.g. --max-texels) keeps the finished chunks
-UNHASHED_SETTINGS = frozenset({"max_texels"})
+UNHASHED_SETTINGS = frozenset({"max_texels", "formats", "theme"})
 
 
 def _chunk_hashes(plan: Plan, occluders: list[set[int]]) -> list[str]:

@@ -112,15 +112,15 @@ def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict
     V = None
     uv_parts: list[np.ndarray] = []
     n_uv = 0
-    pages_used: dict[int, int] = {}           # page -> position among this document's new textures
     appearance = feat.get("appearance") or {}
     base_tex = len(appearance.get("textures") or [])
     base_vt = len(appearance.get("vertices-texture") or [])
+    mine = [(oid, g, index[oid]) for (f, oid), g in doc.chosen.items() if f == fi and oid in index]
+    # the pages this document's polygons lie on, in page order: texture base + k is the k-th
+    pages = sorted({tx.facade_page(int(fid)) for _, _, bi in mine for fid in tx.surface_facades(bi).tolist()} - {-1})
+    slot = {p: k for k, p in enumerate(pages)}
     touched = False
-    for (f, oid), g in doc.chosen.items():
-        if f != fi or oid not in index:
-            continue
-        bi = index[oid]
+    for oid, g, bi in mine:
         geom = feat["CityObjects"][oid]["geometry"][g]
         if V is None:
             V = doc.world_vertices(fi)
@@ -138,8 +138,7 @@ def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict
             rings = []
             for ring in node:
                 page, uv = tx.ring(bi, s, V[np.asarray(ring, np.int64)])
-                t = pages_used.setdefault(page, len(pages_used))
-                rings.append([base_tex + t] + list(range(base_vt + n_uv, base_vt + n_uv + len(uv))))
+                rings.append([base_tex + slot[page]] + list(range(base_vt + n_uv, base_vt + n_uv + len(uv))))
                 uv_parts.append(uv)
                 n_uv += len(uv)
             return rings
@@ -149,10 +148,8 @@ def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict
         touched = True
     if not touched:
         return
-    # the new textures in page order of first use: their index is base + position
-    order = sorted(pages_used, key=pages_used.get)
     textures = list(appearance.get("textures") or [])
-    textures += [{"type": "PNG", "image": names[p], "textureType": "specific"} for p in order]
+    textures += [{"type": "PNG", "image": names[p], "textureType": "specific"} for p in pages]
     uv = np.concatenate(uv_parts) if uv_parts else np.zeros((0, 2))
     uv = np.round(uv, UV_DECIMALS) + 0.0           # + 0.0: no "-0.0" in the file
     vt = list(appearance.get("vertices-texture") or []) + uv.tolist()

@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, Iterable
 import numpy as np
 from PIL import Image
 
-from ..errors import OutputError, create_error, write_error
+from ..errors import OutputError, SceneError, create_error, write_error
 from ..scene.facades import Facade
 from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
@@ -52,6 +52,7 @@ log = logging.getLogger(__name__)
 OBJ_FILE = "model.obj"
 MTL_FILE = "model.mtl"
 GLB_FILE = "model.glb"
+CITYGML_FILE = "model.gml"
 REPORT_FILE = "report.json"
 FACADE_FOLDER = "facades"
 UNTEXTURED = "untextured"
@@ -137,15 +138,53 @@ def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> Non
     write_report(folder, report(result))
 
 
-def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[bytes]) -> None:
-    """model.obj, model.mtl, atlas_<k>.png and model.glb into the existing ``folder``.
+def model_formats(settings, scene) -> list[str]:
+    """The model formats a bake writes: ``settings.formats`` ("obj,glb,cityjson,citygml"), or by
+    default obj, glb and the input city model's own format (cityjson for CityJSON / CityJSONSeq,
+    citygml for CityGML; none for a mesh input). OutputError for a city-model format asked of a
+    scene whose buildings are not in that format (SceneError: fxtex gives a model back in its own format)."""
+    source = getattr(getattr(scene, "source_model", None), "format", None)
+    own = {"CityJSON": "cityjson", "CityJSONSeq": "cityjson", "CityGML": "citygml"}.get(source)
+    asked = [f for f in str(getattr(settings, "formats", "") or "").split(",") if f]
+    if not asked:
+        return ["obj", "glb"] + ([own] if own else [])
+    for f in asked:
+        if f in ("cityjson", "citygml") and f != own:
+            raise SceneError(f"bake setting formats: {f} output needs a {'CityJSON' if f == 'cityjson' else 'CityGML'} "
+                             f"input model (the buildings were read from {source or 'a mesh file'})")
+    return asked
 
-    Needs of ``result`` only the scene, facades, layout and atlas_facades (not the textures), so
-    the render farm's merge (fxtex.farm) writes a city's model through it. page_pngs : the PNG
-    file of each atlas page in page order, written as it comes (a page at a time in memory)."""
-    pieces = facade_pieces(result)
+
+def model_file_names(settings, scene) -> list[str]:
+    """The model files ``write_model_files`` writes for a bake of ``scene`` with ``settings``
+    (atlas pages not included)."""
+    names = []
+    for f in model_formats(settings, scene):
+        if f == "obj":
+            names += [OBJ_FILE, MTL_FILE]
+        elif f == "glb":
+            names.append(GLB_FILE)
+        elif f == "cityjson":
+            from .cityjson import cityjson_file_name
+            names.append(cityjson_file_name(scene))
+        elif f == "citygml":
+            names.append(CITYGML_FILE)
+    return names
+
+
+def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[bytes]) -> None:
+    """The model files (``model_formats``: model.obj + model.mtl, model.glb, model.city.json,
+    model.gml) and atlas_<k>.png into the existing ``folder``.
+
+    Needs of ``result`` only the scene, settings, facades, layout and atlas_facades (not the
+    textures), so the render farm's merge (fxtex.farm) writes a city's model through it.
+    page_pngs : the PNG file of each atlas page in page order, written as it comes (a page at a
+    time in memory)."""
+    formats = model_formats(result.settings, result.scene)
+    pieces = facade_pieces(result) if ("obj" in formats or "glb" in formats) else []
     n_pages = len(result.layout.page_sizes)
-    (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
+    if "obj" in formats:
+        (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
     pngs = []
     for k, data in enumerate(page_pngs):
         (folder / f"atlas_{k}.png").write_bytes(data)
@@ -153,8 +192,19 @@ def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[byte
     if len(pngs) != n_pages:
         raise ValueError(f"page_pngs: expected {n_pages} pages, got {len(pngs)}")
     masked = write_alpha_masks(result, folder, pngs)     # holes = mask: the pages with holes (issue 15)
-    (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces), masked), encoding="utf-8")
-    (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked))
+    if "obj" in formats:
+        (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces), masked), encoding="utf-8")
+    if "glb" in formats:
+        (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked))
+    if "cityjson" in formats:
+        from .cityjson import write_cityjson
+        write_cityjson(result, folder)
+    if "citygml" in formats:
+        try:
+            from .citygml import write_citygml
+        except ImportError as e:
+            raise OutputError(f"CityGML output is not supported by this fxtex yet ({e})") from e
+        write_citygml(result, folder)         # writes CITYGML_FILE
 
 
 def write_report(folder: Path, content: dict) -> None:
@@ -516,6 +566,18 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
     texels = sum(e["polygon_texels"] for e in baked)
     covered = sum(e["covered_texels"] for e in baked)
     lay = result.layout
+    files = {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
+             "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
+                       for k, (w, h) in enumerate(lay.page_sizes)]}
+    if getattr(result.scene, "source_model", None) is not None or getattr(result.settings, "formats", ""):
+        names = model_file_names(result.settings, result.scene)
+        for key, name in (("obj", OBJ_FILE), ("mtl", MTL_FILE), ("glb", GLB_FILE)):
+            if name not in names:
+                del files[key]
+        files.update({("cityjson" if n.endswith((".json", ".jsonl")) else "citygml"): n
+                      for n in names if n not in (OBJ_FILE, MTL_FILE, GLB_FILE)})
+    # per-texel quality layer (output/quality.py): R = index into quality_photos + 1 (issue 15)
+    files.update(quality=quality_report_files(lay), quality_photos=[p.id for p in result.scene.photos])
     return {
         "fxtex_version": fxtex_version(),
         "settings": dataclasses.asdict(result.settings),
@@ -524,11 +586,7 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
         "crs": result.scene.crs,
         "buildings": [{"name": b.name, "id": b.object_id, "attributes": dict(b.attributes)}
                       for b in result.scene.buildings],
-        "files": {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
-                  "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
-                            for k, (w, h) in enumerate(lay.page_sizes)],
-                  # per-texel quality layer (output/quality.py): R = index into quality_photos + 1 (issue 15)
-                  "quality": quality_report_files(lay), "quality_photos": [p.id for p in result.scene.photos]},
+        "files": files,
         "holes": {"policy": result.settings.holes,      # what the model shows where no photo saw (issue 15)
                   "colour": [int(c) for c in result.settings.hole_colour.split(",")] if result.settings.hole_colour
                   else None},

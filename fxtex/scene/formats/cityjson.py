@@ -313,7 +313,8 @@ def read_cityjson(path: Path, lod: str | None = None) -> CityModel:
         flat = flat + np.repeat(np.asarray(ring_base, np.int64), ring_sizes)
 
     def describe(p: int) -> str:
-        return f"{objects[poly_object[p]].source} surface {surfaces[p].id}"
+        sid = surfaces[p].id
+        return f"{objects[poly_object[p]].source} geometry {sid.split('/')[0]} surface {sid}"
 
     buildings, stats = make_buildings(path, V, flat, np.asarray(ring_sizes, np.int64),
                                       np.asarray(poly_rings, np.int64), np.asarray(poly_object, np.int64),

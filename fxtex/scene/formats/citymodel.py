@@ -68,6 +68,27 @@ class CityModel:
         return out
 
 
+def summary_lines(summary: dict) -> list[str]:
+    """``fxtex info``'s lines for a CityModel.summary()."""
+    s = summary
+    lods = ", ".join(f"{k} ({v})" for k, v in (s.get("lods_found") or {}).items()) or "none"
+    used = ", ".join(f"{k} ({v})" for k, v in (s.get("lods_used") or {}).items()) or "none"
+    objs = ", ".join(f"{k} {v}" for k, v in (s.get("objects_by_type") or {}).items())
+    sem = ", ".join(f"{k} {v}" for k, v in (s.get("surfaces_by_semantic") or {}).items())
+    out = [f"city model: {s.get('format')} {s.get('version')}, CRS {s.get('crs') or 'none given'}",
+           f"  LODs found: {lods}; used: {used} ({s.get('lod_asked')})",
+           f"  objects: {s.get('city_objects', 0)} ({objs}); {s.get('textured_objects', 0)} with surfaces",
+           f"  surfaces: {s.get('polygons', 0)} polygons ({sem}), {s.get('holes', 0)} interior rings (holes), "
+           f"{s.get('degenerate_polygons', 0)} degenerate (not textured)",
+           f"  worst non-planarity: {s.get('non_planarity_max_m', 0.0):.4f} m"
+           + (f" ({s['non_planarity_worst']})" if s.get("non_planarity_worst") else "")]
+    if s.get("objects_without_lod2"):
+        out.append(f"  {s['objects_without_lod2']} objects without LOD2 geometry: their highest LOD is used")
+    if s.get("appearance_themes"):
+        out.append(f"  appearance themes: {', '.join(s['appearance_themes'])}")
+    return out
+
+
 def semantic_counts(semantics: Sequence[str | None]) -> dict[str, int]:
     """{semantic type: number of polygons} ("none" for polygons without one), sorted by type."""
     names, counts = np.unique(np.array(["none" if s is None else s for s in semantics], dtype=object).astype(str),
