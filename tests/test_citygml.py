@@ -329,22 +329,19 @@ def test_output_is_schema_valid(tmp_path, version):
 def test_synthetic_city_as_citygml_bakes_the_same_textures_as_obj(tmp_path, gl):
     """Done-when (issue 13): the same synthetic city as OBJ and as CityGML 2.0 gives the same
     textures, texel for texel; the CityGML bake writes model.gml, textured."""
-    import shutil
-
     from fxtex.pipeline import bake
     from fxtex.scene.load import load_scene
-    from fxtex.synth import SynthSpec, scene_files, write_synthetic_scene
-    from fxtex.synth.citygml_files import CITYGML_FILE, write_citygml_city
+    from fxtex.synth import SynthSpec, write_synthetic_scene
+    from fxtex.synth.citygml_files import CITYGML_FILE
 
     spec = SynthSpec(n_buildings=4, width=320, height=240, gsd_m=0.25, truth_texel_m=0.05, photos_per_direction=1, seed=5)
-    obj_scene = tmp_path / "obj"
-    write_synthetic_scene(obj_scene, spec)
-    gml_scene = tmp_path / "gml"
-    shutil.copytree(obj_scene, gml_scene)
-    city, *_ = scene_files._plan(spec)                      # the same city (same spec, same seed)
-    write_citygml_city(gml_scene, spec, city, scene_files._written_polys(spec, city))
-    assert f'path = "{CITYGML_FILE}"' in (gml_scene / "scene.toml").read_text()
-
+    root = tmp_path / "scene"
+    write_synthetic_scene(root, spec, model_format="citygml")      # fxtex synth --model-format citygml
+    toml = (root / "scene.toml").read_text()
+    assert f'path = "{CITYGML_FILE}"' in toml
+    obj_scene = root / "scene_obj.toml"                             # the same city, as buildings.obj
+    obj_scene.write_text(toml.replace(f'path = "{CITYGML_FILE}"', 'path = "buildings.obj"'))
+    gml_scene = root
     a, b = load_scene(obj_scene), load_scene(gml_scene)
     assert b.source_model.format == "CityGML" and b.crs == "EPSG:25832"
     assert [x.name for x in a.buildings] == [x.object_id for x in b.buildings]
