@@ -2,14 +2,16 @@
 import numpy as np
 from camera_vectors import CAMERA, LOCAL_ORIGIN
 
-from fxtex.camera import project
+from fxtex.camera import Calibration, Camera, ExteriorOrientation, project
 from fxtex.gl.uniforms import camera_uniforms, set_uniforms
 from fxtex.stages.render import (
     DEPTH_RANGE_M,
     EDGE_TOLERANCE_PX,
     MAX_WORLD_EDGE_M,
+    PATCHES_PER_DRAW,
     DepthIdRenderer,
     FacadeMesh,
+    draw_commands,
     raster_r2_clamp,
     split_long_edges,
 )
@@ -93,3 +95,51 @@ def test_nothing_rendered_leaves_id_zero(gl_clean):
         r.render(CAMERA, LOCAL_ORIGIN)
         ids, _ = r.read()
     assert ids.max() == 0
+
+
+#: a distortion-free 1200 x 800 camera at the origin whose CV frame is the world's: a point
+#: (x, y, 100) is imaged at u = 600 + 10 x, v = 400 + 10 y
+PLAIN = Camera(Calibration(width=1200, height=800, f=1000.0), ExteriorOrientation(np.zeros(3), np.diag([1.0, -1.0, -1.0])))
+
+
+def stripes(n):
+    """Triangle 0 off the frame (u 1900-1908), then ``n`` disjoint thin stripes across it, 25 px
+    apart: each 4,400 px long, so that two of its edges tessellate at the maximum level 64."""
+    x = np.r_[130.0, -55.0 + 2.5 * np.arange(n)]
+    tri = np.stack([np.stack([x, np.full_like(x, -200.0), np.full_like(x, 100.0)], 1),
+                    np.stack([x + 0.8, np.full_like(x, -200.0), np.full_like(x, 100.0)], 1),
+                    np.stack([x + 0.4, np.full_like(x, 240.0), np.full_like(x, 100.0)], 1)], 1)
+    return tri.reshape(-1, 3).astype(np.float32), np.repeat(np.arange(n + 1, dtype=np.uint32), 3)
+
+
+def test_depth_pass_does_not_depend_on_how_the_geometry_is_batched(gl_clean):
+    """Drawn together, 41 triangles tessellated at level 64 (about 3,100 vertices each) give the
+    same id and distance buffers as each triangle drawn alone; the off-frame one appears nowhere.
+    Before the draws were cut into PATCHES_PER_DRAW patches, the 22nd patch's vertex indices
+    wrapped at 65,536 in llvmpipe's draw module: 89 % of the frame took wrong ids, the off-frame
+    triangle's on 44 %."""
+    pos, ids = stripes(40)
+    with DepthIdRenderer(gl_clean, FacadeMesh(pos, ids)) as r:
+        r.render(PLAIN, np.zeros(3))
+        all_ids, all_dist = r.read()
+    alone_ids, alone_dist = np.zeros_like(all_ids), np.zeros_like(all_dist)
+    for i in range(len(ids) // 3):
+        with DepthIdRenderer(gl_clean, FacadeMesh(pos[3 * i:3 * i + 3], ids[3 * i:3 * i + 3])) as r:
+            r.render(PLAIN, np.zeros(3))
+            a, d = r.read()
+        assert not alone_ids[a > 0].any()          # disjoint stripes: a pixel has one owner
+        alone_ids, alone_dist = np.where(a > 0, a, alone_ids), np.where(a > 0, d, alone_dist)
+    assert len(np.unique(alone_ids)) == 41         # 40 stripes and the background
+    np.testing.assert_array_equal(all_ids, alone_ids)
+    np.testing.assert_array_equal(all_dist, alone_dist)
+    assert not (all_ids == 1).any()                # off the frame, so nowhere in the buffer
+
+
+def test_draw_commands_cover_each_run_in_bounded_draws():
+    runs = np.array([[0, 3 * PATCHES_PER_DRAW * 2 + 6], [600, 3], [900, 0], [903, 3 * PATCHES_PER_DRAW]])
+    c = draw_commands(runs)
+    assert c.dtype == np.uint32 and c.shape[1] == 5
+    assert (c[:, 0] <= 3 * PATCHES_PER_DRAW).all() and (c[:, 0] % 3 == 0).all() and (c[:, 1] == 1).all()
+    covered = np.concatenate([np.arange(f, f + k) for k, _, f, _, _ in c])
+    want = np.concatenate([np.arange(f, f + k) for f, k in runs])
+    np.testing.assert_array_equal(covered, want)

@@ -4,7 +4,14 @@ All building triangles are rendered from a photo's camera (lens distortion per v
 tessellated on the GPU until a chord deviates < ``EDGE_TOLERANCE_PX`` from the curved image of the
 edge) into two targets of the photo's size: the facade id + 1 (0 = nothing) and the distance from
 the perspective centre in metres (0 = nothing rendered there; the id is valid only where the
-distance is > 0). Array row r is image row r (pixel centre v = r + 0.5)."""
+distance is > 0). Array row r is image row r (pixel centre v = r + 0.5).
+
+The triangles are drawn in batches of at most ``PATCHES_PER_DRAW`` patches (one multi-draw
+call): Mesa's software vertex pipeline (llvmpipe, softpipe: gallium's draw module) numbers the
+tessellated vertices of a split of a draw with 16-bit indices, so once one split's tessellated
+output passes 65,536 vertices the indices wrap and triangles join vertices of unrelated patches,
+drawing surfaces (ids and depths) anywhere in the frame, off-frame buildings' included. A triangle
+patch at the maximum level 64 has 3,169 tessellated vertices, so 20 patches never pass the limit."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -28,6 +35,10 @@ R_CLAMP_CORNER_FACTOR = 1.5
 #: Triangles are split in world space (once per scene) until no edge is longer than this, so that
 #: the GPU's per-edge tessellation limit (64 pieces) is never the binding constraint.
 MAX_WORLD_EDGE_M = 16.0
+#: Patches (triangles) per draw of the depth pass, so that no draw's tessellation can reach the
+#: 65,536 vertices whose 16-bit indices wrap in Mesa's draw module (module docstring):
+#: 20 x 3,169 (a triangle patch at tessellation level 64) = 63,380.
+PATCHES_PER_DRAW = 20
 
 
 @dataclass(frozen=True)
@@ -68,6 +79,24 @@ def split_long_edges(tri: np.ndarray, max_edge: float) -> np.ndarray:
     return np.concatenate(done) if done else tri
 
 
+def draw_commands(runs: np.ndarray, per_draw: int = PATCHES_PER_DRAW) -> np.ndarray:
+    """(d, 5) uint32 indirect draw commands [count, 1 instance, first, 0, 0] covering the vertex
+    runs ``runs`` (r, 2) [first, count] in order, each at most ``per_draw`` patches of 3 vertices."""
+    runs = np.asarray(runs, np.int64).reshape(-1, 2)
+    runs = runs[runs[:, 1] > 0]
+    step = 3 * per_draw
+    pieces = -(-runs[:, 1] // step)                       # draws per run
+    run = np.repeat(np.arange(len(runs)), pieces)
+    k = np.arange(len(run)) - np.repeat(np.cumsum(pieces) - pieces, pieces)   # piece index in its run
+    first = runs[run, 0] + k * step
+    count = np.minimum(step, runs[run, 0] + runs[run, 1] - first)
+    # 20-byte records: moderngl 5 passes the stride of glMultiDrawElementsIndirect also to
+    # glMultiDrawArraysIndirect (whose 16-byte command is the first four fields)
+    out = np.zeros((len(run), 5), np.uint32)
+    out[:, 0], out[:, 1], out[:, 2] = count, 1, first
+    return out
+
+
 def raster_r2_clamp(camera: Camera) -> float:
     """Squared normalised radius up to which the rasterizer uses the full distortion model."""
     cal = camera.calibration
@@ -91,6 +120,7 @@ class DepthIdRenderer:
         self._vbo_pos = ctx.buffer(np.ascontiguousarray(mesh.positions).tobytes() or b"\0" * 12)
         self._vbo_id = ctx.buffer(np.ascontiguousarray(mesh.facade_ids).tobytes() or b"\0" * 4)
         self.vao = ctx.vertex_array(self.program, [(self._vbo_pos, "3f", "in_position"), (self._vbo_id, "u", "in_facade")])
+        self._commands = None           # the indirect draw buffer, grown as needed (_draw)
         self.size: tuple[int, int] | None = None
         self.id_texture = self.distance_texture = self.depth = self.fbo = None
 
@@ -129,9 +159,23 @@ class DepthIdRenderer:
         try:
             if self.n_vertices:
                 ctx.patch_vertices = 3
-                self.vao.render(mgl.PATCHES, vertices=self.n_vertices)
+                self._draw(np.array([[0, self.n_vertices]], np.int64))
         finally:
             ctx.disable(mgl.DEPTH_TEST)
+
+    def _draw(self, runs: np.ndarray) -> None:
+        """Draw the vertex runs ``runs`` (r, 2) [first, count] (counts multiples of 3) as patches,
+        cut into draws of at most PATCHES_PER_DRAW patches, all in one multi-draw-indirect call."""
+        commands = draw_commands(runs)
+        if not len(commands):
+            return
+        data = commands.tobytes()
+        if self._commands is None or self._commands.size < len(data):
+            if self._commands is not None:
+                self._commands.release()
+            self._commands = self.gl.ctx.buffer(reserve=max(len(data), 4096))
+        self._commands.write(data)
+        self.vao.render_indirect(self._commands, self.gl.mgl.PATCHES, count=len(commands))
 
     def read(self) -> tuple[np.ndarray, np.ndarray]:
         """(ids (h, w) uint32 facade id + 1, distance (h, w) float32 metres; both 0 where nothing)."""
@@ -150,8 +194,10 @@ class DepthIdRenderer:
 
     def release(self) -> None:
         self._release_targets()
-        for obj in (self.vao, self._vbo_pos, self._vbo_id):
-            obj.release()
+        for obj in (self.vao, self._vbo_pos, self._vbo_id, self._commands):
+            if obj is not None:
+                obj.release()
+        self._commands = None
 
     def __enter__(self):
         return self
