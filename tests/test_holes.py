@@ -167,28 +167,35 @@ def demo():
     return load_scene(DEMO)
 
 
+#: demo facades with holes (coverage 0.40, 0.55, 0.91, 0.75 in the default bake), baked alone
+SUBSET = [17, 35, 36, 41]
+
+
 @pytest.fixture(scope="module")
-def subset(demo, gl):
-    """Demo facades that have holes (from one bake of the whole demo with the passes off)."""
-    r = fxtex.bake(demo, replace(demo.settings, trim=False, balance=False, consensus=False, blend=False), gl=gl)
-    holed = sorted(fid for fid, t in r.textures.items() if 0.3 < t.coverage < 0.97 and t.mask.sum() > 2000)
-    assert len(holed) >= 3
-    return holed[:4]
+def subset():
+    return SUBSET
 
 
 @pytest.fixture(scope="module")
 def bakes(demo, subset, gl, tmp_path_factory):
-    """{policy: (result, out folder)} of the subset baked with each policy."""
+    """{policy: (result, out folder)} of the subset baked with each policy (default settings
+    otherwise), the photos resampled once (the render farm's two-phase bake: the samples after
+    trim, then the rest of the bake from them, bit for bit a whole bake's)."""
+    from fxtex.pipeline import Resampled
+    kept = fxtex.bake(demo, replace(demo.settings, balance=False, consensus=False, blend=False), facade_ids=subset,
+                      keep_samples=True, gl=gl)
+    resampled = Resampled(kept.samples, kept.photos, [], {})
     out = {}
     for policy in ("fill", "colour", "mask", "complete"):
         folder = tmp_path_factory.mktemp(policy) / "out"
-        out[policy] = (fxtex.bake(demo, replace(demo.settings, holes=policy), facade_ids=subset, out=folder, gl=gl),
-                       folder)
+        out[policy] = (fxtex.bake(demo, replace(demo.settings, holes=policy), facade_ids=subset, out=folder, gl=gl,
+                                  resampled=resampled), folder)
     return out
 
 
 def test_each_policy_bakes_the_demo_and_reports_its_texels(bakes):
     fill = bakes["fill"][0]
+    assert all(0.3 < fill.textures[f].coverage < 0.95 for f in SUBSET)       # the demo still has these holes
     for policy, (result, folder) in bakes.items():
         rep = json.loads((folder / "report.json").read_text())
         assert rep["holes"] == {"policy": policy, "colour": None}
@@ -255,3 +262,86 @@ def test_quality_layer_gives_back_photo_incidence_and_status(bakes, demo):
         assert (content == holes.CONTENT_COMPLETED).sum() == tex.completed_texels
         checked += int(seen.sum())
     assert checked > 100
+
+
+# --------------------------------------------------------------------------- what a viewer shows
+
+
+def ray_hits(origins, directions, triangles):
+    """Every (ray, triangle) hit, Moller-Trumbore over all pairs: (ray index, triangle index,
+    distance, (k, 3) barycentric weights)."""
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    e1, e2 = b - a, c - a
+    p = np.cross(directions[:, None], e2[None])                           # (rays, tris, 3)
+    det = np.einsum("rtk,tk->rt", p, e1)
+    ok = np.abs(det) > 1e-12
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = origins[:, None] - a[None]
+    u = np.einsum("rtk,rtk->rt", s, p) * inv
+    q = np.cross(s, e1[None])
+    v = np.einsum("rtk,rk->rt", q, directions) * inv
+    t = np.einsum("rtk,tk->rt", q, e2) * inv
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-6)
+    r, k = np.nonzero(hit)
+    return r, k, t[r, k], np.column_stack([1 - u[r, k] - v[r, k], u[r, k], v[r, k]])
+
+
+def render_rays(glb: Path, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """A glTF viewer's answer for each ray, by ray casting model.glb as trimesh loads it: the
+    distance to the first surface the viewer draws (inf: background).
+    As glTF 2.0 says: single-sided materials (back faces culled), alphaMode MASK drops the fragments
+    whose texture alpha is below alphaCutoff, OPAQUE ignores alpha. origins, directions : (n, 3) in
+    the file's frame (Y up)."""
+    import trimesh
+    scene = trimesh.load(glb, force="scene")
+    best = np.full(len(origins), np.inf)
+    for mesh in scene.dump(concatenate=False):
+        mat = getattr(mesh.visual, "material", None)
+        tex = getattr(mat, "baseColorTexture", None)
+        ray, tri, dist, bary = ray_hits(origins, directions, mesh.triangles)
+        if not len(ray):
+            continue
+        front = np.einsum("ij,ij->i", mesh.face_normals[tri], directions[ray]) < 0
+        alpha = np.full(len(ray), 255.0)
+        if tex is not None:
+            uv = np.einsum("ij,ijk->ik", bary, mesh.visual.uv[mesh.faces[tri]])
+            img = np.asarray(tex.convert("RGBA"))
+            h, w = img.shape[:2]
+            col = np.clip((uv[:, 0] * w).astype(int), 0, w - 1)
+            row = np.clip(((1.0 - uv[:, 1]) * h).astype(int), 0, h - 1)     # trimesh flips v on load
+            alpha = img[row, col, 3].astype(float)
+        drawn = front.copy()
+        if getattr(mat, "alphaMode", None) == "MASK":
+            drawn &= alpha >= 255 * float(mat.alphaCutoff if mat.alphaCutoff is not None else 0.5)
+        np.minimum.at(best, ray[drawn], dist[drawn])
+    return best
+
+
+@pytest.mark.parametrize("policy", ["mask", "colour", "complete"])
+def test_a_viewer_sees_the_background_through_holes_only_under_mask(bakes, demo, policy):
+    from scipy.ndimage import binary_erosion
+    result, folder = bakes[policy]
+    fid = max(result.atlas_facades, key=lambda f: result.textures[f].hole_texels)
+    tex = result.textures[fid]
+    facade = next(f for f in result.facades if f.id == fid)
+    seen = binary_erosion(tex.source != NO_PHOTO, iterations=2)          # away from the holes' edges
+    hole = binary_erosion(tex.mask & (tex.source == NO_PHOTO), iterations=2)
+    rng = np.random.default_rng(1)
+    picks = {}
+    for name, sel in (("seen", seen), ("hole", hole)):
+        rows, cols = np.nonzero(sel)
+        k = rng.choice(len(rows), min(150, len(rows)), replace=False)
+        picks[name] = facade.texel_centres(demo.origin)[rows[k], cols[k]]
+    stand_off = 3.0
+    n = np.asarray(facade.normal, np.float64)
+    to_file = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])                # Z up -> the file's Y up
+    seen_at = {}
+    for name, pts in picks.items():
+        dist = render_rays(folder / "model.glb", (pts + stand_off * n) @ to_file.T,
+                              np.broadcast_to(-n @ to_file.T, pts.shape).copy())
+        seen_at[name] = np.abs(dist - stand_off) < 0.05                     # the facade itself is drawn
+    assert seen_at["seen"].mean() > 0.97
+    if policy == "mask":
+        assert len(picks["hole"]) > 50 and seen_at["hole"].mean() < 0.03    # see-through: background or beyond
+    else:
+        assert seen_at["hole"].mean() > 0.97                                # opaque: the policy's content
