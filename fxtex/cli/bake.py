@@ -46,6 +46,8 @@ def register(sub) -> None:
     p.add_argument("--facades", default=None, help="comma-separated facade ids to bake (default: all)")
     p.add_argument("--photos", default=None, help="comma-separated PhotoIDs to use (default: all)")
     p.add_argument("--facade-pngs", action="store_true", help="also write facades/<id>.png")
+    p.add_argument("--tiles", action="store_true",
+                   help="also write OUT/tiles/tileset.json, 3D Tiles 1.1 (the scene needs a CRS; later: fxtex tiles OUT)")
     reg = p.add_argument_group("registration (each photo's orientation refined against the model first)")
     reg.add_argument("--exterior", default=None, metavar="FILE",
                      help="take the orientations from this Omega-Phi-Kappa file (e.g. `fxtex register`'s) instead of "
@@ -207,6 +209,11 @@ def run(args) -> int:
                ("--max-texels" if "max_texels" in overrides else scene.files.get("scene") or args.scene))
     from ..output.export import model_formats
     model_formats(settings, scene)                 # --formats cityjson of an OBJ scene fails before the bake
+    if args.tiles:      # no CRS, or one pyproj cannot use: exit 2 before anything is baked
+        if chunk is not None:
+            raise FxtexError("--tiles: the tiles are made of the merged output: run `fxtex tiles OUT` after `fxtex merge OUT`")
+        from ..output.tiles import crs_frame
+        crs_frame(scene.crs, scene.origin, str(scene.files.get("scene") or args.scene))
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
         photo_ids = [scene.find_photo(x).id if scene.find_photo(x) else x for x in photo_ids]
@@ -218,7 +225,11 @@ def run(args) -> int:
     else:
         summary = farm.run_bake(args.scene, args.out, settings, chunks=args.chunks, workers=args.workers,
                                 scheduler=args.scheduler, **common)
-    return _finish(summary, scene_only_warnings(scene), settings)
+    status = _finish(summary, scene_only_warnings(scene), settings)
+    if args.tiles and summary.merged and not summary.failed:
+        from ..output.tiles import write_tiles
+        write_tiles(args.out, say=_say)
+    return status
 
 
 def run_merge(args) -> int:

@@ -9,7 +9,7 @@ import logging
 import sys
 
 from ..errors import FxtexError
-from . import bake, commands
+from . import bake, commands, tiles
 from . import register as register_cmd
 
 EXIT_OK = 0
@@ -24,6 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands.register(sub)
     bake.register(sub)
     bake.register_merge(sub)
+    tiles.register(sub)
     register_cmd.register(sub)
     return parser
 

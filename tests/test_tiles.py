@@ -1,0 +1,484 @@
+"""3D Tiles 1.1 output (fxtex.output.tiles; `fxtex bake --tiles`, `fxtex tiles OUT`; issue 13.3).
+
+Checked without trusting the writer: the tiles' vertices, taken back through the tileset's
+transform and pyproj, land on model.obj's vertices; every vertex's feature id names the building it
+belongs to; the chunk tiles hold the buildings report.json gives each chunk; the tiles' textures
+show the atlas's texels. Then the official 3D Tiles validator (tests/viewer, vendored) on the demo's
+tiles and on those of the real Zurich sample, and CesiumJS in headless Chromium: a screenshot of the
+demo's tiles shows textured buildings. The node tools are installed by .ci/run (npm ci in
+tests/viewer); those tests skip only where Chromium or tests/viewer/node_modules are absent.
+"""
+from __future__ import annotations
+
+import functools
+import http.server
+import json
+import os
+import shutil
+import struct
+import subprocess
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fxtex.cli.main import main
+from fxtex.errors import SceneError
+
+ROOT = Path(__file__).resolve().parent.parent
+DEMO = ROOT / "scenes" / "demo"
+VIEWER = ROOT / "tests" / "viewer"
+NODE_MODULES = VIEWER / "node_modules"
+VALIDATOR = NODE_MODULES / "3d-tiles-validator" / "lib" / "main.js"
+CESIUM_BUILD = NODE_MODULES / "cesium" / "Build" / "Cesium"
+CHROMIUM = Path(os.environ.get("CHROMIUM", "/usr/bin/chromium"))
+ZURICH = ROOT.parent / "shared" / "data" / "citymodels" / "zurich_lod2.city.json"
+#: where the screenshots are kept for a person to look at (ignored by git)
+SHOTS = ROOT / "test-output" / "tiles"
+
+
+def node_tools():
+    if shutil.which("node") is None or not VALIDATOR.is_file() or not CESIUM_BUILD.is_dir():
+        pytest.skip(f"{NODE_MODULES} is not installed (cd tests/viewer && npm ci; .ci/run does it)")
+
+
+# --------------------------------------------------------------------------- reading what was written
+
+
+def read_glb(path: Path) -> tuple[dict, bytes]:
+    data = path.read_bytes()
+    magic, version, length = struct.unpack("<III", data[:12])
+    assert magic == 0x46546C67 and version == 2 and length == len(data)
+    n_json, kind = struct.unpack("<II", data[12:20])
+    assert kind == 0x4E4F534A
+    doc = json.loads(data[20:20 + n_json])
+    n_bin, kind = struct.unpack("<II", data[20 + n_json:28 + n_json])
+    assert kind == 0x004E4942
+    return doc, data[28 + n_json:28 + n_json + n_bin]
+
+
+def view_bytes(doc: dict, binary: bytes, view: int) -> bytes:
+    v = doc["bufferViews"][view]
+    return binary[v.get("byteOffset", 0):v.get("byteOffset", 0) + v["byteLength"]]
+
+
+def accessor(doc: dict, binary: bytes, index: int) -> np.ndarray:
+    acc = doc["accessors"][index]
+    dtype = {5126: "<f4", 5125: "<u4", 5123: "<u2", 5121: "u1"}[acc["componentType"]]
+    width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3}[acc["type"]]
+    a = np.frombuffer(view_bytes(doc, binary, acc["bufferView"]), dtype, count=acc["count"] * width)
+    return a.reshape(acc["count"], width) if width > 1 else a
+
+
+def string_column(doc: dict, binary: bytes, column: dict) -> list[str]:
+    values = view_bytes(doc, binary, column["values"])
+    offsets = np.frombuffer(view_bytes(doc, binary, column["stringOffsets"]), "<u4")
+    return [values[a:b].decode("utf-8") for a, b in zip(offsets[:-1].tolist(), offsets[1:].tolist())]
+
+
+def read_obj(path: Path):
+    """model.obj read plainly (line by line): vertices, vt, per building name its vertex indices,
+    and the textured triangles (v indices, vt indices, page)."""
+    v, vt, names, owner, tris = [], [], [], [], []
+    page = -1
+    for line in path.read_text().splitlines():
+        parts = line.split()
+        if not parts:
+            continue
+        if parts[0] == "o":
+            names.append(line[2:].strip())
+        elif parts[0] == "v":
+            v.append([float(x) for x in parts[1:4]])
+            owner.append(len(names) - 1)
+        elif parts[0] == "vt":
+            vt.append([float(x) for x in parts[1:3]])
+        elif parts[0] == "usemtl":
+            page = int(parts[1].split("_")[1]) if parts[1].startswith("atlas_") else -1
+        elif parts[0] == "f" and "/" in parts[1]:
+            corners = [p.split("/") for p in parts[1:4]]
+            tris.append(([int(a) - 1 for a, _ in corners], [int(b) - 1 for _, b in corners], page))
+    return np.array(v), np.array(vt), names, np.array(owner), tris
+
+
+def tile_vertices_world(tileset: dict, tile_doc: dict, binary: bytes, crs: str):
+    """Per primitive: (world (n, 3) float64 in ``crs``, its accessors' feature ids, the primitive)."""
+    import pyproj
+
+    m = np.array(tileset["root"]["transform"], np.float64).reshape(4, 4).T        # column-major
+    node = tile_doc["nodes"][tile_doc["scenes"][0]["nodes"][0]]
+    t = np.array(node.get("translation", [0, 0, 0]), np.float64)
+    back = pyproj.Transformer.from_crs("EPSG:4978", crs, always_xy=True)
+    out = []
+    for prim in tile_doc["meshes"][node["mesh"]]["primitives"]:
+        p = accessor(tile_doc, binary, prim["attributes"]["POSITION"]).astype(np.float64) + t    # glTF Y-up
+        z_up = np.column_stack([p[:, 0], -p[:, 2], p[:, 1]])           # 3D Tiles: glTF y-up -> z-up
+        ecef = z_up @ m[:3, :3].T + m[:3, 3]
+        x, y, z = back.transform(ecef[:, 0], ecef[:, 1], ecef[:, 2])
+        out.append((np.column_stack([x, y, z]), accessor(tile_doc, binary, prim["attributes"]["_FEATURE_ID_0"]), prim))
+    return out
+
+
+def leaves(tile: dict) -> list[dict]:
+    kids = tile.get("children", [])
+    return ([tile] if "content" in tile else []) + [t for k in kids for t in leaves(k)]
+
+
+# --------------------------------------------------------------------------- fixtures
+
+
+@pytest.fixture(scope="module")
+def demo_out(tmp_path_factory):
+    """The demo baked in 3 chunks with --tiles."""
+    out = tmp_path_factory.mktemp("tiles") / "demo"
+    assert main(["bake", str(DEMO), "-o", str(out), "--chunks", "3", "--tiles"]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def zurich_out(tmp_path_factory):
+    """The real Zurich LOD2 sample (CityJSON, EPSG:2056), photographed by fxtex.synth, baked, tiled."""
+    if not ZURICH.is_file():
+        pytest.skip(f"{ZURICH} is missing")
+    from fxtex.synth import SynthSpec
+    from fxtex.synth.citymodel_files import photograph_city_model
+
+    base = tmp_path_factory.mktemp("zurich")
+    spec = SynthSpec(width=480, height=360, photos_per_direction=1, truth_texel_m=0.25, supersample=1)
+    photograph_city_model(ZURICH, base / "scene", spec)
+    out = base / "out"
+    status = main(["bake", str(base / "scene"), "-o", str(out), "--texel-size", "0.5", "--tiles"])
+    assert status in (0, 3)         # 3: buildings no photo shows well are warned about
+    return out
+
+
+# --------------------------------------------------------------------------- the tiles themselves
+
+
+def test_demo_tiles_put_every_vertex_back_on_the_model(demo_out):
+    import pyproj
+    from scipy.spatial import cKDTree
+
+    report = json.loads((demo_out / "report.json").read_text())
+    tileset = json.loads((demo_out / "tiles" / "tileset.json").read_text())
+    assert tileset["asset"]["version"] == "1.1"
+    assert report["crs"] == "EPSG:25831"
+    # the root transform: the local origin's ECEF position, up = the ellipsoid normal there
+    m = np.array(tileset["root"]["transform"]).reshape(4, 4).T
+    to_ecef = pyproj.Transformer.from_crs("EPSG:25831", "EPSG:4978", always_xy=True)
+    assert np.allclose(m[:3, 3], to_ecef.transform(*report["local_origin"]), atol=1e-6)
+    lon, lat, _ = pyproj.Transformer.from_crs("EPSG:25831", "EPSG:4979", always_xy=True).transform(*report["local_origin"])
+    lam, phi = np.radians(lon), np.radians(lat)
+    assert np.allclose(m[:3, 2], [np.cos(phi) * np.cos(lam), np.cos(phi) * np.sin(lam), np.sin(phi)], atol=1e-9)
+    assert np.allclose(m[:3, :3].T @ m[:3, :3], np.eye(3), atol=1e-12)
+
+    v, _, names, owner, _ = read_obj(demo_out / "model.obj")
+    tree = cKDTree(v)
+    chunk_buildings = report["chunks"]["buildings"]
+    tiles = leaves(tileset["root"])
+    assert len(tiles) == report["chunks"]["n"] == 3
+    seen = set()
+    for k, tile in enumerate(tiles):
+        doc, binary = read_glb(demo_out / "tiles" / tile["content"]["uri"])
+        assert {"EXT_mesh_features", "EXT_structural_metadata"} <= set(doc["extensionsUsed"])
+        table = doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]
+        tile_names = string_column(doc, binary, table["properties"]["name"])
+        assert tile_names == [report["buildings"][b]["name"] for b in chunk_buildings[k]]
+        box = np.array(tile["boundingVolume"]["box"])
+        for world, fid, prim in tile_vertices_world(tileset, doc, binary, "EPSG:25831"):
+            dist, nearest = tree.query(world)
+            assert dist.max() < 0.005, f"tile {k}: a vertex {dist.max():.4f} m off the model"
+            # each vertex's feature id names the building whose vertex it is
+            assert [tile_names[int(i)] for i in fid] == [names[owner[j]] for j in nearest]
+            assert prim["extensions"]["EXT_mesh_features"]["featureIds"][0]["attribute"] == 0
+        seen |= set(tile_names)
+        # the box holds the tile (in the root's ENU frame)
+        pos_enu = [_enu(tileset, doc, binary, p) for p in range(len(doc["meshes"][0]["primitives"]))]
+        pos_enu = np.concatenate(pos_enu)
+        assert np.all(np.abs(pos_enu - box[:3]) <= box[[3, 7, 11]] + 1e-3)
+    assert seen == set(names)
+
+
+def _enu(tileset, doc, binary, p):
+    prim = doc["meshes"][0]["primitives"][p]
+    pos = accessor(doc, binary, prim["attributes"]["POSITION"]).astype(np.float64) + doc["nodes"][0]["translation"]
+    return np.column_stack([pos[:, 0], -pos[:, 2], pos[:, 1]])
+
+
+def test_demo_tiles_textures_show_the_atlas(demo_out):
+    """At every textured triangle's centroid the tile's texture has the atlas's colour (JPEG)."""
+    from scipy.spatial import cKDTree
+
+    tileset = json.loads((demo_out / "tiles" / "tileset.json").read_text())
+    v, vt, _, _, tris = read_obj(demo_out / "model.obj")
+    report = json.loads((demo_out / "report.json").read_text())
+    atlas = [np.asarray(Image.open(demo_out / a["file"]).convert("RGB"), np.float64) for a in report["files"]["atlas"]]
+    cent = np.array([v[t[0]].mean(axis=0) for t in tris])
+    tree = cKDTree(cent)
+    diffs = []
+    for tile in leaves(tileset["root"]):
+        doc, binary = read_glb(demo_out / "tiles" / tile["content"]["uri"])
+        assert all(img["mimeType"] == "image/jpeg" for img in doc["images"])     # opaque materials
+        for world, _, prim in tile_vertices_world(tileset, doc, binary, "EPSG:25831"):
+            if "TEXCOORD_0" not in prim["attributes"]:
+                continue
+            tex_index = doc["materials"][prim["material"]]["pbrMetallicRoughness"]["baseColorTexture"]["index"]
+            img = doc["images"][doc["textures"][tex_index]["source"]]
+            import io
+            page = np.asarray(Image.open(io.BytesIO(view_bytes(doc, binary, img["bufferView"]))).convert("RGB"), np.float64)
+            uv = accessor(doc, binary, prim["attributes"]["TEXCOORD_0"]).astype(np.float64)
+            idx = accessor(doc, binary, prim["indices"]).reshape(-1, 3)
+            c_world = world[idx].mean(axis=1)
+            c_uv = uv[idx].mean(axis=1)
+            dist, j = tree.query(c_world)
+            assert dist.max() < 0.005
+            for (u, w), jj in zip(c_uv.tolist(), j.tolist()):
+                vt_i, pg = tris[jj][1], tris[jj][2]
+                a = atlas[pg]
+                au, av = vt[vt_i].mean(axis=0)
+                ax, ay = int(au * a.shape[1]), int((1 - av) * a.shape[0])
+                tx, ty = int(u * page.shape[1]), int(w * page.shape[0])
+                diffs.append(np.abs(page[ty - 1:ty + 2, tx - 1:tx + 2].mean((0, 1)) - a[ay - 1:ay + 2, ax - 1:ax + 2].mean((0, 1))).max())
+    assert len(diffs) > 50
+    assert np.median(diffs) < 6 and np.max(diffs) < 40, (np.median(diffs), np.max(diffs))
+
+
+def test_demo_property_table_has_the_buildings_figures(demo_out):
+    report = json.loads((demo_out / "report.json").read_text())
+    tileset = json.loads((demo_out / "tiles" / "tileset.json").read_text())
+    got = {}
+    for tile in leaves(tileset["root"]):
+        doc, binary = read_glb(demo_out / "tiles" / tile["content"]["uri"])
+        meta = doc["extensions"]["EXT_structural_metadata"]
+        props = meta["schema"]["classes"]["building"]["properties"]
+        assert {"id", "name", "walls", "roofs", "facades_baked", "coverage"} <= set(props)
+        cols = meta["propertyTables"][0]["properties"]
+        names = string_column(doc, binary, cols["name"])
+        cov = np.frombuffer(view_bytes(doc, binary, cols["coverage"]["values"]), "<f8")
+        walls = np.frombuffer(view_bytes(doc, binary, cols["walls"]["values"]), "<u4")
+        for n, c, w in zip(names, cov.tolist(), walls.tolist()):
+            got[n] = (c, w)
+    for b, info in enumerate(report["buildings"]):
+        fs = [f for f in report["facades"] if f["building_index"] == b]
+        baked = [f for f in fs if f["baked"]]
+        cov = sum(f["covered_texels"] for f in baked) / sum(f["polygon_texels"] for f in baked)
+        assert got[info["name"]] == (pytest.approx(cov), sum(f["kind"] == "wall" for f in fs))
+
+
+def test_city_model_attributes_become_properties(tmp_path):
+    """Building.attributes: numbers FLOAT64 (noData where one lacks it), booleans, strings, the rest JSON text."""
+    from fxtex.output.tiles import _Bin, _property_schema_and_table
+
+    rows = [{"id": "b1", "name": "one", "walls": 4, "roofs": 1, "facades_baked": 5, "coverage": 0.5,
+             "attributes": {"yearOfConstruction": 1931, "roof type": "gable", "listed": True, "tags": ["a"]}},
+            {"id": "b2", "name": "two", "walls": 5, "roofs": 2, "facades_baked": 7, "coverage": 1.0,
+             "attributes": {"roof type": "flat", "listed": False}}]
+    buf = _Bin()
+    schema, table = _property_schema_and_table(rows, buf)
+    props = schema["classes"]["building"]["properties"]
+    assert props["yearOfConstruction"]["componentType"] == "FLOAT64" and "noData" in props["yearOfConstruction"]
+    assert props["roof_type"] == {"name": "roof type", "type": "STRING"}
+    assert props["listed"]["type"] == "BOOLEAN"
+    assert props["tags"]["type"] == "STRING"
+    doc = {"bufferViews": buf.views}
+    binary = buf.bytes()
+    assert string_column(doc, binary, table["properties"]["tags"]) == ['["a"]', ""]
+    assert np.frombuffer(view_bytes(doc, binary, table["properties"]["listed"]["values"]), "u1")[0] & 3 == 1
+    assert all(v["byteOffset"] % 8 == 0 for v in buf.views)
+
+
+# --------------------------------------------------------------------------- the CRS
+
+
+def _demo_copy(tmp_path: Path, crs_block: str | None) -> Path:
+    scene = tmp_path / "scene"
+    shutil.copytree(DEMO, scene, ignore=shutil.ignore_patterns("truth"))
+    text = (scene / "scene.toml").read_text()
+    start = text.index("\n[crs]\n") + 1
+    end = text.index("\n[buildings]\n") + 1
+    (scene / "scene.toml").write_text(text[:start] + (crs_block or "") + text[end:])
+    return scene
+
+
+def test_no_crs_is_one_line_and_exit_2_before_anything_is_baked(tmp_path, capsys):
+    scene = _demo_copy(tmp_path, None)
+    out = tmp_path / "out"
+    assert main(["bake", str(scene), "-o", str(out), "--tiles"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "coordinate reference system" in err and "[crs]" in err
+    assert not out.exists() and not list(tmp_path.glob(".out*"))
+
+
+def test_fxtex_tiles_of_an_output_without_crs(demo_out, tmp_path, capsys):
+    out = tmp_path / "out"
+    shutil.copytree(demo_out, out, ignore=shutil.ignore_patterns("tiles"))
+    report = json.loads((out / "report.json").read_text())
+    report["crs"] = None
+    (out / "report.json").write_text(json.dumps(report))
+    assert main(["tiles", str(out)]) == 2
+    assert "coordinate reference system" in capsys.readouterr().err
+    assert not (out / "tiles").exists() and not list(out.glob(".tiles*"))
+    assert main(["tiles", str(out), "--crs", "EPSG:25831"]) == 0
+    assert (out / "tiles" / "tileset.json").is_file()
+    # the same tiles as the bake wrote, again (replacing the folder)
+    for f in (demo_out / "tiles").iterdir():
+        assert (out / "tiles" / f.name).read_bytes() == f.read_bytes()
+    assert main(["tiles", str(out), "--crs", "EPSG:25831"]) == 0
+    assert sorted(p.name for p in out.glob(".tiles*")) == []
+
+
+@pytest.mark.parametrize("block, message", [
+    ("[crs]\nepsg = 999999\n\n", "unknown coordinate reference system"),
+    ("[crs]\nepsg = 4326\n\n", "geographic"),
+    ('[crs]\nepsg = 25831\ndefinition = "EPSG:25831"\n\n', "not both"),
+    ('[crs]\nepgs = 25831\n\n', "unknown key 'epgs'"),
+])
+def test_bad_crs_in_scene_toml_names_the_line(tmp_path, block, message):
+    from fxtex.scene.load import load_scene
+
+    scene = _demo_copy(tmp_path, block)
+    with pytest.raises(SceneError, match=message) as err:
+        load_scene(scene)
+    assert "scene.toml:" in str(err.value)
+
+
+def test_crs_definition_in_scene_toml(tmp_path):
+    from fxtex.scene.load import load_scene
+
+    scene = _demo_copy(tmp_path, '[crs]\ndefinition = "EPSG:25831"\n\n')
+    assert load_scene(scene).crs == "EPSG:25831"
+    assert load_scene(_demo_copy(tmp_path / "b", None)).crs is None
+
+
+def test_overwrite_replaces_an_output_with_tiles(demo_out, tmp_path):
+    out = tmp_path / "out"
+    shutil.copytree(demo_out, out)
+    assert main(["bake", str(DEMO), "-o", str(out), "--overwrite", "--chunks", "3"]) == 0
+    assert not (out / "tiles").exists()
+
+
+# --------------------------------------------------------------------------- validator and CesiumJS
+
+
+def validate(tileset: Path, report: Path) -> dict:
+    done = subprocess.run(["node", str(VALIDATOR), "--tilesetFile", str(tileset), "--reportFile", str(report)],
+                          capture_output=True, text=True, timeout=300, cwd=VIEWER)
+    assert report.is_file(), done.stdout[-2000:] + done.stderr[-2000:]
+    return json.loads(report.read_text())
+
+
+def _issues(report: dict) -> list[str]:
+    found = []
+
+    def walk(issues):
+        for i in issues:
+            if i["severity"] in ("ERROR", "WARNING"):
+                found.append(f"{i['severity']} {i['type']} {i.get('path')}: {i['message'][:300]}")
+            walk(i.get("causes", []))
+    walk(report.get("issues", []))
+    return found
+
+
+def test_validator_passes_the_demo_tiles_and_catches_a_broken_one(demo_out, tmp_path):
+    node_tools()
+    report = validate(demo_out / "tiles" / "tileset.json", tmp_path / "demo.json")
+    assert report["numErrors"] == 0 and report["numWarnings"] == 0, _issues(report)
+    # control: the validator reads the glTF content's EXT_mesh_features (a feature id naming no table)
+    broken = tmp_path / "broken"
+    shutil.copytree(demo_out / "tiles", broken)
+    glb = broken / leaves(json.loads((broken / "tileset.json").read_text())["root"])[0]["content"]["uri"]
+    doc, binary = read_glb(glb)
+    doc["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["propertyTable"] = 7
+    js = json.dumps(doc).encode()
+    js += b" " * (-len(js) % 8)
+    body = struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(binary), 0x004E4942) + binary
+    glb.write_bytes(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+    assert validate(broken / "tileset.json", tmp_path / "broken.json")["numErrors"] > 0
+
+
+def test_validator_passes_the_zurich_tiles(zurich_out, tmp_path):
+    node_tools()
+    tileset = json.loads((zurich_out / "tiles" / "tileset.json").read_text())
+    assert tileset["asset"]["extras"]["fxtex"]["crs"] == "EPSG:2056"
+    report = validate(zurich_out / "tiles" / "tileset.json", tmp_path / "zurich.json")
+    assert report["numErrors"] == 0 and report["numWarnings"] == 0, _issues(report)
+    # the CityJSON ids are the features' ids
+    ids = set()
+    for tile in leaves(tileset["root"]):
+        doc, binary = read_glb(zurich_out / "tiles" / tile["content"]["uri"])
+        ids |= set(string_column(doc, binary, doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]
+                                 ["properties"]["id"]))
+    cityjson = json.loads(ZURICH.read_text())
+    assert ids and ids <= set(cityjson["CityObjects"])
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def cesium_screenshot(tiles: Path, tmp_path: Path, name: str) -> tuple[dict, np.ndarray]:
+    """CesiumJS in headless Chromium on ``tiles``, served from 127.0.0.1: (the page's result, RGB screenshot)."""
+    node_tools()
+    if not CHROMIUM.exists():
+        pytest.skip(f"{CHROMIUM} is missing (apt-get install chromium)")
+    site = tmp_path / "site"
+    site.mkdir()
+    shutil.copy(VIEWER / "view.html", site / "view.html")
+    (site / "cesium").symlink_to(CESIUM_BUILD)
+    (site / "tiles").symlink_to(tiles)
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(site)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        shot = tmp_path / f"{name}.png"
+        done = subprocess.run(["node", str(VIEWER / "screenshot.mjs"), f"http://127.0.0.1:{server.server_port}/view.html",
+                               str(shot)], capture_output=True, text=True, timeout=240, cwd=VIEWER,
+                              env={**os.environ, "CHROMIUM": str(CHROMIUM)})
+    finally:
+        server.shutdown()
+        server.server_close()
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    shutil.copy(shot, SHOTS / shot.name)
+    return result, np.asarray(Image.open(shot).convert("RGB"), np.float64)
+
+
+def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray) -> None:
+    """The buildings are there (not blank), textured (colour varies inside them; not the untextured
+    grey), with the atlas's colours (mean chromaticity)."""
+    mask = img.max(axis=2) > 10
+    assert mask.mean() > 0.03, f"screenshot nearly blank ({mask.mean():.3%} non-black)"
+    px = img[mask]
+    lum = px @ [0.299, 0.587, 0.114]
+    assert lum.std() > 15, f"no texture detail inside the buildings (luminance std {lum.std():.1f})"
+    grey = np.abs(px - np.array([0.7, 0.7, 0.7]) * 255).max(axis=1) < 12
+    assert grey.mean() < 0.5, f"{grey.mean():.0%} of the building pixels are the untextured grey"
+    chroma = lambda rgb: rgb.mean(axis=0) / rgb.mean(axis=0).sum()        # noqa: E731
+    assert np.abs(chroma(px) - chroma(atlas_rgb)).max() < 0.03, (chroma(px), chroma(atlas_rgb))
+
+
+def test_cesium_renders_the_demo_tiles_textured(demo_out, tmp_path):
+    result, img = cesium_screenshot(demo_out / "tiles", tmp_path, "demo")
+    assert result.get("error") is None, result
+    assert result["tiles"] == 3
+    report = json.loads((demo_out / "report.json").read_text())
+    if result.get("picked") is not None:        # the view's centre is on a building: its properties
+        assert result["picked"]["name"] in {b["name"] for b in report["buildings"]}
+        assert {"id", "coverage", "walls"} <= set(result["picked"])
+    atlas = np.asarray(Image.open(demo_out / "atlas_0.png"), np.float64)
+    _check_textured(img, atlas[atlas[..., 3] > 0][:, :3])
+
+
+def test_cesium_renders_the_zurich_tiles_textured(zurich_out, tmp_path):
+    tileset = json.loads((zurich_out / "tiles" / "tileset.json").read_text())
+    result, img = cesium_screenshot(zurich_out / "tiles", tmp_path, "zurich")
+    assert result.get("error") is None, result
+    assert result["tiles"] >= 1
+    report = json.loads((zurich_out / "report.json").read_text())
+    atlas = np.concatenate([np.asarray(Image.open(zurich_out / a["file"]), np.float64).reshape(-1, 4)
+                            for a in report["files"]["atlas"]])
+    _check_textured(img, atlas[atlas[:, 3] > 0][:, :3])
+    assert len(leaves(tileset["root"])) >= 1
