@@ -32,7 +32,7 @@ from xml.parsers import expat
 import numpy as np
 
 from ..errors import OutputError
-from ..scene.formats.citygml import (
+from ..scene.formats.citygml_model import (
     APP_NS,
     BLDG_NS,
     CORE_NS,

@@ -2,7 +2,7 @@
 
 One ``Building`` per bldg:Building and per bldg:BuildingPart that has geometry at the chosen LOD
 (a part is its own building; its parent keeps only its own polygons). Geometry: lod<k>Solid
-(exterior shell), lod<k>MultiSurface and the boundedBy (3.0: boundary) thematic surfaces' lod<k>
+(all its shells, as for CityJSON), lod<k>MultiSurface and the boundedBy (3.0: boundary) thematic surfaces' lod<k>
 MultiSurface (WallSurface, RoofSurface, GroundSurface, ClosureSurface, OuterCeilingSurface,
 OuterFloorSurface; openings' Window/Door), through gml:MultiSurface, CompositeSurface, Shell,
 OrientableSurface, Polygon and Triangle, gml:posList / gml:pos / gml:coordinates with srsDimension 3.
@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import gzip
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -36,87 +35,36 @@ from lxml import etree
 
 from ...errors import SceneError
 from ..building import Building, SourceSurface
+from .citygml_model import (
+    CITYGML_NS,
+    ENVELOPE_TAGS,
+    GML_ID,
+    LOD_PROPERTY,
+    MEMBER_TAGS,
+    OBJECT_TAGS,
+    POLYGON_TAGS,
+    RING_TAGS,
+    SEMANTIC_TYPES,
+    UNSUPPORTED_TAGS,
+    WALK_TAGS,
+    XLINK_HREF,
+    CityGMLDocument,
+    PolygonRings,
+    gml_id,
+    inherited,
+    known_crs,
+    local_name,
+    object_attributes,
+    open_source,
+    parse_crs,
+)
 from .citymodel import CityModel, CityObjectInfo, make_buildings
-from .mesh import MAX_COORDINATE_M
 
-GML_NAMESPACES = ("http://www.opengis.net/gml", "http://www.opengis.net/gml/3.2")
-XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
-VERSIONS = ("1.0", "2.0", "3.0")
-CORE_NS = {v: f"http://www.opengis.net/citygml/{v}" for v in VERSIONS}
-BLDG_NS = {v: f"http://www.opengis.net/citygml/building/{v}" for v in VERSIONS}
-APP_NS = {v: f"http://www.opengis.net/citygml/appearance/{v}" for v in VERSIONS}
-_CITYGML_NS = re.compile(r"^http://www\.opengis\.net/citygml/(?:[a-zA-Z]+/)?([123]\.0)$")
+#: Largest |coordinate| of a vertex, metres (as mesh.MAX_COORDINATE_M, the OBJ reader's)
+MAX_COORDINATE_M = 1e9
 
-OBJECT_TAGS = tuple(f"{{{BLDG_NS[v]}}}{name}" for v in VERSIONS for name in ("Building", "BuildingPart"))
-POLYGON_TAGS = tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES for name in ("Polygon", "Triangle"))
-RING_TAGS = tuple(f"{{{ns}}}LinearRing" for ns in GML_NAMESPACES)
-GML_ID = tuple(f"{{{ns}}}id" for ns in GML_NAMESPACES)
-#: the CityModel's members, cleared once read (with the buildings: bounded memory)
-MEMBER_TAGS = tuple([f"{{{CORE_NS[v]}}}cityObjectMember" for v in VERSIONS] + [f"{{{CORE_NS['3.0']}}}appearanceMember"]
-                    + [f"{{{APP_NS[v]}}}appearanceMember" for v in VERSIONS[:2]]
-                    + [f"{{{ns}}}featureMember" for ns in GML_NAMESPACES])
 #: polygons handed to make_buildings at once (bounded memory, vectorised triangulation)
 BATCH_POLYGONS = 50_000
-ENVELOPE_TAGS = tuple(f"{{{ns}}}Envelope" for ns in GML_NAMESPACES)
-
-SEMANTIC_TYPES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface", "OuterCeilingSurface",
-                  "OuterFloorSurface", "Window", "Door")
-_LOD_PROPERTY = re.compile(r"^lod([0-4])(Solid|MultiSurface|Geometry)$")
-#: what the geometry walk stops at: polygons, the properties that may refer to a surface by
-#: xlink:href, and surfaces it does not read (every shell of a solid is read, as for CityJSON)
-_WALK_TAGS = POLYGON_TAGS + tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES
-                                  for name in ("surfaceMember", "baseSurface", "solidMember", "Surface", "PolygonPatch"))
-_UNSUPPORTED_TAGS = tuple(f"{{{ns}}}{name}" for ns in GML_NAMESPACES for name in ("Surface", "PolygonPatch"))
-_INT_ATTRIBUTES = {"yearOfConstruction", "yearOfDemolition", "storeysAboveGround", "storeysBelowGround"}
-_FLOAT_ATTRIBUTES = {"measuredHeight"}
-_TEXT_ATTRIBUTES = {"class", "function", "usage", "roofType", "storeyHeightsAboveGround",
-                    "storeyHeightsBelowGround", "name", "description", "creationDate", "terminationDate"}
-_GENERIC = {"stringAttribute": str, "intAttribute": int, "doubleAttribute": float, "dateAttribute": str,
-            "uriAttribute": str, "measureAttribute": float, "StringAttribute": str, "IntAttribute": int,
-            "DoubleAttribute": float, "DateAttribute": str, "UriAttribute": str, "MeasureAttribute": float,
-            "CodeAttribute": str}
-
-
-@dataclass
-class PolygonRings:
-    """The rings of one building's polygons as written, for the writer (fxtex.output.citygml).
-
-    corners (K,) int64 index into Building.vertices of every ring point (-1: a point in no
-    triangle, only on degenerate polygons; rings open: a ring's closing point, equal to its
-    first, is not repeated); ring_sizes (R,) points per ring; poly_rings (P,)
-    rings per polygon (exterior first), P = len(Building.surfaces); ring_ids (R,) each ring's
-    gml:id (generated where the file has none); ring_closed (R,) bool: the file repeats the first
-    point at the end (the texture coordinates then repeat it too)."""
-
-    corners: np.ndarray
-    ring_sizes: np.ndarray
-    poly_rings: np.ndarray
-    ring_ids: list[str]
-    ring_closed: np.ndarray
-
-
-@dataclass
-class CityGMLDocument:
-    """The CityGML file as read (``CityModel.document``): what the writer needs to stream it
-    again, never the XML tree. rings[i] belongs to CityModel.buildings[i].
-
-    generated_polygon_ids : {(object ordinal, k): id} for the k-th polygon without gml:id of the
-        object (Building/BuildingPart start tags counted in document order from 0) that was read;
-    generated_ring_ids : {(polygon id, j): id} for the j-th ring of a polygon, without gml:id."""
-
-    path: Path
-    version: str
-    gzip: bool
-    size: int
-    mtime_ns: int
-    rings: list[PolygonRings] = field(default_factory=list)
-    generated_polygon_ids: dict[tuple[int, int], str] = field(default_factory=dict)
-    generated_ring_ids: dict[tuple[str, int], str] = field(default_factory=dict)
-
-    def polygons(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(corners, ring_sizes, poly_rings) of building i (fxtex.scene.formats.polygons layout)."""
-        r = self.rings[i]
-        return r.corners, r.ring_sizes, r.poly_rings
 
 
 def read_citygml(path: str | Path, lod: str | int | None = None) -> CityModel:
@@ -159,37 +107,6 @@ def read_citygml(path: str | Path, lod: str | int | None = None) -> CityModel:
                      document=doc, lod=None if want is None else str(want), stats=stats)
 
 
-def open_source(path: Path):
-    """A binary stream of the file, decompressed when it is gzip (by its magic number)."""
-    f = open(path, "rb")  # noqa: SIM115 (handed to the caller, who closes it)
-    if f.read(2) == b"\x1f\x8b":
-        f.seek(0)
-        return gzip.GzipFile(fileobj=f, mode="rb"), True
-    f.seek(0)
-    return f, False
-
-
-def parse_crs(name: str) -> str | None:
-    """"EPSG:xxxx" of an srsName in the EPSG:, urn:ogc:def:crs, opengis.net/def/crs and
-    opengis.net/gml/srs/epsg.xml# forms; of a compound one (urn:ogc:def:crs,crs:EPSG::h,crs:EPSG::v
-    or def/crs-compound?1=...&2=...) the first, horizontal code, as citymodel.epsg_from_reference
-    gives it for CityJSON; None for a form not known."""
-    s = name.strip()
-    m = re.fullmatch(r"(?i)epsg:(\d+)", s) or re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs:epsg:[\d.]*:(\d+)", s) \
-        or re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s) \
-        or re.fullmatch(r"(?i)https?://www\.opengis\.net/gml/srs/epsg\.xml#(\d+)", s)
-    if m:
-        return f"EPSG:{m.group(1)}"
-    m = re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs,crs:epsg:[\d.]*:(\d+),crs:epsg:[\d.]*:(\d+)", s)
-    if m:
-        return f"EPSG:{m.group(1)}"
-    m = re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs-compound\?1=https?://www\.opengis\.net/def/crs/epsg/"
-                     r"[\d.]+/(\d+)&(?:amp;)?2=https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s)
-    if m:
-        return f"EPSG:{m.group(1)}"
-    return None
-
-
 def _parse_lod(path: Path, lod) -> int | None:
     if lod is None:
         return None
@@ -197,22 +114,6 @@ def _parse_lod(path: Path, lod) -> int | None:
     if not m or m.group(1) == "0":
         raise SceneError(f"{path}: lod {lod!r}: expected a CityGML LOD 1 to 4 (\"2\", or \"2.2\" read as 2)")
     return int(m.group(1))
-
-
-_LOCAL: dict = {}
-
-
-
-def _local(tag) -> str:
-    """An element's local name ("" for comments and processing instructions)."""
-    name = _LOCAL.get(tag)
-    if name is None:
-        name = _LOCAL[tag] = tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
-    return name
-
-
-def _gml_id(el) -> str | None:
-    return el.get(GML_ID[0]) or el.get(GML_ID[1])
 
 
 class _Ids:
@@ -317,14 +218,14 @@ class _Reader:
             raise SceneError(f"{self.path}:{line}: unknown srsName {name[:80]!r} (expected EPSG:code, "
                              "urn:ogc:def:crs:EPSG::code or http://www.opengis.net/def/crs/EPSG/0/code)")
         if self.crs is None:
-            _known_crs(self.path, line, name, crs)
+            known_crs(self.path, line, name, crs)
             self.crs, self.crs_line = crs, line
         elif crs != self.crs:
             raise SceneError(f"{self.path}:{line}: srsName {name[:80]!r} ({crs}) differs from {self.crs} "
                              f"(line {self.crs_line}): one file, one coordinate reference system")
 
     def _top_object(self, top) -> None:
-        version = _CITYGML_NS.match(top.tag[1:].split("}", 1)[0]).group(1)
+        version = CITYGML_NS.match(top.tag[1:].split("}", 1)[0]).group(1)
         if self.version is None:
             self.version = version
         elif version != self.version:
@@ -332,7 +233,7 @@ class _Reader:
         ids = _Ids(top)
         idless = []
         for p in top.iter(*POLYGON_TAGS):
-            gid = _gml_id(p)
+            gid = gml_id(p)
             if gid is None:
                 idless.append(p)
             else:
@@ -342,7 +243,7 @@ class _Reader:
         self.ordinal += len(objects)
         oids = {}
         for o in objects:
-            oids[o] = _gml_id(o) or f"fxtex_object{ordinal[o]}"
+            oids[o] = gml_id(o) or f"fxtex_object{ordinal[o]}"
         # generated polygon ids: k-th polygon without gml:id of its innermost object
         gen: dict[Any, str] = {}
         counts: dict[Any, int] = {}
@@ -363,8 +264,8 @@ class _Reader:
         props = [c for c in obj if isinstance(c.tag, str)]
         found: dict[int, list] = {}
         for c in props:
-            name = _local(c.tag)
-            m = _LOD_PROPERTY.match(name)
+            name = local_name(c.tag)
+            m = LOD_PROPERTY.match(name)
             if m:
                 found.setdefault(int(m.group(1)), []).append((c, None, None))
             elif name in ("boundedBy", "boundary") and not c.tag.startswith("{http://www.opengis.net/gml"):
@@ -377,7 +278,7 @@ class _Reader:
         lods = sorted(k for k in found if k > 0)
         for k in lods:
             self.lods_found[str(k)] = self.lods_found.get(str(k), 0) + 1
-        self.by_type[_local(obj.tag)] = self.by_type.get(_local(obj.tag), 0) + 1
+        self.by_type[local_name(obj.tag)] = self.by_type.get(local_name(obj.tag), 0) + 1
         if not lods:
             return
         if 2 not in lods:
@@ -394,21 +295,21 @@ class _Reader:
                     self._surfaces(child, sem, sem_id, ids, gen, polys, seen)
             if prop.get(XLINK_HREF):
                 self._surfaces(prop, sem, sem_id, ids, gen, polys, seen)
-        attributes = _attributes(props)
-        self.objects.append((oid, _local(obj.tag), obj.sourceline, attributes, polys))
+        attributes = object_attributes(props)
+        self.objects.append((oid, local_name(obj.tag), obj.sourceline, attributes, polys))
         self.buildings.append(None)          # placeholder: finished now or after the second pass
         self.rings.append(None)
         if not any(isinstance(p, _Pending) for p in polys):
             self._finish(len(self.objects) - 1)
 
     def _thematic(self, ts, found) -> None:
-        name = _local(ts.tag)
+        name = local_name(ts.tag)
         if name not in SEMANTIC_TYPES:
             return
-        sid = _gml_id(ts)
+        sid = gml_id(ts)
         for p in ts:
-            pname = _local(p.tag)
-            m = _LOD_PROPERTY.match(pname)
+            pname = local_name(p.tag)
+            m = LOD_PROPERTY.match(pname)
             if m:
                 found.setdefault(int(m.group(1)), []).append((p, name, sid))
             elif pname == "opening":
@@ -422,14 +323,14 @@ class _Reader:
             raise SceneError(f"{self.path}:{el.sourceline}: geometry nested over 64 levels (an xlink:href cycle?)")
         if el.get("srsName"):
             self._srs(el.get("srsName"), el.sourceline)
-        walk = el.iter(*_WALK_TAGS)
+        walk = el.iter(*WALK_TAGS)
         if el.get(XLINK_HREF) is not None and len(el) == 0:
             walk = (el,)
         for e in walk:
             tag = e.tag
             if tag not in POLYGON_TAGS:
-                if tag in _UNSUPPORTED_TAGS:
-                    raise SceneError(f"{self.path}:{e.sourceline}: gml:{_local(tag)} is not supported (use gml:Polygon)")
+                if tag in UNSUPPORTED_TAGS:
+                    raise SceneError(f"{self.path}:{e.sourceline}: gml:{local_name(tag)} is not supported (use gml:Polygon)")
                 ref = e.get(XLINK_HREF)
                 if ref is None or len(e):
                     continue
@@ -444,7 +345,7 @@ class _Reader:
                     self._surfaces(target, sem, sem_id, ids, gen, polys, seen, depth + 1)
                     continue
                 e = target
-            pid = _gml_id(e) or gen[e]
+            pid = gml_id(e) or gen[e]
             if pid in seen:
                 prev = polys[seen[pid]]
                 if prev.semantic is None and sem is not None:
@@ -458,17 +359,17 @@ class _Reader:
     def _rings(self, poly, pid: str) -> list:
         rings = []
         for b in poly:
-            bname = _local(b.tag)
+            bname = local_name(b.tag)
             if bname not in ("exterior", "interior", "outerBoundaryIs", "innerBoundaryIs"):
                 continue
             for r in b:
                 if r.tag not in RING_TAGS:
                     if isinstance(r.tag, str):
-                        raise SceneError(f"{self.path}:{r.sourceline}: polygon {pid}: a gml:{_local(r.tag)} boundary "
+                        raise SceneError(f"{self.path}:{r.sourceline}: polygon {pid}: a gml:{local_name(r.tag)} boundary "
                                          "is not supported (expected gml:LinearRing)")
                     continue
                 j = len(rings)
-                rid = _gml_id(r)
+                rid = gml_id(r)
                 if rid is None:
                     rid = f"{pid}_ring{j}"
                     self.gen_ring[(pid, j)] = rid
@@ -481,10 +382,10 @@ class _Reader:
     def _positions(self, ring, pid: str) -> list[str]:
         tokens: list[str] = []
         for c in ring:
-            name = _local(c.tag)
+            name = local_name(c.tag)
             if name == "posList":
                 t = (c.text or "").split()
-                dim = c.get("srsDimension") or _inherited(c, "srsDimension") or "3"
+                dim = c.get("srsDimension") or inherited(c, "srsDimension") or "3"
             elif name == "pos":
                 t = (c.text or "").split()
                 dim = str(len(t))
@@ -514,7 +415,7 @@ class _Reader:
         with f:
             for _, el in etree.iterparse(f, events=("end",), tag=POLYGON_TAGS, resolve_entities=False,
                                          no_network=True, load_dtd=False, huge_tree=False):
-                gid = _gml_id(el)
+                gid = gml_id(el)
                 if gid in wanted and gid not in found:
                     found[gid] = (el.sourceline, self._rings(el, gid))
                 if next(el.iterancestors(*POLYGON_TAGS), None) is None:
@@ -710,16 +611,6 @@ def _vertex_index(building_vertices: np.ndarray, vertices: np.ndarray, corners: 
     return np.where(bv[idx] == cv, idx, -1).astype(np.int64)
 
 
-def _known_crs(path: Path, line: int, name: str, crs: str) -> None:
-    """SceneError unless pyproj knows the EPSG code(s) of ``crs``."""
-    import pyproj  # function-local: ~0.1 s to import, only for files that name a CRS
-
-    try:
-        pyproj.CRS.from_user_input(crs)
-    except pyproj.exceptions.CRSError:
-        raise SceneError(f"{path}:{line}: srsName {name[:80]!r}: {crs} is not a known coordinate reference system") from None
-
-
 def _release(el) -> None:
     """Free a read element and its already read previous siblings (lxml keeps them otherwise)."""
     el.clear(keep_tail=True)
@@ -733,67 +624,3 @@ def _release(el) -> None:
         node = parent
 
 
-def _inherited(el, attr: str) -> str | None:
-    for a in el.iterancestors():
-        v = a.get(attr)
-        if v is not None:
-            return v
-    return None
-
-
-def _attributes(props) -> dict:
-    """The object's attributes (JSON types): bldg properties by local name, generic attributes by
-    their name (a generic attribute set as a nested object); a repeated name becomes a list."""
-    out: dict[str, Any] = {}
-
-    def put(key, value):
-        if key in out:
-            out[key] = out[key] + [value] if isinstance(out[key], list) else [out[key], value]
-        else:
-            out[key] = value
-
-    def generic(el, into):
-        name = _local(el.tag)
-        if name == "genericAttribute":                    # CityGML 3.0 wrapper
-            for c in el:
-                if isinstance(c.tag, str):
-                    generic(c, into)
-            return
-        kind = _GENERIC.get(name)
-        key = el.get("name")
-        if key is None:
-            key = next((c.text for c in el if _local(c.tag) == "name"), None)
-        if name in ("genericAttributeSet", "GenericAttributeSet"):
-            sub: dict = {}
-            for c in el:
-                if isinstance(c.tag, str) and _local(c.tag) not in ("name", "codeSpace"):
-                    generic(c, sub)
-            into[key or name] = sub
-            return
-        if kind is None or key is None:
-            return
-        text = next((c.text for c in el if _local(c.tag) == "value"), None)
-        into_key = key.strip()
-        try:
-            value = kind(text.strip()) if text is not None else None
-        except ValueError:
-            value = text.strip()
-        if into is out:
-            put(into_key, value)
-        else:
-            into[into_key] = value
-
-    for c in props:
-        name = _local(c.tag)
-        if name in _GENERIC or name in ("genericAttributeSet", "genericAttribute"):
-            generic(c, out)
-        elif name in _INT_ATTRIBUTES or name in _FLOAT_ATTRIBUTES or name in _TEXT_ATTRIBUTES:
-            text = (c.text or "").strip()
-            if not text:
-                continue
-            try:
-                value = int(text) if name in _INT_ATTRIBUTES else float(text) if name in _FLOAT_ATTRIBUTES else text
-            except ValueError:
-                value = text
-            put(name, value)
-    return out
