@@ -359,3 +359,19 @@ def test_synthetic_city_as_citygml_bakes_the_same_textures_as_obj(tmp_path, gl):
     targets = tree.xpath("//app:Appearance[app:theme='fxtex']//app:target/@uri", namespaces=ns)
     walls_roofs = [s.id for x in b.buildings for s in x.surfaces if s.semantic in ("WallSurface", "RoofSurface")]
     assert sorted(t[1:] for t in targets) == sorted(walls_roofs)
+
+
+def test_writer_uses_the_files_prefixes_and_reads_gzip(tmp_path):
+    """A file whose GML prefix is "g" (and gzip compressed) gets g:id attributes; model.gml is plain."""
+    text = document("2.0").replace("gml:", "g:").replace("xmlns:gml=", "xmlns:g=")
+    src = tmp_path / "city.gml.gz"
+    src.write_bytes(gzip.compress(text.encode()))
+    model = read_citygml(src)
+    out = tmp_path / "out"
+    out.mkdir()
+    write_citygml(_fake_bake(model), out)
+    written = (out / "model.gml").read_text(encoding="utf-8")
+    assert '<g:Polygon g:id="b2_poly1"><g:exterior><g:LinearRing g:id="b2_poly1_ring0">' in written
+    assert "<app:theme>facades</app:theme>" in written
+    again = read_citygml(out / "model.gml")
+    assert [s for b in again.buildings for s in b.surfaces] == [s for b in model.buildings for s in b.surfaces]
