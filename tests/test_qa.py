@@ -47,10 +47,10 @@ def chromium(tmp_path):
     if not CHROMIUM.exists():
         pytest.skip(f"{CHROMIUM} is missing (apt-get install chromium): the page cannot be rendered headless")
 
-    def run(page: Path, *, fragment: str = "", screenshot: Path | None = None) -> str:
+    def run(page: Path, *, fragment: str = "", screenshot: Path | None = None, window=WINDOW) -> str:
         args = [str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                f"--user-data-dir={tmp_path / 'chromium-profile'}", f"--window-size={WINDOW[0]},{WINDOW[1]}",
+                f"--user-data-dir={tmp_path / 'chromium-profile'}", f"--window-size={window[0]},{window[1]}",
                 f"--virtual-time-budget={VIRTUAL_TIME_MS}"]
         args.append(f"--screenshot={screenshot}" if screenshot else "--dump-dom")
         done = subprocess.run(args + [page.resolve().as_uri() + fragment], capture_output=True, text=True,
@@ -275,7 +275,9 @@ def test_chromium_renders_figures_table_and_thumbnails(demo_out, demo_report, ch
     buildings = {e["building_index"] for e in demo_report["facades"]}
     assert dom.rows["grid buildings"] == 1 + len(buildings)       # header + one row per building
     assert dom.rows["grid photos"] == 1 + len(demo_report["photos"])
-    assert len(dom.thumbs["grid buildings"]) == len(buildings)
+    holes = [src for src in dom.thumbs["grid buildings"] if src.startswith(qa.THUMB_FOLDER + "/")]
+    delivered = [src for src in dom.thumbs["grid buildings"] if src.startswith(qa.DELIVERED_FOLDER + "/")]
+    assert len(holes) == len(delivered) == len(buildings)         # the worst facade: delivered beside its hole map
     assert all((demo_out / src).exists() for src in dom.thumbs["grid buildings"])
     coverage = f"{100 * demo_report['totals']['coverage']:.1f} %"
     assert coverage in chromium(demo_out / "report.html")            # overall coverage of the demo
@@ -285,7 +287,7 @@ def test_chromium_opens_a_buildings_facades_from_its_chunk(demo_out, demo_report
     mine = [e for e in demo_report["facades"] if e["building_index"] == 1]
     dom = Dom(chromium(demo_out / "report.html", fragment="#building=1"))
     assert dom.rows["grid facades"] == 1 + len(mine)
-    assert len(dom.thumbs["grid facades"]) == sum(e["baked"] for e in mine)
+    assert len(dom.thumbs["grid facades"]) == 2 * sum(e["baked"] for e in mine)   # delivered + hole map
     for e in mine:
         for pid in e["photos_used"]:
             assert any(pid in c for c in dom.cells)
@@ -306,3 +308,278 @@ def test_chromium_renders_one_page_of_a_city(tmp_path, chromium):
     assert dom.rows["grid buildings"] == 1 + qa.ROWS_PER_PAGE
     assert f"rows 1\u2013{qa.ROWS_PER_PAGE} of {n:,}" in dom_text
     assert "50.0 %" in dom.cells[2:12]                          # worst facades first
+
+
+# --------------------------------------------------------------------------- issue 15 point 4
+#: a probe script appended to a copy of the page: after the page's own script (and the local
+#: scripts it loads) ran, ``BODY`` (JavaScript with ``out`` to fill) runs and its JSON lands in
+#: <pre id="probe">, which the dumped DOM carries back
+PROBE = """<script>
+setTimeout(function () {
+  var out = {};
+  try { BODY } catch (e) { out.error = String(e); }
+  var pre = document.createElement("pre"); pre.id = "probe"; pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+}, 2500);
+</script>"""
+
+
+def probe(chromium, page: Path, body: str, *, fragment: str = "", window=WINDOW) -> dict:
+    """Run ``body`` in the rendered page (a copy beside it, so its relative paths hold)."""
+    text = page.read_text(encoding="utf-8")
+    copy = page.with_name("probe.html")
+    copy.write_text(text.replace("</body>", PROBE.replace("BODY", body) + "</body>"), encoding="utf-8")
+    dom = chromium(copy, fragment=fragment, window=window)
+    m = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.S)
+    assert m, "the probe did not run"
+    import html as _html
+    got = json.loads(_html.unescape(m.group(1)))
+    assert "error" not in got, got
+    return got
+
+
+FLAT_ROWS = """
+  var rows = Array.prototype.slice.call(document.querySelectorAll("table.flat tbody tr.row"));
+  function cells(tr) { return Array.prototype.map.call(tr.children, function (td) { return {text: td.textContent, cls: td.className}; }); }
+"""
+
+
+def test_chromium_plots_have_data(demo_out, demo_report, chromium):
+    """The coverage histogram and both scatter plots are in the page (inline SVG), and each holds
+    data: the histogram's bars count every baked facade, the scatters draw a dot per facade."""
+    baked = [e for e in demo_report["facades"] if e["baked"]]
+    got = probe(chromium, demo_out / "report.html", """
+      out.plots = Array.prototype.map.call(document.querySelectorAll("svg.plot"), function (svg) {
+        var bars = svg.querySelectorAll("rect.bar"), dots = svg.querySelectorAll("circle.dot"), counted = 0, tall = 0;
+        bars.forEach(function (r) { counted += +r.dataset.count; if (+r.getAttribute("height") > 0) tall++; });
+        var box = svg.getBoundingClientRect();
+        return {id: svg.id, points: +svg.dataset.points, bars: bars.length, counted: counted, tall: tall,
+                dots: dots.length, w: box.width, h: box.height};
+      });
+      out.external = Array.prototype.filter.call(document.querySelectorAll("[src],[href]"), function (e) {
+        return /^(https?:)?\\/\\//.test(e.getAttribute("src") || e.getAttribute("href") || ""); }).length;
+    """)
+    plots = {p["id"]: p for p in got["plots"]}
+    assert set(plots) == {"plot-coverage-histogram", "plot-coverage-incidence", "plot-coverage-gsd"}
+    for p in plots.values():
+        assert p["points"] > 0 and p["w"] > 100 and p["h"] > 100, p
+    hist = plots["plot-coverage-histogram"]
+    assert hist["bars"] == qa.HISTOGRAM_BINS and hist["counted"] == len(baked) and hist["tall"] >= 2
+    for key in ("plot-coverage-incidence", "plot-coverage-gsd"):
+        assert plots[key]["dots"] == plots[key]["points"] == len(baked)
+    assert got["external"] == 0     # self-contained: nothing from the network
+
+
+def test_histogram_and_scatter_counts():
+    svg = qa.coverage_histogram([0.0, 0.04, 0.5, 1.0, 1.0], bins=10)
+    counts = [int(c) for c in re.findall(r"data-count='(\d+)'", svg)]
+    assert counts == [2, 0, 0, 0, 0, 1, 0, 0, 0, 2]
+    pick = qa._scatter_pick(np.linspace(1, 0, 10_000), 100)
+    assert len(pick) == 100 and len(set(pick.tolist())) == 100
+    assert set(range(9_950, 10_000)) <= set(pick.tolist())     # the lowest coverage half of the limit, all in
+
+
+def test_chromium_flat_table_lists_sorts_and_filters_every_facade(demo_out, demo_report, chromium):
+    facades = demo_report["facades"]
+    got = probe(chromium, demo_out / "report.html", FLAT_ROWS + """
+      out.n = rows.length;
+      out.first = rows.map(function (tr) { return +tr.children[1].textContent; });
+      var ths = document.querySelectorAll("table.flat thead th");
+      ths[1].click();                                     // sort by facade id
+      out.byId = Array.prototype.map.call(document.querySelectorAll("table.flat tbody tr.row"), function (tr) { return +tr.children[1].textContent; });
+      var f = document.querySelector("#facades input[type=search]");
+      f.value = "grazing"; f.dispatchEvent(new Event("input"));
+      out.grazing = Array.prototype.map.call(document.querySelectorAll("table.flat tbody tr.row"), function (tr) { return +tr.children[1].textContent; });
+      f.value = "roof"; f.dispatchEvent(new Event("input"));
+      out.roofs = document.querySelectorAll("table.flat tbody tr.row").length;
+    """)
+    assert got["n"] == len(facades)                        # every facade, not only each building's worst
+    cov = {e["id"]: (e["coverage"] if e["baked"] else 2.0) for e in facades}
+    assert [cov[i] for i in got["first"]] == sorted(cov[i] for i in got["first"])   # worst coverage first
+    assert got["byId"] == sorted(e["id"] for e in facades)
+    grazing = sorted(e["id"] for e in facades if e["baked"] and e["mean_incidence_deg"] is not None
+                     and e["mean_incidence_deg"] >= qa.INCIDENCE_WARN_DEG)
+    assert grazing and got["grazing"] == grazing
+    assert got["roofs"] == sum(e["kind"] == "roof" for e in facades)
+
+
+def test_chromium_colours_grazing_incidence_and_coarse_gsd(demo_out, demo_report, chromium):
+    got = probe(chromium, demo_out / "report.html", FLAT_ROWS + """
+      out.rows = rows.map(function (tr) { var c = cells(tr); return {id: +c[1].text, inc: c[7].cls, gsd: c[8].cls}; });
+      out.buildings = Array.prototype.map.call(document.querySelectorAll("table.buildings tbody tr.row"), function (tr) {
+        var c = cells(tr); return {index: +c[0].text, gsd: c[9].cls}; });
+    """)
+    by_id = {e["id"]: e for e in demo_report["facades"]}
+
+    def want(x, warn, bad):
+        return "cov-bad" if x >= bad else "cov-warn" if x >= warn else ""
+
+    seen = set()
+    for r in got["rows"]:
+        e = by_id[r["id"]]
+        if not e["baked"]:
+            continue
+        w_inc = want(e["mean_incidence_deg"], qa.INCIDENCE_WARN_DEG, qa.INCIDENCE_BAD_DEG)
+        w_gsd = want(e["mean_gsd_m"] / e["texel_size_m"], qa.GSD_WARN_RATIO, qa.GSD_BAD_RATIO)
+        assert r["inc"].split()[-1:] == ([w_inc] if w_inc else []) or (not w_inc and "cov-" not in r["inc"]), (r, e)
+        assert (w_gsd in r["gsd"].split()) if w_gsd else "cov-" not in r["gsd"], (r, e)
+        seen |= {w_inc, w_gsd}
+    assert {"cov-warn", "cov-bad"} <= seen          # the demo has grazing and coarse facades
+    assert any("cov-" in b["gsd"] for b in got["buildings"])   # the building table too
+
+
+def test_delivered_thumbnail_is_what_the_viewer_shows_beside_the_hole_map(demo_out, demo_report, chromium):
+    got = probe(chromium, demo_out / "report.html", FLAT_ROWS + """
+      out.rows = rows.map(function (tr) { return Array.prototype.map.call(tr.children[0].querySelectorAll("img"), function (i) { return i.getAttribute("src"); }); });
+    """)
+    policy = demo_report["holes"]["policy"]
+    assert policy == "fill"
+    baked = [e for e in demo_report["facades"] if e["baked"]]
+    assert sum(1 for r in got["rows"] if r) == len(baked)
+    for srcs in got["rows"]:
+        if not srcs:
+            continue
+        assert srcs[0].startswith(qa.DELIVERED_FOLDER + "/") and srcs[1].startswith(qa.THUMB_FOLDER + "/")
+        assert srcs[0].split("/")[-1] == srcs[1].split("/")[-1]
+    worst = min(baked, key=lambda e: e["coverage"])
+    page = np.asarray(Image.open(demo_out / "atlas_0.png").convert("RGBA"))
+    chart = qa.chart_rgba(page, worst["chart"])
+    delivered = np.asarray(Image.open(demo_out / qa.thumb_path(worst["id"], qa.DELIVERED_FOLDER)))
+    holes = np.asarray(Image.open(demo_out / qa.thumb_path(worst["id"])))
+    np.testing.assert_array_equal(delivered, qa.thumbnail(qa.delivered_rgba(chart, policy)))
+    assert (delivered[..., 3] == 255).all()                      # opaque: the viewer shows the fill
+    assert (holes[..., 3] == 0).mean() > 0.3                      # the hole map shows the holes
+    rgb_in_holes = delivered[holes[..., 3] == 0, :3]
+    assert rgb_in_holes.std() > 0 or rgb_in_holes.mean() > 0     # something (the fill), not black
+
+
+def test_mask_policy_delivers_transparent_holes(tmp_path):
+    page, charts = two_chart_page()
+    out = write_out(tmp_path / "out", [facade_entry(0, 0, "a", chart=charts[0])], [page],
+                    holes={"policy": "mask", "colour": None})
+    qa.write_qa_report(out)
+    d = np.asarray(Image.open(out / qa.thumb_path(0, qa.DELIVERED_FOLDER)))
+    np.testing.assert_array_equal(d[2:6, 4:9, 3], 0)
+    out2 = write_out(tmp_path / "out2", [facade_entry(0, 0, "a", chart=charts[0])], [page],
+                     holes={"policy": "colour", "colour": [200, 10, 10]})
+    qa.write_qa_report(out2)
+    assert (np.asarray(Image.open(out2 / qa.thumb_path(0, qa.DELIVERED_FOLDER)))[..., 3] == 255).all()
+
+
+def test_chromium_states_what_master_photo_means_and_names_the_top_supplier(tmp_path, chromium):
+    page, charts = two_chart_page()
+    e = facade_entry(0, 0, "a", chart=charts[0], photos=(("P1", 30), ("P2", 70)))
+    out = write_out(tmp_path / "out", [e], [page])
+    got = probe(chromium, qa.write_qa_report(out), FLAT_ROWS + """
+      out.note = document.getElementById("master-note").textContent;
+      out.cells = cells(rows[0]).map(function (c) { return c.text; });
+    """)
+    assert got["note"] == qa.MASTER_PHOTO_TEXT
+    assert got["cells"][9] == "P1" and got["cells"][10] == "P2"     # master P1 (its score), most texels P2
+
+
+NAMES = ["Rathaus Süd", "3", "x&y <z>"]
+
+
+def test_chromium_building_links_by_name_and_by_index(tmp_path, chromium):
+    page, charts = two_chart_page()
+    facades = [facade_entry(0, 0, NAMES[0], chart=charts[0]), facade_entry(1, 1, NAMES[1], chart=charts[1]),
+               facade_entry(2, 2, NAMES[2]), facade_entry(3, 3, "b3"), facade_entry(4, 3, "b3", kind="roof")]
+    out = write_out(tmp_path / "out", facades, [page])
+    html_page = qa.write_qa_report(out)
+    body = """
+      out.open = Array.prototype.map.call(document.querySelectorAll("table.buildings tr.open"), function (tr) { return +tr.dataset.key; });
+      out.facades = document.querySelectorAll("table.facades tr").length;
+      out.links = Array.prototype.map.call(document.querySelectorAll("table.buildings a"), function (a) { return a.getAttribute("href"); });
+    """
+    from urllib.parse import quote
+    for fragment, want, n in ((f"#building={quote(NAMES[0])}", 0, 1), ("#building=b3", 3, 2), ("#building=2", 2, 1),
+                              (f"#building={quote(NAMES[2])}", 2, 1), ("#building=3", 3, 2)):   # "3": the index wins
+        got = probe(chromium, html_page, body, fragment=fragment)
+        assert got["open"] == [want], (fragment, got)
+        assert got["facades"] == 1 + n, (fragment, got)
+    assert f"#building={quote(NAMES[0], safe='')}" in got["links"]
+
+
+def test_chromium_tables_fit_a_1400_px_window(demo_out, chromium, tmp_path):
+    """The page (its building, facade and photo tables) needs no horizontal scrolling at 1400 px,
+    also with a building's facades open and long names, registration and hole columns."""
+    body = """
+      out.scroll = document.documentElement.scrollWidth; out.client = document.documentElement.clientWidth;
+      out.tables = Array.prototype.map.call(document.querySelectorAll("table.grid"), function (t) { return [t.className, t.getBoundingClientRect().right]; });
+    """
+    got = probe(chromium, demo_out / "report.html", body, fragment="#building=1", window=(1400, 1200))
+    assert got["scroll"] <= got["client"] <= 1400, got
+    assert all(right <= got["client"] for _, right in got["tables"]), got
+    page, charts = two_chart_page()
+    facades = [facade_entry(i, i, "Hauptstraße 12 Hinterhaus Seitenflügel links " * 2 + str(i), chart=charts[i % 2])
+               for i in range(30)]
+    for e in facades:
+        e.update(hole_texels=12345, filled_texels=0, completed_texels=12345)
+    out = write_out(tmp_path / "out", facades, [page], holes={"policy": "complete", "colour": None},
+                    registration=registration_record())
+    report = json.loads((out / "report.json").read_text())
+    report["photos"][0]["registration"] = photo_registration()
+    (out / "report.json").write_text(json.dumps(report))
+    got = probe(chromium, qa.write_qa_report(out), body, fragment="#building=3", window=(1400, 1200))
+    assert got["scroll"] <= got["client"] <= 1400, got
+
+
+def registration_record():
+    return {"enabled": True, "source": "fit", "seconds": 4.25, "photos_refused": ["P9"]}
+
+
+def photo_registration(kept=True):
+    return {"kept": kept, "reason": "" if kept else "moved 3.2 m > 3 m", "d_position_m": [0.3, -0.4, 0.0],
+            "d_angles_deg": [0.01, -0.05, 0.002], "residual_before_px": 2.5, "residual_after_px": 0.42,
+            "iterations": 7}
+
+
+def test_chromium_shows_registration_residuals_per_photo(tmp_path, chromium, demo_out):
+    out = write_out(tmp_path / "out", [facade_entry(0, 0, "a")], registration=registration_record())
+    report = json.loads((out / "report.json").read_text())
+    report["photos"] = [dict(report["photos"][0], registration=photo_registration()),
+                        dict(report["photos"][0], id="P2", registration=photo_registration(kept=False)),
+                        dict(report["photos"][0], id="P3")]     # an older record: no registration
+    (out / "report.json").write_text(json.dumps(report))
+    body = """
+      out.head = Array.prototype.map.call(document.querySelectorAll("table.photos thead th"), function (th) { return th.textContent; });
+      out.rows = Array.prototype.map.call(document.querySelectorAll("table.photos tbody tr.row"), function (tr) {
+        return Array.prototype.map.call(tr.children, function (td) { return td.textContent; }); });
+      out.cards = document.getElementById("summary").textContent;
+    """
+    got = probe(chromium, qa.write_qa_report(out), body)
+    h = got["head"]
+    for title in ("registration", "residual px", "shift m", "turn \u00b0", "iterations"):
+        assert title in h, h
+    rows = {r[0]: dict(zip(h, r)) for r in got["rows"]}
+    assert rows["P1"]["registration"] == "refined" and rows["P2"]["registration"] == "published kept"
+    assert rows["P1"]["residual px"] == "2.50 \u2192 0.42" and rows["P1"]["shift m"] == "0.500"
+    assert rows["P1"]["turn \u00b0"] == "0.050" and rows["P1"]["iterations"] == "7"
+    assert rows["P3"]["registration"] == "\u2013"
+    assert "fit, 1 refused, 4.2 s" in got["cards"] or "fit, 1 refused, 4.3 s" in got["cards"]
+    # a report without registration has no such columns (the demo's has "enabled": false or none)
+    got = probe(chromium, qa.write_qa_report(write_out(tmp_path / "old", [facade_entry(0, 0, "a")])), body)
+    assert "residual px" not in got["head"]
+
+
+def test_chromium_shows_hole_policy_and_per_facade_counts(tmp_path, chromium):
+    page, charts = two_chart_page()
+    a = facade_entry(0, 0, "a", chart=charts[0], polygon=200, covered=180)
+    a.update(hole_texels=0, filled_texels=5, completed_texels=15)
+    b = facade_entry(1, 1, "b", chart=charts[1])
+    b.update(hole_texels=0, filled_texels=0, completed_texels=0)
+    out = write_out(tmp_path / "out", [a, b], [page], holes={"policy": "complete", "colour": None})
+    got = probe(chromium, qa.write_qa_report(out), FLAT_ROWS + """
+      out.cards = Array.prototype.map.call(document.querySelectorAll("#summary .card"), function (c) {
+        return [c.querySelector(".k").textContent, c.querySelector(".v").textContent]; });
+      out.unseen = rows.map(function (tr) { return [+tr.children[1].textContent, tr.children[6].textContent]; });
+      out.policyNote = document.getElementById("plots-section").textContent;
+    """)
+    cards = dict(got["cards"])
+    assert cards["hole policy"] == "complete"
+    assert cards["filled / completed texels"] == "5 / 15"
+    assert dict(got["unseen"]) == {0: "0 / 5 / 15", 1: "0 / 0 / 0"}
+    assert "complete" in got["policyNote"]
+    colour = write_out(tmp_path / "c", [facade_entry(0, 0, "a")], holes={"policy": "colour", "colour": [200, 10, 10]})
+    assert "colour (200, 10, 10)" in qa.write_qa_report(colour).read_text(encoding="utf-8")
