@@ -72,6 +72,13 @@ def accessor(doc: dict, binary: bytes, index: int) -> np.ndarray:
     return a.reshape(acc["count"], width) if width > 1 else a
 
 
+def write_glb(path: Path, doc: dict, binary: bytes) -> None:
+    js = json.dumps(doc).encode()
+    js += b" " * (-len(js) % 8)
+    body = struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(binary), 0x004E4942) + binary
+    path.write_bytes(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+
+
 def string_column(doc: dict, binary: bytes, column: dict) -> list[str]:
     values = view_bytes(doc, binary, column["values"])
     offsets = np.frombuffer(view_bytes(doc, binary, column["stringOffsets"]), "<u4")
@@ -136,6 +143,37 @@ def demo_out(tmp_path_factory):
     return out
 
 
+def zurich_block(path: Path, radius_m: float = 150.0) -> Path:
+    """The Zurich sample cut to its densest block (the Buildings, with their BuildingParts, whose
+    centres lie within ``radius_m`` of one another's; the file's buildings are scattered over 9 x 10
+    km, each cluster photographed apart, and a bake of all of them takes minutes). Everything else
+    of the file (transform, vertices, metadata) is kept as it is."""
+    doc = json.loads(ZURICH.read_text())
+    objects = doc["CityObjects"]
+    scale, shift = np.array(doc["transform"]["scale"]), np.array(doc["transform"]["translate"])
+    vertices = np.array(doc["vertices"], np.float64) * scale + shift
+
+    def indices(x):
+        return [i for y in x for i in indices(y)] if isinstance(x, list) else [x]
+
+    centres = {}
+    for key, obj in objects.items():
+        if obj["type"] == "Building":
+            ids = [i for o in [obj] + [objects[c] for c in obj.get("children", [])]
+                   for g in o.get("geometry", []) for i in indices(g["boundaries"])]
+            if ids:
+                centres[key] = vertices[ids, :2].mean(axis=0)
+    keys = sorted(centres)
+    xy = np.array([centres[k] for k in keys])
+    near = np.linalg.norm(xy[:, None] - xy[None], axis=2) < radius_m
+    best = int(np.argmax(near.sum(axis=1)))
+    keep = [k for k, ok in zip(keys, near[best]) if ok]
+    keep += [c for k in keep for c in objects[k].get("children", [])]
+    doc["CityObjects"] = {k: objects[k] for k in objects if k in set(keep)}
+    path.write_text(json.dumps(doc))
+    return path
+
+
 @pytest.fixture(scope="module")
 def zurich_out(tmp_path_factory):
     """The real Zurich LOD2 sample (CityJSON, EPSG:2056), photographed by fxtex.synth, baked, tiled."""
@@ -145,10 +183,10 @@ def zurich_out(tmp_path_factory):
     from fxtex.synth.citymodel_files import photograph_city_model
 
     base = tmp_path_factory.mktemp("zurich")
-    spec = SynthSpec(width=480, height=360, photos_per_direction=1, truth_texel_m=0.25, supersample=1)
-    photograph_city_model(ZURICH, base / "scene", spec)
+    spec = SynthSpec(width=640, height=480, photos_per_direction=1, truth_texel_m=0.05, supersample=1)
+    photograph_city_model(zurich_block(base / "zurich_block.city.json"), base / "scene", spec)
     out = base / "out"
-    status = main(["bake", str(base / "scene"), "-o", str(out), "--texel-size", "0.5", "--tiles"])
+    status = main(["bake", str(base / "scene"), "-o", str(out), "--texel-size", "0.25", "--chunks", "2", "--tiles"])
     assert status in (0, 3)         # 3: buildings no photo shows well are warned about
     return out
 
@@ -328,6 +366,29 @@ def test_fxtex_tiles_of_an_output_without_crs(demo_out, tmp_path, capsys):
     assert sorted(p.name for p in out.glob(".tiles*")) == []
 
 
+def test_alpha_materials_get_png_textures_with_alpha(demo_out, tmp_path):
+    """model.glb's materials with alphaMode MASK (--holes mask): the tiles' pages are PNG with the
+    atlas's alpha and the same alphaMode; opaque ones (the default) get JPEG (the other tests)."""
+    import io
+
+    out = tmp_path / "out"
+    shutil.copytree(demo_out, out, ignore=shutil.ignore_patterns("tiles"))
+    doc, binary = read_glb(out / "model.glb")
+    for m in doc["materials"]:
+        if "baseColorTexture" in m["pbrMetallicRoughness"]:
+            m.update(alphaMode="MASK", alphaCutoff=0.5)
+    write_glb(out / "model.glb", doc, binary)
+    assert main(["tiles", str(out)]) == 0
+    tileset = json.loads((out / "tiles" / "tileset.json").read_text())
+    for tile in leaves(tileset["root"]):
+        doc, binary = read_glb(out / "tiles" / tile["content"]["uri"])
+        assert [i["mimeType"] for i in doc["images"]] == ["image/png"] * len(doc["images"])
+        textured = [m for m in doc["materials"] if "baseColorTexture" in m["pbrMetallicRoughness"]]
+        assert textured and all(m["alphaMode"] == "MASK" and m["alphaCutoff"] == 0.5 for m in textured)
+        alpha = np.asarray(Image.open(io.BytesIO(view_bytes(doc, binary, doc["images"][0]["bufferView"]))))[..., 3]
+        assert alpha.max() == 255 and alpha.min() == 0
+
+
 @pytest.mark.parametrize("block, message", [
     ("[crs]\nepsg = 999999\n\n", "unknown coordinate reference system"),
     ("[crs]\nepsg = 4326\n\n", "geographic"),
@@ -390,10 +451,7 @@ def test_validator_passes_the_demo_tiles_and_catches_a_broken_one(demo_out, tmp_
     glb = broken / leaves(json.loads((broken / "tileset.json").read_text())["root"])[0]["content"]["uri"]
     doc, binary = read_glb(glb)
     doc["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["propertyTable"] = 7
-    js = json.dumps(doc).encode()
-    js += b" " * (-len(js) % 8)
-    body = struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(binary), 0x004E4942) + binary
-    glb.write_bytes(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+    write_glb(glb, doc, binary)
     assert validate(broken / "tileset.json", tmp_path / "broken.json")["numErrors"] > 0
 
 
@@ -410,7 +468,7 @@ def test_validator_passes_the_zurich_tiles(zurich_out, tmp_path):
         ids |= set(string_column(doc, binary, doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]
                                  ["properties"]["id"]))
     cityjson = json.loads(ZURICH.read_text())
-    assert ids and ids <= set(cityjson["CityObjects"])
+    assert len(ids) >= 3 and ids <= set(cityjson["CityObjects"])
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
