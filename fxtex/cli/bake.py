@@ -207,7 +207,7 @@ def run(args) -> int:
     settings = replace(scene.settings, **overrides)
     check_size(scene, settings, facade_ids, "--texel-size" if "texel_size" in overrides else
                ("--max-texels" if "max_texels" in overrides else scene.files.get("scene") or args.scene))
-    from ..output.export import model_formats
+    from ..output.export import model_formats      # here, as the checks above: bake's own import list is the farm's
     model_formats(settings, scene)                 # --formats cityjson of an OBJ scene fails before the bake
     if args.tiles:      # no CRS, or one pyproj cannot use: exit 2 before anything is baked
         if chunk is not None:

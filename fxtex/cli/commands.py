@@ -54,8 +54,9 @@ def register(sub) -> None:
 def cmd_info(args) -> int:
     path = Path(args.scene)
     if path.is_file() and path.suffix.lower() != ".toml":     # a city model on its own (issue 13)
+        # on use: only `fxtex info MODEL` reads a city model on its own
         from ..scene.formats.citymodel import summary_lines
-        from ..scene.formats.mesh import read_model
+        from ..scene.formats.mesh import read_model   # (same reason)
         model = read_model(path)[1]
         if model is None:
             raise FxtexError(f"{path}: fxtex info takes a scene folder, its scene.toml or a city model file")
@@ -84,7 +85,7 @@ def format_info(scene) -> str:
     src = f" from {scene.files['buildings']}" if scene.files.get("buildings") else ""
     out.append(f"buildings: {len(scene.buildings)} ({n_vert} vertices, {n_tri} triangles){src}")
     if getattr(scene, "source_model", None) is not None:          # CityJSON / CityGML (issue 13)
-        from ..scene.formats.citymodel import summary_lines
+        from ..scene.formats.citymodel import summary_lines   # on use: city-model scenes only
         out.extend("  " + line for line in summary_lines(scene.source_model.summary()))
     kinds = Counter(f.kind for f in scene.facades)
     out.append(f"facades: {sum(kinds.values())} (walls {kinds.get('wall', 0)}, roofs {kinds.get('roof', 0)}, "

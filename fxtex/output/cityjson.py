@@ -38,6 +38,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import OutputError
+from ..scene.formats.citymodel import epsg_from_reference
+from ..scene.formats.cityjson import SURFACE_DEPTH, normalise_lod
 from .texcoords import SurfaceTexcoords
 
 if TYPE_CHECKING:
@@ -107,8 +109,6 @@ def cityjson_text(result: BakeResult, page_names: list[str] | None = None) -> st
 def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict, theme: str,
                      names: list[str]) -> None:
     """Add the theme's textures to one document (the file, or a CityJSONFeature) in place."""
-    from ..scene.formats.cityjson import SURFACE_DEPTH
-
     V = None
     uv_parts: list[np.ndarray] = []
     n_uv = 0
@@ -164,8 +164,6 @@ def upgrade(header: dict, features: list[dict], seq: bool) -> list[str]:
     """Upgrade a CityJSON 1.0 / 1.1 document (header, and its features for CityJSONSeq; a plain
     file's features are [header]) to 2.0 in place, as cjio does (module docstring); returns
     what changed, in words (empty for a 2.0 input)."""
-    from ..scene.formats.cityjson import normalise_lod
-
     version = str(header.get("version", ""))
     changes: list[str] = []
     if version.startswith("1.0"):
@@ -173,7 +171,6 @@ def upgrade(header: dict, features: list[dict], seq: bool) -> list[str]:
         if isinstance(md, dict):
             rs = md.get("referenceSystem")
             if isinstance(rs, str) and rs.strip():
-                from ..scene.formats.citymodel import epsg_from_reference
                 code = epsg_from_reference(rs, "metadata.referenceSystem").split(":")[1]
                 md["referenceSystem"] = f"https://www.opengis.net/def/crs/EPSG/0/{code}"
                 changes.append("metadata.referenceSystem as an OGC URL")

@@ -39,6 +39,7 @@ from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
 from ..stages.mosaic import NO_PHOTO, FacadeTexture
 from . import outdir, qa, texcoords
+from .cityjson import cityjson_file_name, write_cityjson
 from .alpha import ALPHA_CUTOFF, mask_file, write_alpha_masks
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 from .quality import report_files as quality_report_files
@@ -165,7 +166,6 @@ def model_file_names(settings, scene) -> list[str]:
         elif f == "glb":
             names.append(GLB_FILE)
         elif f == "cityjson":
-            from .cityjson import cityjson_file_name
             names.append(cityjson_file_name(scene))
         elif f == "citygml":
             names.append(CITYGML_FILE)
@@ -197,11 +197,10 @@ def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[byte
     if "glb" in formats:
         (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked))
     if "cityjson" in formats:
-        from .cityjson import write_cityjson
         write_cityjson(result, folder)
     if "citygml" in formats:
         try:
-            from .citygml import write_citygml
+            from .citygml import write_citygml   # on use: expat and the CityGML writer for CityGML scenes only
         except ImportError as e:
             raise OutputError(f"CityGML output is not supported by this fxtex yet ({e})") from e
         write_citygml(result, folder)         # writes CITYGML_FILE

@@ -65,7 +65,7 @@ def write_synthetic_scene(out: Path, spec: SynthSpec | None = None, overwrite: b
     The folder is assembled in a temporary sibling and renamed into place, so ``out`` is never left
     half written. An existing non-empty ``out`` is refused (OutputError) unless ``overwrite``.
     model_format "cityjson": the city also as buildings.city.json, which scene.toml names
-    (fxtex.synth.citymodel_files; the vertices then lie on its millimetre grid)."""
+    (fxtex.synth.citymodel_grid; the vertices then lie on its millimetre grid)."""
     _cv2()
     spec = spec or SynthSpec()
     out = Path(out)
@@ -118,7 +118,7 @@ def _write_scene_into(root: Path, spec: SynthSpec, model_format: str = "obj") ->
     t0 = time.perf_counter()
     city, cams, cal, faces, occluders = _plan(spec)
     if model_format != "obj":                 # issue 13: one geometry for the OBJ and the city model
-        from . import citymodel_files
+        from . import citymodel_grid as citymodel_files   # on use: only city-model scenes
         city, faces = citymodel_files.on_model_grid(spec, city, faces, model_format)
     cams = _with_gross_error(spec, cams)
     origin = city.origin

@@ -39,6 +39,7 @@ import numpy as np
 from ...errors import SceneError
 from ..building import SourceSurface
 from .citymodel import CityModel, CityObjectInfo, epsg_from_reference, make_buildings
+from .polygons import MAX_COORDINATE_M
 
 #: city object types that get textures (one Building each)
 TEXTURED_TYPES = ("Building", "BuildingPart", "BuildingInstallation", "Bridge", "BridgePart",
@@ -48,8 +49,6 @@ SURFACE_DEPTH = {"MultiSurface": 1, "CompositeSurface": 1, "Solid": 2, "MultiSol
 #: geometry types without surfaces, skipped
 NON_SURFACE_TYPES = ("MultiPoint", "MultiLineString", "GeometryInstance")
 SUPPORTED_VERSIONS = ("1.0", "1.1", "2.0")
-#: Largest |world coordinate| (metres), as the mesh reader's MAX_COORDINATE_M
-MAX_COORDINATE_M = 1e9
 
 
 @dataclass

@@ -15,6 +15,7 @@ the writers (fxtex.output.cityjson / citygml) give it back textured.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -167,8 +168,6 @@ def epsg_from_reference(text: str | None, where: str) -> str | None:
     "https://www.opengis.net/def/crs/EPSG/0/7415", CityJSON 1.0 / CityGML "urn:ogc:def:crs:EPSG::7415"
     or "urn:ogc:def:crs,crs:EPSG::28992,crs:EPSG::5109" (compound: the first code), "EPSG:2056");
     None for None/"". SceneError "<where>: unknown CRS ..." for anything else."""
-    import re
-
     if text is None or not str(text).strip():
         return None
     s = str(text).strip()

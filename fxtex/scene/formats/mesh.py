@@ -16,8 +16,10 @@ polygon. Every error is a SceneError "path:line: message".
 """
 from __future__ import annotations
 
+import gzip
 import math
 import re
+import zlib
 import warnings
 from pathlib import Path
 
@@ -27,17 +29,11 @@ import trimesh
 from ...errors import SceneError
 from ..building import Building
 from ..topology import DEGENERATE_AREA_M2, check_degenerate, vertex_components, weld_vertices
+# the polygon code the city-model readers share (polygons.py imports nothing of this module)
+from .polygons import CONVEX_CORNER_FRACTION, MAX_COORDINATE_M, MAX_EAR_CLIP_CORNERS, _ear_clip  # noqa: F401
 
 OBJ_SUFFIXES = {".obj"}
 TRIMESH_SUFFIXES = {".ply", ".glb", ".gltf"}
-#: A polygon corner is strictly convex if its turn exceeds this fraction of |e1| |e2| (unitless).
-CONVEX_CORNER_FRACTION = 1e-9
-#: Largest |coordinate| of a vertex, metres: projected coordinates on Earth stay below ~2e7 m, and
-#: areas and normals of 1e300 m coordinates overflow float64.
-MAX_COORDINATE_M = 1e9
-#: Most corners of a concave polygon: ear clipping costs ~corners² Python steps (1000 corners ~0.3 s),
-#: so one hostile polygon of 100,000 corners would take hours. Convex polygons (fans) have no limit.
-MAX_EAR_CLIP_CORNERS = 1000
 
 
 def read_buildings(path: Path, lod: str | None = None) -> list[Building]:
@@ -66,8 +62,6 @@ def sniff_format(path: Path) -> str:
         with open(path, "rb") as fh:
             head = fh.read(SNIFF_BYTES)
         if head[:2] == b"\x1f\x8b":
-            import gzip
-            import zlib
             try:
                 with gzip.open(path, "rb") as fh:
                     head = fh.read(SNIFF_BYTES)
@@ -110,12 +104,12 @@ def read_model(path: Path, lod: str | None = None):
     path = Path(path)
     kind = sniff_format(path)
     if kind in ("cityjson", "cityjsonseq"):
-        from .cityjson import read_cityjson
+        from .cityjson import read_cityjson     # on use: a mesh scene never loads the city-model readers
         model = read_cityjson(path, lod=lod)
         return model.buildings, model
     if kind == "citygml":
         try:
-            from .citygml import read_citygml
+            from .citygml import read_citygml   # on use: lxml only for CityGML scenes
         except ImportError as e:
             raise SceneError(f"{path}: CityGML is not supported by this fxtex yet (no CityGML reader: {e})") from e
         model = read_citygml(path, lod=lod)
@@ -477,49 +471,6 @@ def _triangulate(path: Path, V: np.ndarray, idx: np.ndarray, start: np.ndarray, 
     if not ok.all():
         tri, poly = tri[ok], poly[ok]
     return tri, poly
-
-
-def _ear_clip(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """Ear-clipping triangulation of one planar polygon.
-
-    points : (k, 3) float64 corners in order; normal : (3,) its Newell normal (any length).
-    Returns (k-2, 3) int64 local corner indices, wound like the polygon. Falls back to a fan
-    for what remains if no ear is found (self-intersecting input)."""
-    n = normal / np.linalg.norm(normal)
-    axis = np.eye(3)[int(np.argmin(np.abs(n)))]
-    e1 = np.cross(n, axis)
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(n, e1)
-    p = points - points[0]
-    xy = np.column_stack([p @ e1, p @ e2])           # counter-clockwise seen along n
-    x, y = xy[:, 0].tolist(), xy[:, 1].tolist()
-    scale = max(max(x) - min(x), max(y) - min(y)) or 1.0
-    eps = CONVEX_CORNER_FRACTION * scale * scale
-
-    def cross(i, j, k):
-        return (x[j] - x[i]) * (y[k] - y[i]) - (y[j] - y[i]) * (x[k] - x[i])
-
-    rem = list(range(len(points)))
-    out = []
-    while len(rem) > 3:
-        m = len(rem)
-        for e in range(m):
-            i, j, k = rem[e - 1], rem[e], rem[(e + 1) % m]
-            if cross(i, j, k) <= eps:
-                continue                             # reflex or collinear corner: not an ear
-            if any(q not in (i, j, k) and cross(i, j, q) >= -eps and cross(j, k, q) >= -eps
-                   and cross(k, i, q) >= -eps for q in rem):
-                continue                             # another corner inside or on the ear
-            out.append((i, j, k))
-            rem.pop(e)
-            break
-        else:
-            out += [(rem[0], rem[t], rem[t + 1]) for t in range(1, len(rem) - 1)]
-            rem = []
-            break
-    if len(rem) == 3:
-        out.append(tuple(rem))
-    return np.array(out, dtype=np.int64).reshape(-1, 3)
 
 
 # --------------------------------------------------------------------------- PLY / GLB / glTF

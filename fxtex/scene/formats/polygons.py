@@ -14,8 +14,8 @@ onto which the polygon has the largest projected area, the least-squares plane f
 near-planar rings, and the one where its outline folds least):
 
 - one ring, strictly convex: a fan from the first corner (vectorised over all such polygons);
-- one ring, concave, at most mesh.MAX_EAR_CLIP_CORNERS corners: mesh._ear_clip, the OBJ reader's
-  ear clipping, so a polygon gives the same triangles from a city model as from an OBJ;
+- one ring, concave, at most MAX_EAR_CLIP_CORNERS corners: ``_ear_clip``, the OBJ reader's ear
+  clipping (mesh.py uses it), so a polygon gives the same triangles from a city model as from an OBJ;
 - interior rings, or more corners: mapbox_earcut (the C++ earcut of Mapbox, hole bridging by
   its eliminate-holes step; maintained, wheels for current Pythons; far faster than Python
   ear clipping, which costs corners² steps).
@@ -33,7 +33,15 @@ import numpy as np
 
 from ...errors import SceneError
 from ..topology import DEGENERATE_AREA_M2
-from .mesh import CONVEX_CORNER_FRACTION, MAX_EAR_CLIP_CORNERS, _ear_clip
+
+#: A polygon corner is strictly convex if its turn exceeds this fraction of |e1| |e2| (unitless).
+CONVEX_CORNER_FRACTION = 1e-9
+#: Largest |coordinate| of a vertex, metres: projected coordinates on Earth stay below ~2e7 m, and
+#: areas and normals of 1e300 m coordinates overflow float64.
+MAX_COORDINATE_M = 1e9
+#: Most corners of a concave polygon: ear clipping costs ~corners² Python steps (1000 corners ~0.3 s),
+#: so one hostile polygon of 100,000 corners would take hours. Convex polygons (fans) have no limit.
+MAX_EAR_CLIP_CORNERS = 1000
 
 
 def _default_describe(p: int) -> str:
@@ -186,7 +194,7 @@ def _earcut(points: np.ndarray, ring_sizes: np.ndarray, normal: np.ndarray) -> n
 
     points : (k, 3) float64 corners of all its rings (exterior first), metres relative to a point
     of the polygon; normal : its exterior ring's Newell vector (any length)."""
-    import mapbox_earcut
+    import mapbox_earcut    # on use: only polygons with holes (or huge ones) need it
 
     n = normal / np.linalg.norm(normal)
     axis = np.eye(3)[int(np.argmin(np.abs(n)))]
@@ -228,3 +236,46 @@ def non_planarity(vertices: np.ndarray, corners: np.ndarray, ring_sizes: np.ndar
     dist = np.abs(np.einsum("ij,ij->i", d, normal[corner_poly]))
     starts = np.r_[0, np.cumsum(count.astype(np.int64))[:-1]]     # corners run polygon by polygon
     return np.maximum.reduceat(dist, starts)
+
+
+def _ear_clip(points: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Ear-clipping triangulation of one planar polygon.
+
+    points : (k, 3) float64 corners in order; normal : (3,) its Newell normal (any length).
+    Returns (k-2, 3) int64 local corner indices, wound like the polygon. Falls back to a fan
+    for what remains if no ear is found (self-intersecting input)."""
+    n = normal / np.linalg.norm(normal)
+    axis = np.eye(3)[int(np.argmin(np.abs(n)))]
+    e1 = np.cross(n, axis)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    p = points - points[0]
+    xy = np.column_stack([p @ e1, p @ e2])           # counter-clockwise seen along n
+    x, y = xy[:, 0].tolist(), xy[:, 1].tolist()
+    scale = max(max(x) - min(x), max(y) - min(y)) or 1.0
+    eps = CONVEX_CORNER_FRACTION * scale * scale
+
+    def cross(i, j, k):
+        return (x[j] - x[i]) * (y[k] - y[i]) - (y[j] - y[i]) * (x[k] - x[i])
+
+    rem = list(range(len(points)))
+    out = []
+    while len(rem) > 3:
+        m = len(rem)
+        for e in range(m):
+            i, j, k = rem[e - 1], rem[e], rem[(e + 1) % m]
+            if cross(i, j, k) <= eps:
+                continue                             # reflex or collinear corner: not an ear
+            if any(q not in (i, j, k) and cross(i, j, q) >= -eps and cross(j, k, q) >= -eps
+                   and cross(k, i, q) >= -eps for q in rem):
+                continue                             # another corner inside or on the ear
+            out.append((i, j, k))
+            rem.pop(e)
+            break
+        else:
+            out += [(rem[0], rem[t], rem[t + 1]) for t in range(1, len(rem) - 1)]
+            rem = []
+            break
+    if len(rem) == 3:
+        out.append(tuple(rem))
+    return np.array(out, dtype=np.int64).reshape(-1, 3)
