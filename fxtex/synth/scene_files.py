@@ -77,7 +77,10 @@ def write_synthetic_scene(out: Path, spec: SynthSpec | None = None, overwrite: b
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
     try:
         os.chmod(tmp, 0o755)
-        _write_scene_into(tmp, spec, model_format)
+        if model_format == "obj":
+            _write_scene_into(tmp, spec)
+        else:
+            _write_scene_into(tmp, spec, model_format)
         if out.exists():
             old = out.with_name(f".{out.name}.old-{os.getpid()}")
             out.rename(old)
