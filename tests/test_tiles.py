@@ -518,6 +518,18 @@ def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray) -> None:
     assert np.abs(chroma(px) - chroma(atlas_rgb)).max() < 0.03, (chroma(px), chroma(atlas_rgb))
 
 
+def test_the_screenshot_check_refuses_blank_and_untextured_grey():
+    atlas = np.random.default_rng(1).uniform(0, 255, (1000, 3)) * [1.0, 0.8, 0.7]
+    blank = np.zeros((600, 800, 3))
+    with pytest.raises(AssertionError, match="blank"):
+        _check_textured(blank, atlas)
+    grey = blank.copy()
+    grey[100:400, 200:300] = 0.7 * 255          # two faces of an unlit grey box
+    grey[100:400, 300:420] = 0.7 * 255 * 0.8
+    with pytest.raises(AssertionError):
+        _check_textured(grey, atlas)
+
+
 def test_cesium_renders_the_demo_tiles_textured(demo_out, tmp_path):
     result, img = cesium_screenshot(demo_out / "tiles", tmp_path, "demo")
     assert result.get("error") is None, result
