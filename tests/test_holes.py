@@ -345,3 +345,37 @@ def test_a_viewer_sees_the_background_through_holes_only_under_mask(bakes, demo,
         assert len(picks["hole"]) > 50 and seen_at["hole"].mean() < 0.03    # see-through: background or beyond
     else:
         assert seen_at["hole"].mean() > 0.97                                # opaque: the policy's content
+
+
+# --------------------------------------------------------------------------- render farm
+
+
+@pytest.fixture(scope="module")
+def small_city(tmp_path_factory):
+    from fxtex.synth import SynthSpec, write_synthetic_scene
+    root = tmp_path_factory.mktemp("holes-city") / "city"
+    write_synthetic_scene(root, SynthSpec(n_buildings=3, width=400, height=300, photos_per_direction=1,
+                                          supersample=1, truth_texel_m=0.05, seed=2))
+    return root
+
+
+@pytest.mark.parametrize("policy", ["mask", "complete"])
+def test_a_synthetic_city_bakes_the_same_bytes_in_one_or_two_chunks(small_city, tmp_path, policy):
+    """The policies work per facade after the mosaic and the merge pastes each chunk's charts, so a
+    farm run's atlas, quality layer, alpha masks and model files do not depend on the chunks.
+    (Balance off: its city-wide two-phase bake is test_farm_identity's, not this one's.)"""
+    from fxtex.cli.main import main
+    outs = []
+    for n in (1, 2):
+        out = tmp_path / f"out{n}"
+        assert main(["bake", str(small_city), "-o", str(out), "--chunks", str(n), "--holes", policy,
+                     "--no-register", "--no-balance"]) in (0, 3)
+        outs.append(out)
+    names = sorted(p.name for p in outs[0].iterdir() if p.name.startswith(("model.", "atlas_")))
+    assert "atlas_0_quality.png" in names and ("atlas_0_mask.png" in names) == (policy == "mask")
+    assert names == sorted(p.name for p in outs[1].iterdir() if p.name.startswith(("model.", "atlas_")))
+    for name in names:
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
+    a, b = (json.loads((o / "report.json").read_text()) for o in outs)
+    assert a["facades"] == b["facades"] and a["holes"]["policy"] == policy
+    assert sum(e["hole_texels"] for e in a["facades"]) > 0
