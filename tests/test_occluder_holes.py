@@ -54,8 +54,9 @@ def _rejected(out, fid):
 def _scene(rng):
     """Facade 0, four photos: at A one photo shows a tree (the vote rejects it: the evidence); at B
     every photo shows the tree (the vote keeps it); at C three of four show it (the vote elects
-    it, the one wall sample is rejected). Facade 1 (same building), two photos: at D one shows it."""
-    wall = _wall(rng)
+    it, the one wall sample is rejected). Facade 1 (same building), two photos: at D one shows it.
+    The trees cover a few per cent of the building, as in a street (OCCLUDER_BASE_FACTOR)."""
+    wall = _wall(rng, 80, 120)
     shape = wall.shape[:2]
     a, b, c = _disc(shape, (12, 12), 7), _disc(shape, (26, 44), 7), _disc(shape, (28, 16), 5)
     s0 = _photos(rng, wall, 4)
@@ -156,3 +157,20 @@ def test_the_share_setting_is_checked():
     with pytest.raises(SceneError, match="consensus_occluder_share"):
         validate_settings({"consensus_occluder_share": 1.5}, lambda k: "scene.toml:3")
     assert validate_settings({"consensus_occluder_share": 0.1}, lambda k: "x").consensus_occluder_share == 0.1
+
+
+def test_a_misregistered_photo_does_not_turn_the_walls_colours_foreign(gl_clean):
+    """Photo 3 is shifted by 4 texels on a wall of strong stripes: the vote rejects it along every
+    stripe edge, wall colours and all; the marking rejects nothing more (the pool's own rate of
+    rejection raises the bar) and leaves no texel without a sample."""
+    rng = np.random.default_rng(5)
+    h, w = 60, 90
+    xx = np.mgrid[0:h, 0:w + 8][1]
+    wall = np.where(((xx // 6) % 2)[..., None] == 1, [200.0, 190.0, 170.0], [60.0, 60.0, 70.0])
+    stack = _photos(rng, wall[:, 4:4 + w], 4)
+    stack[3, ..., :3] = _photos(rng, wall[:, 0:w], 1)[0, ..., :3]
+    mask = np.ones((h, w), bool)
+    off = consensus_samples(gl_clean, _samples({0: stack}), {0: mask}, OFF)
+    on = consensus_samples(gl_clean, _samples({0: stack}), {0: mask}, ON)
+    assert _rejected(off, 0)[3].mean() > 0.3
+    np.testing.assert_array_equal(_rejected(on, 0), _rejected(off, 0))

@@ -43,8 +43,9 @@ whole buildings, so a chunk decides as the whole city), after the vote:
    summed over the 3 x 3 x 3 bins around it; a colour's occluder share is O / (O + W) where that O
    holds at least OCCLUDER_MIN_EVIDENCE samples, else 0 (``occluder_share_table``);
 7. a usable sample is foreign where the mean of its colour's share over the 3 x 3 texels around
-   (where the same sample is usable) exceeds ``settings.consensus_occluder_share``: wall colours
-   are rejected once in hundreds of samples (edges), foliage once in a few;
+   (where the same sample is usable) exceeds ``settings.consensus_occluder_share`` and
+   OCCLUDER_BASE_FACTOR times the pool's share over all colours: wall colours are rejected once in
+   hundreds of samples (edges), foliage once in a few;
 8. foreign samples are rejected (STATUS_REJECTED) at every texel, whatever the count; where every
    sample the vote kept is foreign (the occluder won the vote), the non-foreign samples it rejected
    there are restored. A texel left with no usable sample is a hole for the hole policy: "unseen
@@ -94,6 +95,10 @@ N_LAB_BINS = _L_BINS * _AB_BINS * _AB_BINS
 #: rejected samples a colour's 3 x 3 x 3 bins must hold before the colour may be an occluder's
 #: (a few stray rejections at edges do not make a wall colour foreign)
 OCCLUDER_MIN_EVIDENCE = 10
+#: a colour is foreign only where its share also exceeds this many times the pool's share of
+#: rejected samples over all colours: where the vote rejects many samples of every colour (photos
+#: misregistered: edges disagree everywhere) the wall's colours do not turn foreign
+OCCLUDER_BASE_FACTOR = 8.0
 
 #: CIELAB white point (D65, 2 degrees) and the sRGB -> XYZ matrix (IEC 61966-2-1)
 LAB_WHITE_D65 = np.array([0.95047, 1.0, 1.08883])
@@ -601,8 +606,10 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
             acc[0] += o
             acc[1] += w
         shares = {key: occluder_share_table(o, w) for key, (o, w) in hists.items()}
+        limits = {key: max(share_max, OCCLUDER_BASE_FACTOR * o.sum() / max(o.sum() + w.sum(), 1))
+                  for key, (o, w) in hists.items()}
         # the final rejections replace the vote's (those the occluder won are not applied)
-        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], share_max,
+        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], limits[pool_of(fid)],
                                            bins=bins.pop(fid))[0]
                    for fid, stack in stacks.items()}
     rejected = considered = 0
