@@ -587,8 +587,8 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
                       for b in result.scene.buildings],
         "files": files,
         "holes": {"policy": result.settings.holes,      # what the model shows where no photo saw (issue 15)
-                  "colour": [int(c) for c in result.settings.hole_colour.split(",")] if result.settings.hole_colour
-                  else None},
+                  "colour": [int(c) for c in result.settings.hole_colour.split(",")]
+                  if result.settings.holes == "colour" and result.settings.hole_colour else None},
         "totals": {"facades": len(baked), "facades_in_scene": len(facades), "texels": int(texels),
                    "covered_texels": int(covered), "coverage": covered / texels if texels else 0.0,
                    "photos": len(photo_reports), "atlas_pages": len(lay.page_sizes)},
