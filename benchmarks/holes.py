@@ -122,6 +122,12 @@ def main() -> None:
           f"colour {np.median(e['colour']):.1f}, complete {np.median(e['complete']):.1f}")
     print(f"complete below fill and colour: {wins.sum()}/{len(rows)} facades ({wins.mean():.0%}); "
           f"walls {wins[walls].sum()}/{walls.sum()}, roofs {wins[~walls].sum()}/{(~walls).sum()}")
+    for kind, sel in (("walls", walls), ("roofs", ~walls)):
+        if sel.any():
+            print(f"{kind}: median fill {np.median(e['fill'][sel]):.1f}, colour {np.median(e['colour'][sel]):.1f}, "
+                  f"complete {np.median(e['complete'][sel]):.1f}; complete = fill (no period or offset found) on "
+                  f"{(e['complete'][sel] == e['fill'][sel]).sum()}, worse than fill on "
+                  f"{(e['complete'][sel] > e['fill'][sel]).sum()} of {sel.sum()}")
     print(f"complete below fill: {(e['complete'] < e['fill']).mean():.0%}, below colour: "
           f"{(e['complete'] < e['colour']).mean():.0%}; fill below colour: {(e['fill'] < e['colour']).mean():.0%}")
     secs = np.array([r["seconds"] for r in rows])
