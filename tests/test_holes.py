@@ -379,3 +379,12 @@ def test_a_synthetic_city_bakes_the_same_bytes_in_one_or_two_chunks(small_city, 
     a, b = (json.loads((o / "report.json").read_text()) for o in outs)
     assert a["facades"] == b["facades"] and a["holes"]["policy"] == policy
     assert sum(e["hole_texels"] for e in a["facades"]) > 0
+
+
+def test_report_names_the_policy_and_a_given_colour(bakes):
+    from fxtex.output.export import report
+    result = bakes["colour"][0]
+    given = replace(result, settings=replace(result.settings, holes="colour", hole_colour="10,20,30"))
+    assert report(given)["holes"] == {"policy": "colour", "colour": [10, 20, 30]}
+    other = replace(result, settings=replace(result.settings, holes="mask", hole_colour="10,20,30"))
+    assert report(other)["holes"] == {"policy": "mask", "colour": None}
