@@ -504,11 +504,17 @@ def cesium_screenshot(tiles: Path, tmp_path: Path, name: str) -> tuple[dict, np.
     return result, np.asarray(Image.open(shot).convert("RGB"), np.float64)
 
 
-def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray) -> None:
-    """The buildings are there (not blank), textured (colour varies inside them; not the untextured
+def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray, min_share: float = 0.03, blobs: int = 1) -> None:
+    """The buildings are there (not blank: ``min_share`` of the pixels at least, in ``blobs``
+    separate groups of 50 pixels or more), textured (colour varies inside them; not the untextured
     grey), with the atlas's colours (mean chromaticity)."""
+    from scipy import ndimage
+
     mask = img.max(axis=2) > 10
-    assert mask.mean() > 0.03, f"screenshot nearly blank ({mask.mean():.3%} non-black)"
+    assert mask.mean() > min_share, f"screenshot nearly blank ({mask.mean():.3%} non-black)"
+    labels, n = ndimage.label(mask)
+    sizes = np.bincount(labels.ravel())[1:]
+    assert (sizes >= 50).sum() >= blobs, f"{(sizes >= 50).sum()} buildings seen, expected {blobs}"
     px = img[mask]
     lum = px @ [0.299, 0.587, 0.114]
     assert lum.std() > 15, f"no texture detail inside the buildings (luminance std {lum.std():.1f})"
@@ -550,5 +556,13 @@ def test_cesium_renders_the_zurich_tiles_textured(zurich_out, tmp_path):
     report = json.loads((zurich_out / "report.json").read_text())
     atlas = np.concatenate([np.asarray(Image.open(zurich_out / a["file"]), np.float64).reshape(-1, 4)
                             for a in report["files"]["atlas"]])
-    _check_textured(img, atlas[atlas[:, 3] > 0][:, :3])
-    assert len(leaves(tileset["root"])) >= 1
+    # the block's houses are about 10 m wide and 130 m apart: each is a small blob of the view
+    _check_textured(img, atlas[atlas[:, 3] > 0][:, :3], min_share=0.002,
+                    blobs=len(zurich_block_objects(zurich_out)))
+    assert len(leaves(tileset["root"])) == 2
+
+
+def zurich_block_objects(out: Path) -> list[dict]:
+    """The Building objects of the bake's Zurich block (its scene's copy of the file)."""
+    doc = json.loads((out.parent / "scene" / "zurich_block.city.json").read_text())
+    return [o for o in doc["CityObjects"].values() if o["type"] == "Building"]
