@@ -281,7 +281,8 @@ def test_round_trip_keeps_surfaces_ids_geometry_and_texture_coordinates(tmp_path
     member = "core:appearanceMember" if version == "3.0" else "app:appearanceMember"
     text, n = re.subn(rf"<{member} .*?</{member}>\n", "", text, flags=re.DOTALL)
     assert n == 1
-    inserted = set(model.document.generated_polygon_ids.values()) | set(model.document.generated_ring_ids.values())
+    inserted = set(model.document.generated_polygon_ids.values()) | {
+        f"{s.id}_ring{j}" for b in model.buildings for s in b.surfaces for j in range(4)}
     text = re.sub(r' gml:id="([^"]*)"', lambda m: "" if m.group(1) in inserted else m.group(0), text)
     assert text == src.read_text(encoding="utf-8")
 

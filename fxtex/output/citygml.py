@@ -38,6 +38,7 @@ from ..scene.formats.citygml_model import (
     CORE_NS,
     GML_NAMESPACES,
     open_source,
+    ring_id,
 )
 from .texcoords import SurfaceTexcoords
 
@@ -107,12 +108,12 @@ def polygon_texcoords(result: BakeResult) -> dict[str, tuple[int, list[tuple[str
             page, uv = got
             parts = []
             k = 0
-            for r in range(r0, r0 + nr):
+            for j, r in enumerate(range(r0, r0 + nr)):
                 n = int(rings.ring_sizes[r])
                 ring_uv = uv[k:k + n]
                 if rings.ring_closed[r]:
                     ring_uv = np.vstack([ring_uv, ring_uv[:1]])
-                parts.append((rings.ring_ids[r], ring_uv))
+                parts.append((rings.ring_ids[r] or ring_id(sid, j), ring_uv))
                 k += n
             out[sid] = (page, parts)
     return out
@@ -266,10 +267,9 @@ class _Copier:
         elif uri in GML_NAMESPACES and local == "LinearRing" and self.polygon is not None:
             pid, j = self.polygon[0], self.polygon[1]
             self.polygon[1] += 1
-            if pid in self.textures and self._gml_id(attrs, scope) is None:
-                rid = self.doc.generated_ring_ids.get((pid, j))
-                if rid is not None:
-                    self._insert_id(at, name, rid, scope, uri)
+            rings = self.textures.get(pid)
+            if rings is not None and j < len(rings[1]) and self._gml_id(attrs, scope) is None:
+                self._insert_id(at, name, rings[1][j][0], scope, uri)        # the reader's ring_id(pid, j)
 
     def end(self, name: str) -> None:
         at = self.parser.CurrentByteIndex

@@ -57,6 +57,7 @@ from .citygml_model import (
     object_attributes,
     open_source,
     parse_crs,
+    ring_id,
 )
 from .citymodel import CityModel, CityObjectInfo, make_buildings
 
@@ -91,7 +92,7 @@ def read_citygml(path: str | Path, lod: str | int | None = None) -> CityModel:
         raise SceneError(f"{path}: no building has LOD {want} geometry (LODs found: {found})" if want is not None
                          else f"{path}: no building has surface geometry")
     doc = CityGMLDocument(path, reader.version, reader.gzip, st.st_size, st.st_mtime_ns, reader.rings,
-                          reader.gen_poly, reader.gen_ring)
+                          reader.gen_poly)
     stats = dict(reader.stats)
     stats.update({
         "city_objects": sum(reader.by_type.values()),
@@ -168,7 +169,6 @@ class _Reader:
         self.buildings: list[Building] = []
         self.rings: list[PolygonRings] = []
         self.gen_poly: dict[tuple[int, int], str] = {}
-        self.gen_ring: dict[tuple[str, int], str] = {}
         self.lods_found: dict[str, int] = {}
         self.lods_used: dict[str, int] = {}
         self.batch: list[tuple] = []
@@ -368,11 +368,7 @@ class _Reader:
                         raise SceneError(f"{self.path}:{r.sourceline}: polygon {pid}: a gml:{local_name(r.tag)} boundary "
                                          "is not supported (expected gml:LinearRing)")
                     continue
-                j = len(rings)
-                rid = gml_id(r)
-                if rid is None:
-                    rid = f"{pid}_ring{j}"
-                    self.gen_ring[(pid, j)] = rid
+                rid = gml_id(r)                        # None: ring_id(pid, j), made when needed
                 first = next((c for c in r if isinstance(c.tag, str)), r)     # the coordinates' line
                 rings.append((rid, first.sourceline, self._positions(r, pid)))
         if not rings:
@@ -407,7 +403,7 @@ class _Reader:
 
     # ------------------------------------------------------------------ second pass and building
     def resolve_pending(self) -> None:
-        wanted = {p.ref for *_, polys in self.objects for p in polys if isinstance(p, _Pending)}
+        wanted = {p.ref for o in self.objects if o is not None for p in o[4] if isinstance(p, _Pending)}
         if not wanted:
             return
         found: dict[str, tuple] = {}
@@ -420,9 +416,10 @@ class _Reader:
                     found[gid] = (el.sourceline, self._rings(el, gid))
                 if next(el.iterancestors(*POLYGON_TAGS), None) is None:
                     _release(el)
-        for i, (oid, _, _, _, polys) in enumerate(self.objects):
-            if not any(isinstance(p, _Pending) for p in polys):
+        for i, o in enumerate(self.objects):
+            if o is None or not any(isinstance(p, _Pending) for p in o[4]):
                 continue
+            oid, polys = o[0], o[4]
             for j, p in enumerate(polys):
                 if isinstance(p, _Pending):
                     if p.ref not in found:
@@ -465,19 +462,21 @@ class _Reader:
                 poly_lines.append(p.line)
                 poly_obj.append(k)
                 surfaces.append(SourceSurface(p.id, p.semantic, p.semantic_id))
-                for rid, rline, t in p.rings:
+                for j, (rid, rline, t) in enumerate(p.rings):
                     tokens += t
                     sizes.append(len(t) // 3)
                     ring_ids.append(rid)
-                    ring_lines.append(rline)
+                    ring_lines.append((rline, p.id, j))
         try:
             P = np.array(tokens, dtype=np.float64).reshape(-1, 3)
         except ValueError:
-            for rid, rline, t in (r for _, polys in batch for p in polys for r in p.rings):
-                try:
-                    np.array(t, dtype=np.float64)
-                except ValueError:
-                    raise SceneError(f"{path}:{rline}: ring {rid}: not a number in its coordinates") from None
+            for p in (p for _, polys in batch for p in polys):
+                for j, (rid, rline, t) in enumerate(p.rings):
+                    try:
+                        np.array(t, dtype=np.float64)
+                    except ValueError:
+                        raise SceneError(f"{path}:{rline}: ring {rid or ring_id(p.id, j)}: not a number in its "
+                                         "coordinates") from None
             raise
         del tokens
         sizes = np.array(sizes, np.int64)
@@ -487,7 +486,8 @@ class _Reader:
         if not np.isfinite(P).all() or (len(P) and np.abs(P).max() > MAX_COORDINATE_M):
             bad = int(np.flatnonzero(~(np.abs(P) <= MAX_COORDINATE_M).all(axis=1))[0])
             r = int(np.searchsorted(np.cumsum(sizes), bad, side="right"))
-            raise SceneError(f"{path}:{ring_lines[r]}: ring {ring_ids[r]}: coordinate not finite or beyond "
+            raise SceneError(f"{path}:{ring_lines[r][0]}: ring {ring_ids[r] or ring_id(*ring_lines[r][1:])}: "
+                             "coordinate not finite or beyond "
                              f"+-{MAX_COORDINATE_M:g} m")
         start = np.r_[0, np.cumsum(sizes)[:-1]].astype(np.int64)
         last = start + sizes - 1
@@ -499,7 +499,8 @@ class _Reader:
         if len(short):
             r = int(short[0])
             oid = self.objects[batch[int(ring_obj[r])][0]][0]
-            raise SceneError(f"{path}:{ring_lines[r]}: ring {ring_ids[r]} of building {oid} has {int(open_sizes[r])} "
+            raise SceneError(f"{path}:{ring_lines[r][0]}: ring {ring_ids[r] or ring_id(*ring_lines[r][1:])} of building "
+                             f"{oid} has {int(open_sizes[r])} "
                              "distinct points (need at least 3)")
         keep = np.ones(len(P), bool)
         keep[last[closed]] = False
@@ -553,6 +554,7 @@ class _Reader:
                                              poly_rings[pstart[k]:pstart[k + 1]], ring_ids[r0:r1], closed[r0:r1])
             else:
                 self.buildings[i] = False                  # every polygon degenerate: no triangles
+            self.objects[i] = None                         # done: its id and attributes are in the building
 
     def _add_stats(self, stats: dict) -> None:
         t = self.stats

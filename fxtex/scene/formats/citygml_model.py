@@ -59,13 +59,13 @@ class PolygonRings:
     triangle, only on degenerate polygons; rings open: a ring's closing point, equal to its
     first, is not repeated); ring_sizes (R,) points per ring; poly_rings (P,)
     rings per polygon (exterior first), P = len(Building.surfaces); ring_ids (R,) each ring's
-    gml:id (generated where the file has none); ring_closed (R,) bool: the file repeats the first
+    gml:id, None where the file has none (its id is then ``ring_id(polygon id, j)``); ring_closed (R,) bool: the file repeats the first
     point at the end (the texture coordinates then repeat it too)."""
 
     corners: np.ndarray
     ring_sizes: np.ndarray
     poly_rings: np.ndarray
-    ring_ids: list[str]
+    ring_ids: list[str | None]
     ring_closed: np.ndarray
 
 
@@ -76,7 +76,7 @@ class CityGMLDocument:
 
     generated_polygon_ids : {(object ordinal, k): id} for the k-th polygon without gml:id of the
         object (Building/BuildingPart start tags counted in document order from 0) that was read;
-    generated_ring_ids : {(polygon id, j): id} for the j-th ring of a polygon, without gml:id."""
+    (a ring without gml:id is ``ring_id(polygon id, j)``, made where needed: not stored)."""
 
     path: Path
     version: str
@@ -85,12 +85,16 @@ class CityGMLDocument:
     mtime_ns: int
     rings: list[PolygonRings] = field(default_factory=list)
     generated_polygon_ids: dict[tuple[int, int], str] = field(default_factory=dict)
-    generated_ring_ids: dict[tuple[str, int], str] = field(default_factory=dict)
 
     def polygons(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(corners, ring_sizes, poly_rings) of building i (fxtex.scene.formats.polygons layout)."""
         r = self.rings[i]
         return r.corners, r.ring_sizes, r.poly_rings
+
+
+def ring_id(polygon_id: str, j: int) -> str:
+    """The id of ring j (0 exterior, then the interiors) of a polygon, where the file gives none."""
+    return f"{polygon_id}_ring{j}"
 
 
 def open_source(path: Path):
