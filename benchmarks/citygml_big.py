@@ -1,6 +1,6 @@
 """A 1 GB-class CityGML 2.0 file read in bounded memory (issue 13): peak RSS and time of read_citygml.
 
-    .venv/bin/python benchmarks/citygml_big.py [--mb 1000] [--dir /tmp] [--keep]
+    .venv/bin/python benchmarks/citygml_big.py [--mb 1000] [--dir /tmp] [--keep] [--copy]
 
 Writes a synthetic city (gabled houses on a grid at UTM-like coordinates: 5 walls with the gable
 ends as pentagons, 2 roof planes, a ground polygon; polygons with gml:id, rings without; an
@@ -85,16 +85,30 @@ def write_city(path: Path, megabytes: float) -> int:
     return n
 
 
-def _child(path: str) -> None:
+def _child(path: str, copy: bool) -> None:
     from fxtex.scene.formats.citygml import read_citygml
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     model = read_citygml(path)
-    dt = time.perf_counter() - t
+    dt, dc = time.perf_counter() - t, time.process_time() - c
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     s = model.stats
     print(f"read_citygml: {len(model.buildings):,} buildings, {s['polygons']:,} polygons, "
-          f"{s['vertices']:,} vertices in {dt:.1f} s; peak RSS {peak_mb:,.0f} MB")
+          f"{s['vertices']:,} vertices in {dt:.1f} s (CPU {dc:.1f} s, load average {os.getloadavg()[0]:.1f}); "
+          f"peak RSS {peak_mb:,.0f} MB ({peak_mb * 1024 / len(model.buildings):.1f} kB per building)")
+    if copy:
+        # the writer's stream copy of the whole file (every polygon named, no texture: no bake here)
+        from fxtex.output.citygml import _Copier, appearance_text
+
+        out = Path(path).with_suffix(".copy.gml")
+        t, c = time.perf_counter(), time.process_time()
+        with out.open("wb") as dst:
+            _Copier(model.document, {}, appearance_text(model.version, "fxtex", [], {}), dst).run()
+        dt, dc = time.perf_counter() - t, time.process_time() - c
+        grew = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 - peak_mb
+        print(f"writer stream copy: {out.stat().st_size / 1e6:,.0f} MB in {dt:.1f} s (CPU {dc:.1f} s); "
+              f"peak RSS grew by {grew:,.0f} MB")
+        out.unlink()
 
 
 def main() -> None:
@@ -102,17 +116,19 @@ def main() -> None:
     ap.add_argument("--mb", type=float, default=1000.0, help="file size in MB (default 1000)")
     ap.add_argument("--dir", default="/tmp", help="where the file is written (default /tmp)")
     ap.add_argument("--keep", action="store_true", help="keep the file")
+    ap.add_argument("--copy", action="store_true", help="also time the writer's stream copy of the file")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        _child(args.child)
+        _child(args.child, args.copy)
         return
     path = Path(args.dir) / f"fxtex_citygml_big_{int(args.mb)}mb.gml"
     t = time.perf_counter()
     n = write_city(path, args.mb)
     print(f"wrote {path}: {path.stat().st_size / 1e6:,.0f} MB, {n:,} buildings in {time.perf_counter() - t:.0f} s")
     try:
-        subprocess.run([sys.executable, __file__, "--child", str(path)], check=True, env={**os.environ})
+        subprocess.run([sys.executable, __file__, "--child", str(path)] + (["--copy"] if args.copy else []),
+                       check=True, env={**os.environ})
     finally:
         if not args.keep:
             path.unlink()
