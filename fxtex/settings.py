@@ -198,8 +198,8 @@ class BakeSettings:
 
     # Registration (issue 12): each photo's exterior orientation refined against the model before the bake
     register: bool = _knob(True, "refine each photo's orientation against the model's edges before the bake (fxtex.registration)")
-    # caps at 3 sigma of the issue's harder case (1 m / 0.1 deg per axis); 2 m / 0.3 deg refused 2 of 8 photos there
-    register_max_shift_m: float = _knob(3.0, "a refinement moving the perspective centre further is refused (published kept)")
+    # caps at 4 sigma of the issue's harder case (1 m / 0.1 deg per axis); 2 m / 0.3 deg refused 2 of 8 photos there
+    register_max_shift_m: float = _knob(4.0, "a refinement moving the perspective centre further is refused (published kept)")
     register_max_rotation_deg: float = _knob(0.5, "a refinement turning the camera further is refused (published kept)")
     register_edge_spacing_px: float = _knob(6.0, "pixels between the model-edge points matched to the photo's edges")
     register_max_iterations: int = _knob(20, "Gauss-Newton iterations per pyramid level (most photos need 3-8)")
