@@ -57,13 +57,20 @@ SIDE_OFFSET = 1.5
 HIDE_TOLERANCE_M = 0.3
 #: gradient peaks: at least this many grey levels per pixel and this share of the profile's largest
 MIN_GRADIENT = 3.0
-PEAK_SHARE = 0.5
+PEAK_SHARE = 0.25
 #: an edge's points take only peaks of the edge's polarity (image.edge_offsets)
 POLARITY = True
 REVOTE = True
 #: Tukey's constant (times the robust sigma) and the sigma's floor, pixels of the level
 TUKEY_C = 4.685
 MIN_SIGMA = 0.5
+#: edge-level weights (_edge_weights): constant EDGE_C x the median edge offset, >= EDGE_C_MIN level px
+EDGE_WEIGHTS = True
+#: ... on the levels up to this one (coarser levels only need to come within reach)
+EDGE_MAX_LEVEL = 0
+POLISH = True
+EDGE_C = 3.0
+EDGE_C_MIN = 0.65
 #: the fit has converged when the last step moved the points by less than this (median, pixels of level 0)
 CONVERGED_PX = 0.02
 #: ... on the coarser levels, pixels of the level (they only need to bring it within reach of the next)
@@ -77,8 +84,12 @@ PRIOR_ROTATION_RAD = np.radians(1.0)
 #: the safety cost: Tukey's rho of the finest level's normal distances with this constant,
 #: pixels of the photo (an unmatched point costs the most)
 SAFETY_C_PX = 3.0
+#: ... per edge (_edge_cost): Tukey's constant for an edge's mean normal distance, pixels
+SAFETY_EDGE_C_PX = 1.0
 #: ... and the refinement is kept only when it lowers that cost by at least this share
-MIN_GAIN = 0.10
+MIN_GAIN = 0.0
+#: ... and moves the model's edge points by at least this much (median, pixels)
+MIN_MOVE_PX = 0.25
 
 
 def register(scene: Scene, settings: BakeSettings | None = None, *, progress: Progress | None = None,
@@ -270,6 +281,41 @@ def _tukey_weights(res: np.ndarray, sigma_floor: float) -> tuple[np.ndarray, flo
     return w, sigma
 
 
+def _edge_weights(res: np.ndarray, w: np.ndarray, edge: np.ndarray, s: int, adaptive: bool = True) -> np.ndarray:
+    """(m,) Tukey weights of each point's model edge by the edge's mean residual: an edge whose
+    every point sits at one offset from the image line (a coping band as bright as the wall below
+    it: the image's edge is the band's inner side, 1-2 px inside the roof) is a wrong match as a
+    whole, yet its points agree, so the per-point weights keep it and it pulls the pose. The
+    constant is EDGE_C x the median edge offset, at least EDGE_C_MIN level pixels: far from the
+    solution every edge is off and none is singled out."""
+    r = np.where(w > 0, res, 0.0)
+    sw = np.bincount(edge, weights=w)
+    mean = np.bincount(edge, weights=w * r) / np.maximum(sw, 1e-12)
+    have = sw > 0
+    if not have.any():
+        return np.ones_like(w)
+    c = max(EDGE_C * float(np.median(np.abs(mean[have]))) if adaptive else 0.0, EDGE_C_MIN * s)
+    we = np.where(np.abs(mean) < c, (1 - (mean / c) ** 2) ** 2, 0.0)
+    return we[edge]
+
+
+def _edge_cost(res: np.ndarray, edge: np.ndarray) -> float:
+    """The safety cost, per model edge: Tukey's rho (constant SAFETY_EDGE_C_PX) of the mean normal
+    distance of the edge's points within SAFETY_C_PX, weighted by its points; an edge with fewer
+    than 3 such points costs the most. Per edge, not per point: a pose that moves every edge by
+    half a pixel to put a few wrong edges (copings) nearer their image lines must cost more than
+    the pose that fits the many right ones exactly, which per-point costs do not see (their
+    rho barely grows over half a pixel)."""
+    ok = np.isfinite(res) & (np.abs(np.nan_to_num(res)) < SAFETY_C_PX)
+    r = np.where(ok, res, 0.0)
+    n = np.bincount(edge, weights=ok.astype(np.float64))
+    total = np.bincount(edge).astype(np.float64)
+    mean = np.bincount(edge, weights=r) / np.maximum(n, 1)
+    c = SAFETY_EDGE_C_PX
+    rho = np.where((n >= 3) & (np.abs(mean) < c), 1 - (1 - (np.minimum(np.abs(mean), c) / c) ** 2) ** 3, 1.0)
+    return float((rho * total).sum() / max(total.sum(), 1.0))
+
+
 def _safety_cost(res: np.ndarray) -> float:
     """Mean Tukey rho (pixels^2) with constant SAFETY_C_PX; an unmatched point costs c^2 / 6."""
     c = SAFETY_C_PX
@@ -293,10 +339,13 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     pts_all = _visible_points(edges, settings, cal, C, M, gl, mesh, renderers, origin)
     uv_seen = project_jacobian(pts_all.points, cal, C, M)[0]
     polarity = None
-    for L in range(LEVELS - 1, -1, -1):
+    # the finest level twice: the second pass ("polish") with the edge weights' constant fixed
+    # at EDGE_C_MIN, once the pose is near enough for the wrong edges to stand out
+    stages = [(L, False) for L in range(LEVELS - 1, -1, -1)] + ([(0, True)] if POLISH else [])
+    for L, polish in stages:
         s = 2 ** L
         level = _Level(pyr[L], s)
-        if L == 0:
+        if L == 0 and not polish:
             moved = np.nanmedian(np.linalg.norm(project_jacobian(pts_all.points, cal, C, M)[0] - uv_seen, axis=1))
             if moved > REVISIT_PX:       # visibility of the finest level at the pose reached
                 pts_all = _visible_points(edges, settings, cal, C, M, gl, mesh, renderers, origin)
@@ -310,6 +359,8 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
             iterations += 1
             res, Jn, polarity = _match(level, pts, cal, C, M, None if REVOTE else polarity)
             w, sigma = _tukey_weights(res, MIN_SIGMA * s)
+            if EDGE_WEIGHTS and L <= EDGE_MAX_LEVEL:
+                w = w * _edge_weights(res, w, pts.edge, s, adaptive=not polish)
             if (w > 0).sum() < MIN_POINTS:
                 break
             r = np.where(w > 0, res, 0.0)
@@ -338,7 +389,7 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     level0 = _Level(pyr[0], 1)
     res_after, _, _ = _match(level0, pts, cal, C, M, polarity)
     res_before, _, _ = _match(level0, pts, cal, C0, M0, polarity)
-    cost_after, cost_before = _safety_cost(res_after), _safety_cost(res_before)
+    cost_after, cost_before = _edge_cost(res_after, pts.edge), _edge_cost(res_before, pts.edge)
     log.debug("%s cost %.4f -> %.4f", photo.id, cost_before, cost_after)
     before = _median_abs(res_before)
     after = _median_abs(res_after)
@@ -353,9 +404,13 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
         return _refused(photo, f"correction {angle:.3f} deg over the cap {settings.register_max_rotation_deg:g} deg",
                         before, after, iterations, refined)
     if not cost_after < (1.0 - MIN_GAIN) * cost_before:
-        # an exact orientation moves by the fit's own bias (0.1-0.3 px on synthetic cities) for a
-        # gain of 0-9 % (M scene of benchmarks/bake.py); a pixel of error costs 30 % and more
-        return _refused(photo, f"no significantly lower cost ({cost_before:.3f} -> {cost_after:.3f})",
+        return _refused(photo, f"no lower cost ({cost_before:.3f} -> {cost_after:.3f})", before, after, iterations, refined)
+    move = float(np.nanmedian(np.linalg.norm(project_jacobian(pts.points, cal, C, M)[0]
+                                             - project_jacobian(pts.points, cal, C0, M0)[0], axis=1)))
+    if move < MIN_MOVE_PX:
+        # an exact orientation moves by the fit's own bias (measured <= 0.17 px on the synthetic
+        # cities): a correction that small is not told apart from it, and not needed
+        return _refused(photo, f"correction of {move:.2f} px, under {MIN_MOVE_PX:g} px: published kept",
                         before, after, iterations, refined)
     d_pos, d_ang = _corrections(ext0, refined)
     return PhotoRegistration(photo.id, ext0, refined, d_pos, d_ang, before, after, True, "", iterations)
