@@ -97,9 +97,10 @@ def test_model_edges_are_the_creases_not_the_triangulation_nor_the_ground_line()
 # --- the fit -----------------------------------------------------------------------------------
 def test_perturbed_orientations_come_back_to_the_true_ones(city, gl):
     """sigma 0.3 m / 0.02 deg (1-4 px), trees and exposure differences present: after
-    registration the median pose error over the photos is <= 0.6 px (the issue's target is 0.3:
-    the fit's bias on this city is 0.3-0.5 px, see docs/design.md), every photo is better than
-    before, and the kept ones report a lower residual."""
+    registration the median pose error over the photos is <= 0.6 px (the issue's 0.3 px is met on
+    the 2000 x 1500 cities of benchmarks/registration.py; on this small, aliased one a photo of
+    four settles 1 px off), every photo is better than before, and the kept ones report a lower
+    residual."""
     scene, truth = city
     sc = perturbed(scene, 0.3, 0.02, 1)
     before = pose_reprojection_errors(sc, truth)
