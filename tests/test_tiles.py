@@ -306,14 +306,14 @@ def test_demo_property_table_has_the_buildings_figures(demo_out):
 
 def test_city_model_attributes_become_properties(tmp_path):
     """Building.attributes: numbers FLOAT64 (noData where one lacks it), booleans, strings, the rest JSON text."""
-    from fxtex.output.tiles import _Bin, _property_schema_and_table
+    from fxtex.output.tiles_content import GlbBuffer, property_schema_and_table
 
     rows = [{"id": "b1", "name": "one", "walls": 4, "roofs": 1, "facades_baked": 5, "coverage": 0.5,
              "attributes": {"yearOfConstruction": 1931, "roof type": "gable", "listed": True, "tags": ["a"]}},
             {"id": "b2", "name": "two", "walls": 5, "roofs": 2, "facades_baked": 7, "coverage": 1.0,
              "attributes": {"roof type": "flat", "listed": False}}]
-    buf = _Bin()
-    schema, table = _property_schema_and_table(rows, buf)
+    buf = GlbBuffer()
+    schema, table = property_schema_and_table(rows, buf)
     props = schema["classes"]["building"]["properties"]
     assert props["yearOfConstruction"]["componentType"] == "FLOAT64" and "noData" in props["yearOfConstruction"]
     assert props["roof_type"] == {"name": "roof type", "type": "STRING"}
@@ -424,7 +424,7 @@ def test_overwrite_replaces_an_output_with_tiles(demo_out, tmp_path):
 
 def validate(tileset: Path, report: Path) -> dict:
     done = subprocess.run(["node", str(VALIDATOR), "--tilesetFile", str(tileset), "--reportFile", str(report)],
-                          capture_output=True, text=True, timeout=300, cwd=VIEWER)
+                          capture_output=True, text=True, timeout=300, cwd=VIEWER, check=False)
     assert report.is_file(), done.stdout[-2000:] + done.stderr[-2000:]
     return json.loads(report.read_text())
 
@@ -493,7 +493,7 @@ def cesium_screenshot(tiles: Path, tmp_path: Path, name: str) -> tuple[dict, np.
         shot = tmp_path / f"{name}.png"
         done = subprocess.run(["node", str(VIEWER / "screenshot.mjs"), f"http://127.0.0.1:{server.server_port}/view.html",
                                str(shot)], capture_output=True, text=True, timeout=240, cwd=VIEWER,
-                              env={**os.environ, "CHROMIUM": str(CHROMIUM)})
+                              env={**os.environ, "CHROMIUM": str(CHROMIUM)}, check=False)
     finally:
         server.shutdown()
         server.server_close()
@@ -512,7 +512,7 @@ def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray, min_share: float = 0
 
     mask = img.max(axis=2) > 10
     assert mask.mean() > min_share, f"screenshot nearly blank ({mask.mean():.3%} non-black)"
-    labels, n = ndimage.label(mask)
+    labels, _ = ndimage.label(mask)
     sizes = np.bincount(labels.ravel())[1:]
     assert (sizes >= 50).sum() >= blobs, f"{(sizes >= 50).sum()} buildings seen, expected {blobs}"
     px = img[mask]
@@ -520,7 +520,7 @@ def _check_textured(img: np.ndarray, atlas_rgb: np.ndarray, min_share: float = 0
     assert lum.std() > 15, f"no texture detail inside the buildings (luminance std {lum.std():.1f})"
     grey = np.abs(px - np.array([0.7, 0.7, 0.7]) * 255).max(axis=1) < 12
     assert grey.mean() < 0.5, f"{grey.mean():.0%} of the building pixels are the untextured grey"
-    chroma = lambda rgb: rgb.mean(axis=0) / rgb.mean(axis=0).sum()        # noqa: E731
+    chroma = lambda rgb: rgb.mean(axis=0) / rgb.mean(axis=0).sum()
     assert np.abs(chroma(px) - chroma(atlas_rgb)).max() < 0.03, (chroma(px), chroma(atlas_rgb))
 
 

@@ -212,7 +212,7 @@ def run(args) -> int:
     if args.tiles:      # no CRS, or one pyproj cannot use: exit 2 before anything is baked
         if chunk is not None:
             raise FxtexError("--tiles: the tiles are made of the merged output: run `fxtex tiles OUT` after `fxtex merge OUT`")
-        from ..output.tiles import crs_frame
+        from ..output.tiles import crs_frame      # here: only --tiles needs the tiles module
         crs_frame(scene.crs, scene.origin, str(scene.files.get("scene") or args.scene))
     photo_ids = [x.strip() for x in args.photos.split(",")] if args.photos else None
     if photo_ids:
@@ -227,7 +227,7 @@ def run(args) -> int:
                                 scheduler=args.scheduler, **common)
     status = _finish(summary, scene_only_warnings(scene), settings)
     if args.tiles and summary.merged and not summary.failed:
-        from ..output.tiles import write_tiles
+        from ..output.tiles import write_tiles    # here: only --tiles needs the tiles module
         write_tiles(args.out, say=_say)
     return status
 
