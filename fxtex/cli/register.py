@@ -46,8 +46,9 @@ def _num(x, spec: str) -> str:
 
 def format_registration(result) -> list[str]:
     """The table ``fxtex register`` prints: a header, then one line per photo."""
-    lines = ["photo                        dX m     dY m     dZ m  domega deg  dphi deg  dkappa deg  "
-             "residual px before -> after  kept"]
+    header = ("photo                        dX m     dY m     dZ m  domega deg  dphi deg  dkappa deg  "
+              "residual px before -> after  kept")
+    lines = [header]
     for p in result.photos:
         dx, dy, dz = p.d_position_m
         do, dp, dk = p.d_angles_deg

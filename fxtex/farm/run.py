@@ -17,6 +17,7 @@ from typing import Iterator
 from ..errors import FxtexError, OutputError, create_error, is_permanent, permanent_error, write_error
 from ..output import outdir
 from ..output.outdir import remove_path
+from ..registration.apply import exterior_from_file
 from ..scene.model import Scene
 from ..settings import BakeSettings
 from .cache import PhotoCache
@@ -89,6 +90,9 @@ def run_chunk(scene_path: str | Path, out: str | Path, k: int, n: int, settings:
                           "to start again with the new split")
     if state == "replace" and not same_scene:
         outdir.remove_fxtex_entries(out)    # another scene's fxtex OUT (_claim refused one with others' files)
+
+    if exterior is not None:
+        exterior_from_file(scene, exterior)     # a bad --exterior file fails before OUT is made
 
     def mark(m: dict) -> None:  # OUT made now, as the array's other tasks expect it (joined, not refused)
         if not m:
