@@ -229,7 +229,8 @@ def _cli_synth(args) -> int:
         spec = SynthSpec.preset(args.size, **over)
     except ValueError as exc:
         raise FxtexError(str(exc)) from None
-    out = write_synthetic_scene(args.out, spec, overwrite=args.overwrite,
-                                model_format=getattr(args, "model_format", "obj"))
+    model_format = getattr(args, "model_format", "obj")
+    kw = {} if model_format == "obj" else {"model_format": model_format}
+    out = write_synthetic_scene(args.out, spec, overwrite=args.overwrite, **kw)
     print(out)
     return 0

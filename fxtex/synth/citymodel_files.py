@@ -1,32 +1,52 @@
 """Synthetic photos of a given city model (issue 13): ``photograph_city_model(model, out)``.
 
-Takes a CityJSON or CityGML file (the real samples of shared/data/citymodels) and gives a scene
+Takes a CityJSON file (the real samples of shared/data/citymodels) and gives a scene
 folder whose photos show its buildings, each polygon textured with the synthetic city's
 procedural textures (walls, pitched and flat roofs; ground surfaces grey), photographed by the
 synthetic photographer (fxtex.synth.photographer: its camera pattern per cluster of buildings,
 GL pinhole render, OpenCV lens) -- so a real model can be baked end to end with no real photos
-(benchmarks/citymodels.py, tests/test_cityjson.py). The geometry comes from fxtex's reader (the
-model is the input under test, as buildings.obj is for the synthetic city); cameras, textures and
-photos are the photographer's own. The synthetic city written as a city model (``fxtex synth
+(benchmarks/citymodels.py, tests/test_cityjson.py). The photographer reads the model itself
+(``_read_cityjson``: fxtex's reader is what is under test); cameras, textures and photos are its
+own, as for the synthetic city. The synthetic city written as a city model (``fxtex synth
 --model-format``) is citymodel_grid's, re-exported here.
 """
 from __future__ import annotations
 
 import dataclasses
+import json
 import shutil
 from pathlib import Path
 from types import SimpleNamespace
 
+import mapbox_earcut
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
-from ..scene.formats.mesh import read_model
-from ..scene.topology import edge_components
 from .city import _Building, _building_style
-from .citymodel_grid import MODEL_FORMATS, check_model_format, on_model_grid, write_city_model  # noqa: F401
-from .photographer import _calibration, _DrawItem, _make_cameras, _photograph, _textured_triangles
+from .citymodel_grid import (  # noqa: F401
+    MODEL_FORMATS,
+    check_model_format,
+    on_model_grid,
+    write_city_model,
+)
+from .photographer import (
+    _calibration,
+    _DrawItem,
+    _make_cameras,
+    _photograph,
+    _textured_triangles,
+)
 from .scene_files import _write_calibration, _write_exterior
 from .spec import SynthSpec, _rng
-from .textures import TEXTURE_LEVEL_STEP, _flat_roof_texture, _pitched_roof_texture, _smooth_noise, _to_u8, _wall_texture
+from .textures import (
+    TEXTURE_LEVEL_STEP,
+    _flat_roof_texture,
+    _pitched_roof_texture,
+    _smooth_noise,
+    _to_u8,
+    _wall_texture,
+)
 
 #: buildings closer than this (metres, bounding boxes) are photographed together
 CLUSTER_GAP_M = 25.0
@@ -40,7 +60,78 @@ def _clusters(boxes: np.ndarray) -> np.ndarray:
     lo, hi = boxes[:, 0, :2], boxes[:, 1, :2]
     gap = np.maximum(0.0, np.maximum(lo[:, None] - hi[None, :], lo[None, :] - hi[:, None])).max(axis=2)
     a, b = np.nonzero(np.triu(gap <= CLUSTER_GAP_M, 1))
-    return edge_components(len(boxes), a, b)
+    graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(boxes), len(boxes)))
+    return connected_components(graph, directed=False)[1].astype(np.int64)
+
+
+#: CityJSON geometry types with surfaces: depth of their boundaries above the surface level
+_DEPTH = {"MultiSurface": 1, "CompositeSurface": 1, "Solid": 2, "MultiSolid": 3, "CompositeSolid": 3}
+_TEXTURED = ("Building", "BuildingPart", "BuildingInstallation", "Bridge", "BridgePart", "BridgeInstallation")
+
+
+@dataclasses.dataclass
+class _ModelBuilding:
+    """One city object as the photographer draws it: world vertices (k, 3) float64, triangles
+    (t, 3) int64, and per triangle its polygon's index and semantic type."""
+
+    name: str
+    vertices: np.ndarray
+    faces: np.ndarray
+    polygon: np.ndarray
+    semantic: list
+
+
+def _read_cityjson(path: Path) -> list[_ModelBuilding]:
+    """The photographer's own reading of a CityJSON file (kept apart from fxtex's reader, which is
+    under test): per textured object its highest-LOD surface geometry, every polygon (holes
+    included) triangulated by mapbox_earcut in its Newell plane."""
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    t = doc.get("transform") or {"scale": [1.0, 1.0, 1.0], "translate": [0.0, 0.0, 0.0]}
+    V = np.asarray(doc["vertices"], np.float64) * np.asarray(t["scale"]) + np.asarray(t["translate"])
+    out = []
+    for oid, obj in doc["CityObjects"].items():
+        geoms = [g for g in obj.get("geometry") or [] if g.get("type") in _DEPTH]
+        if obj.get("type") not in _TEXTURED or not geoms:
+            continue
+        geom = max(geoms, key=lambda g: str(g.get("lod")))
+        sem = geom.get("semantics") or {}
+        polys: list = []
+
+        def walk(node, path, depth):
+            if len(path) == depth:
+                val = sem.get("values")
+                for i in path:
+                    val = val[i] if isinstance(val, list) and i < len(val) else None
+                kind = sem["surfaces"][val].get("type") if isinstance(val, int) else None
+                polys.append((node, kind))
+                return
+            for i, child in enumerate(node):
+                walk(child, path + [i], depth)
+
+        walk(geom["boundaries"], [], _DEPTH[geom["type"]])
+        tris, owner = [], []
+        kinds = [kind for _, kind in polys]
+        for k, (rings, kind) in enumerate(polys):
+            idx = np.concatenate([np.asarray(r, np.int64) for r in rings])
+            P = V[idx] - V[idx[0]]
+            q = P[:len(rings[0])]
+            n = np.cross(q, np.roll(q, -1, axis=0)).sum(axis=0)
+            if not np.linalg.norm(n) > 1e-12:
+                continue
+            n /= np.linalg.norm(n)
+            e1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+            e1 /= np.linalg.norm(e1)
+            xy = np.column_stack([P @ e1, P @ np.cross(n, e1)])
+            ends = np.cumsum([len(r) for r in rings]).astype(np.uint32)
+            local = np.asarray(mapbox_earcut.triangulate_float64(xy, ends), np.int64).reshape(-1, 3)
+            tris.append(idx[local])
+            owner += [k] * len(local)
+        if not tris:
+            continue
+        faces = np.concatenate(tris)
+        used, inverse = np.unique(faces, return_inverse=True)
+        out.append(_ModelBuilding(str(oid), V[used], inverse.reshape(-1, 3), np.asarray(owner, np.int64), kinds))
+    return out
 
 
 def _triangle_set_frame(P: np.ndarray, tris: np.ndarray, ts: float):
@@ -66,8 +157,8 @@ def _triangle_set_frame(P: np.ndarray, tris: np.ndarray, ts: float):
 
 
 def photograph_city_model(model: Path, out: Path, spec: SynthSpec | None = None) -> dict:
-    """A scene folder ``out`` whose photos show the buildings of the city model file ``model``
-    (CityJSON or CityGML, copied byte for byte as out/<its name>), textured with the synthetic
+    """A scene folder ``out`` whose photos show the buildings of the CityJSON file ``model``
+    (copied byte for byte as out/<its name>), textured with the synthetic
     city's procedural textures: every polygon with triangles gets a wall texture (WallSurface and
     polygons without semantics), a pitched or flat roof texture (RoofSurface, OuterFloorSurface);
     ground surfaces are drawn grey. Buildings are photographed in clusters (CLUSTER_GAP_M): per
@@ -75,11 +166,10 @@ def photograph_city_model(model: Path, out: Path, spec: SynthSpec | None = None)
     enough for the footprint to cover it; photos named "C<cluster>_<label>". Writes scene.toml,
     calibration.xml, exterior.txt, images/*.jpg. Returns {"clusters", "photos", "polygons"}.
 
-    The geometry comes from fxtex's reader (the model is the input under test, as buildings.obj
-    is for the synthetic city); the cameras, textures and photos are the photographer's own."""
+    The photographer reads the model itself (``_read_cityjson``): fxtex's reader is under test."""
     spec = spec or SynthSpec(width=800, height=600, photos_per_direction=1, truth_texel_m=0.05, supersample=1)
     model, out = Path(model), Path(out)
-    buildings, _ = read_model(model)
+    buildings = _read_cityjson(model)
     out.mkdir(parents=True, exist_ok=False)
     (out / "images").mkdir()
     shutil.copyfile(model, out / model.name)
@@ -97,12 +187,12 @@ def photograph_city_model(model: Path, out: Path, spec: SynthSpec | None = None)
         rng = _rng(spec.seed, 21, bi)
         z0, z1 = float(b.vertices[:, 2].min()), float(b.vertices[:, 2].max())
         fake = _Building(b.name, "flat", b.vertices, [], z0, z0 + 0.8 * (z1 - z0), z1, _building_style(rng, "flat"))
-        fs = np.asarray(b.face_surface, np.int64)
+        fs = b.polygon
         order = np.argsort(fs, kind="stable")
         cut = np.flatnonzero(np.r_[True, fs[order][1:] != fs[order][:-1]])
         for tri_idx in np.split(order, cut[1:]):
             s = int(fs[tri_idx[0]])
-            sem = b.surfaces[s].semantic
+            sem = b.semantic[s]
             tris = b.faces[tri_idx]
             used, local = np.unique(tris, return_inverse=True)
             P = b.vertices[used]
