@@ -292,27 +292,29 @@ def _copy(rgb: np.ndarray, src_ok: np.ndarray, need: np.ndarray, offsets, cells:
     a cell's needed texels are copied only all together, from one offset (whole repeated cells).
     Returns the texels filled."""
     h, w = need.shape
-    ys, xs = np.nonzero(need)
-    todo = np.ones(len(ys), bool)
+    ys, xs = np.nonzero(need)          # the texels still to fill (shrinks as offsets fill them)
     done = np.zeros(need.shape, bool)
     if cells is not None:
         cell = cells[ys, xs]
         n_cells = int(cells.max()) + 1
     for dy, dx in offsets:
-        if not todo.any():
+        if not len(ys):
             break
         sy, sx = ys + dy, xs + dx
-        ok = todo & (sy >= 0) & (sy < h) & (sx >= 0) & (sx < w)
+        ok = (sy >= 0) & (sy < h) & (sx >= 0) & (sx < w)
         ok[ok] = src_ok[sy[ok], sx[ok]]
         if cells is not None:
-            want = np.bincount(cell[todo], minlength=n_cells)
+            want = np.bincount(cell, minlength=n_cells)
             got = np.bincount(cell[ok], minlength=n_cells)
             ok &= (got == want)[cell]
         if not ok.any():
             continue
         rgb[ys[ok], xs[ok]] = rgb[sy[ok], sx[ok]]
         done[ys[ok], xs[ok]] = True
-        todo &= ~ok
+        keep = ~ok
+        ys, xs = ys[keep], xs[keep]
+        if cells is not None:
+            cell = cell[keep]
     return done
 
 
