@@ -419,6 +419,20 @@ def test_overwrite_replaces_an_output_with_tiles(demo_out, tmp_path):
     assert not (out / "tiles").exists()
 
 
+def test_a_merge_that_changes_the_model_removes_stale_tiles(demo_out, tmp_path):
+    """An OUT merged anew (its chunks changed since: here the manifest's record of the last merge)
+    loses the tiles of the old model; one merged as it was keeps them."""
+    out = tmp_path / "out"
+    shutil.copytree(demo_out, out)
+    assert main(["merge", str(out)]) == 0
+    assert (out / "tiles" / "tileset.json").is_file()          # up to date: nothing rewritten
+    manifest = json.loads((out / "manifest.json").read_text())
+    manifest["merged"] = "an older merge"
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    assert main(["merge", str(out)]) == 0
+    assert not (out / "tiles").exists()
+
+
 # --------------------------------------------------------------------------- validator and CesiumJS
 
 

@@ -181,7 +181,8 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                 if (old.stem.split("_")[1].isdigit() and int(old.stem.split("_")[1]) >= n_pages) or (
                         "_" in old.stem[6:] and old.name not in extras):
                     old.unlink()
-            for folder in ("facades", qa.QA_FOLDER):
+            # tiles/ (fxtex tiles OUT) show the old model: gone with it (bake --tiles writes them anew)
+            for folder in ("facades", qa.QA_FOLDER, "tiles"):
                 remove_path(out / folder, missing_ok=True)
                 if (tmp / folder).exists():
                     os.rename(tmp / folder, out / folder)

@@ -77,11 +77,11 @@ def read_model_obj(path: Path) -> ObjModel:
     kind[(first == ord("f")) & (second == ord(" "))] = 3
     kind[(first == ord("o")) & (second == ord(" "))] = 4
     kind[(first == ord("u")) & (second == ord("s"))] = 5
-    line_of_byte = np.cumsum(np.concatenate([[0], (buf[:-1] == 10).astype(np.int64)]))
-    slashes = np.bincount(line_of_byte[buf == ord("/")], minlength=len(starts))
+    lengths = ends - starts + 1                 # with the newline
+    slashes = np.add.reduceat(buf == ord("/"), starts, dtype=np.int64)
 
-    def lines_bytes(mask: np.ndarray) -> bytes:
-        return buf[mask[line_of_byte]].tobytes()
+    def lines_bytes(mask: np.ndarray) -> bytes:      # a byte mask, not a line index per byte: 1 byte per byte
+        return buf[np.repeat(mask, lengths)].tobytes()
 
     def numbers(mask: np.ndarray, per_line: int, dtype) -> np.ndarray:
         tokens = lines_bytes(mask).replace(b"/", b" ").split()
