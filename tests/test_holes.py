@@ -37,6 +37,19 @@ def test_holes_setting_is_checked_like_every_setting():
             BakeSettings(hole_colour=bad)
 
 
+def test_scene_toml_bake_table_takes_the_policy(tmp_path):
+    from scenefiles import write_scene
+    write_scene(tmp_path, 1, bake={"holes": "colour"})
+    text = (tmp_path / "scene.toml").read_text()
+    (tmp_path / "scene.toml").write_text(text + "hole_colour = [200, 190, 180]\n")
+    scene = load_scene(tmp_path)
+    assert (scene.settings.holes, scene.settings.hole_colour) == ("colour", "200,190,180")
+    write_scene(tmp_path, 1, bake={"holes": "inpaint"})
+    with pytest.raises(SceneError) as info:
+        load_scene(tmp_path)
+    assert str(info.value).startswith(f"{tmp_path / 'scene.toml'}:") and "holes = 'inpaint' is not one of" in str(info.value)
+
+
 def test_cli_refuses_a_bad_policy_before_reading_the_scene(tmp_path, capsys):
     from fxtex.cli.main import main
     assert main(["bake", str(tmp_path / "missing"), "-o", str(tmp_path / "o"), "--holes", "smear"]) == 2
