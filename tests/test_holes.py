@@ -372,7 +372,7 @@ def small_city(tmp_path_factory):
     return root
 
 
-@pytest.mark.parametrize("policy", ["mask", "complete"])
+@pytest.mark.parametrize("policy", ["colour", "mask", "complete"])
 def test_a_synthetic_city_bakes_the_same_bytes_in_one_or_two_chunks(small_city, tmp_path, policy):
     """The policies work per facade after the mosaic and the merge pastes each chunk's charts, so a
     farm run's atlas, quality layer, alpha masks and model files do not depend on the chunks.
