@@ -153,8 +153,9 @@ def _write_qa_report(out: Path) -> Path:
                 photo_index[pid] = len(photo_ids)
                 photo_ids.append(pid)
     buildings = building_rows(facades, thumbs)
-    _write_details(out, facades, buildings, thumbs, photo_index)
-    _write_flat(out, facades, thumbs, photo_index)
+    rows = [facade_row(e, thumbs, photo_index) for e in facades]   # once: the details and the flat table
+    _write_details(out, facades, buildings, rows)
+    _write_flat(out, rows)
     names = {row[0]: row[1] for row in buildings}
     page = out / REPORT_HTML
     page.write_text(report_html(report, buildings, photo_ids, problems, plots=plots_html(facades, names),
@@ -375,25 +376,25 @@ def facade_row(e: dict, thumbs: dict[int, tuple[int, int]], photo_index: dict[st
             count("hole_texels"), count("filled_texels"), count("completed_texels")]
 
 
-def _write_details(out: Path, facades: list[dict], buildings: list[list], thumbs, photo_index) -> None:
-    by_building: dict[int, list[dict]] = {}
-    for e in facades:
-        by_building.setdefault(int(e["building_index"]), []).append(e)
+def _write_details(out: Path, facades: list[dict], buildings: list[list], rows: list[list]) -> None:
+    """qa/detail/<k>.js; rows : ``facade_row`` of each of ``facades`` (same order)."""
+    by_building: dict[int, list[list]] = {}
+    for e, row in zip(facades, rows):
+        by_building.setdefault(int(e["building_index"]), []).append(row)
     for start in range(0, len(buildings), DETAIL_CHUNK_BUILDINGS):
         k = start // DETAIL_CHUNK_BUILDINGS
-        chunk = {str(row[0]): [facade_row(e, thumbs, photo_index) for e in by_building[row[0]]]
+        chunk = {str(row[0]): by_building[row[0]]
                  for row in buildings[start:start + DETAIL_CHUNK_BUILDINGS]}
         text = json.dumps(chunk, separators=(",", ":"), allow_nan=False)
         (out / DETAIL_FOLDER / f"{k}.js").write_text(f"fxtexQA.detail({k},{text});\n", encoding="utf-8")
 
 
-def _write_flat(out: Path, facades: list[dict], thumbs, photo_index) -> None:
-    """qa/facades.js: every facade's row, in id order (the flat facade table), a line per 1000."""
+def _write_flat(out: Path, rows: list[list]) -> None:
+    """qa/facades.js: every facade's row (``facade_row``, id order: the flat facade table), a line per 1000."""
     with open(out / FLAT_FILE, "w", encoding="utf-8") as f:
         f.write("fxtexQA.facades([")
-        for start in range(0, len(facades), 1000):
-            rows = [facade_row(e, thumbs, photo_index) for e in facades[start:start + 1000]]
-            text = json.dumps(rows, separators=(",", ":"), allow_nan=False)[1:-1]
+        for start in range(0, len(rows), 1000):
+            text = json.dumps(rows[start:start + 1000], separators=(",", ":"), allow_nan=False)[1:-1]
             f.write(("," if start else "") + text + "\n")
         f.write("]);\n")
 
@@ -481,10 +482,11 @@ def _scatter_pick(coverages: np.ndarray, limit: int) -> np.ndarray:
     return np.concatenate([low, rest[np.linspace(0, len(rest) - 1, limit - len(low)).astype(np.int64)]])
 
 
-def coverage_scatter(plot_id: str, x: list[float], coverages: list[float], labels: list[str], x_label: str,
+def coverage_scatter(plot_id: str, x: list[float], coverages: list[float], labels, x_label: str,
                      x_max: float, x_fmt, warn: float, bad: float, limit: int = SCATTER_MAX_POINTS) -> str:
     """Inline SVG: coverage (y, 0..100 %) against ``x`` (0..x_max, clipped) per facade, a circle
-    each (title = its label), the warn / bad x thresholds as dashed lines; data-points = circles."""
+    each (title = labels(i), called for the drawn ones only), the warn / bad x thresholds as dashed
+    lines; data-points = circles."""
     xs = np.asarray(x, np.float64)
     cs = np.clip(np.asarray(coverages, np.float64), 0.0, 1.0)
     x0, y0, x1, y1 = _PAD_L, PLOT_H - _PAD_B, PLOT_W - _PAD_R, _PAD_T
@@ -494,7 +496,7 @@ def coverage_scatter(plot_id: str, x: list[float], coverages: list[float], label
         px = x0 + (x1 - x0) * min(max(xs[i], 0.0), x_max) / x_max
         py = y0 - (y0 - y1) * cs[i]
         cls = "cov-bad" if xs[i] >= bad else "cov-warn" if xs[i] >= warn else _cov_class(cs[i])
-        dots.append(f"<circle class='dot {cls}' cx='{px:.1f}' cy='{py:.1f}' r='2.6'><title>{html.escape(labels[i])}: "
+        dots.append(f"<circle class='dot {cls}' cx='{px:.1f}' cy='{py:.1f}' r='2.6'><title>{html.escape(labels(i))}: "
                     f"{100 * cs[i]:.1f} %, {html.escape(x_fmt(xs[i]))}</title></circle>")
     lines = "".join(f"<line class='{c}' x1='{x0 + (x1 - x0) * v / x_max:.1f}' y1='{y0}' x2='{x0 + (x1 - x0) * v / x_max:.1f}' "
                     f"y2='{y1}'/>" for v, c in ((warn, "limit warn"), (bad, "limit bad")) if 0 < v < x_max)
@@ -520,10 +522,10 @@ def plots_html(facades: list[dict], names: dict[int, str]) -> str:
     r_max = max(2 * GSD_BAD_RATIO, math.ceil(max(ratio, default=0.0)))
     return ("<div class='plots'>" + coverage_histogram(cov) +
             coverage_scatter("plot-coverage-incidence", [float(e["mean_incidence_deg"]) for e in inc],
-                             [float(e.get("coverage") or 0.0) for e in inc], [label(e) for e in inc],
+                             [float(e.get("coverage") or 0.0) for e in inc], lambda i: label(inc[i]),
                              "mean incidence angle", 90.0, lambda v: f"{v:.0f}°", INCIDENCE_WARN_DEG, INCIDENCE_BAD_DEG) +
             coverage_scatter("plot-coverage-gsd", ratio, [float(e.get("coverage") or 0.0) for e in gsd],
-                             [label(e) for e in gsd], "mean GSD / texel size", float(r_max), lambda v: f"{v:.1f}×",
+                             lambda i: label(gsd[i]), "mean GSD / texel size", float(r_max), lambda v: f"{v:.1f}×",
                              GSD_WARN_RATIO, GSD_BAD_RATIO) + "</div>")
 
 
