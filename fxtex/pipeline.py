@@ -281,7 +281,9 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
             rep.facades_visible = int(len(vis))
             if len(vis):
                 with timer.stage("depth + id"):
-                    _render_depth(renderer, cam, scene.origin, _depth_box(cam, charts.corners[vis]))
+                    # rasterised inside the box of these charts only, drawing the buildings that can reach it;
+                    # its pixels are those of the whole frame's render of every building (render.py)
+                    renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
                 with timer.stage("resample"):
                     resampler.upload_photo(image)
                     tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
@@ -326,23 +328,6 @@ def _depth_box(camera, corners: np.ndarray) -> tuple[int, int, int, int] | None:
     if (x1 - x0) * (y1 - y0) > BOX_MAX_SHARE * cal.width * cal.height:
         return None
     return x0, y0, x1 - x0, y1 - y0
-
-
-def _render_depth(renderer: DepthIdRenderer, camera, origin: np.ndarray, box) -> None:
-    """The depth + id pass of ``camera``, rasterised only inside ``box`` (a scissor; None: the
-    whole frame). Its pixels are those of the whole frame's render (rasterisation is per pixel);
-    outside it the buffers hold stale values that the resample of these charts never reads. A
-    chunk's charts cover part of each photo: most of the pass's cost is per pixel."""
-    if box is None:
-        renderer.render(camera, origin)
-        return
-    cal = camera.calibration
-    renderer._targets((cal.width, cal.height))
-    renderer.fbo.scissor = box          # texel (x, y) of the buffers = image pixel (x, y)
-    try:
-        renderer.render(camera, origin)
-    finally:
-        renderer.fbo.scissor = None
 
 
 def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],

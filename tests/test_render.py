@@ -1,4 +1,6 @@
 """Depth + facade-ID pass: curved edges within the stated bound, nearest surface wins, distances exact."""
+from dataclasses import replace
+
 import numpy as np
 from camera_vectors import CAMERA, LOCAL_ORIGIN
 
@@ -13,6 +15,7 @@ from fxtex.stages.render import (
     FacadeMesh,
     draw_commands,
     raster_r2_clamp,
+    reachable_groups,
     split_long_edges,
 )
 
@@ -143,3 +146,79 @@ def test_draw_commands_cover_each_run_in_bounded_draws():
     covered = np.concatenate([np.arange(f, f + k) for k, _, f, _, _ in c])
     want = np.concatenate([np.arange(f, f + k) for f, k in runs])
     np.testing.assert_array_equal(covered, want)
+
+
+def box_triangles(x, y, size, height, z=0.0):
+    """The 12 triangles (world metres) of an axis-aligned box standing on ``z``."""
+    lo, hi = np.array([x, y, z]), np.array([x + size, y + size, z + height])
+    c = np.array([[lo[0], lo[1], lo[2]], [hi[0], lo[1], lo[2]], [hi[0], hi[1], lo[2]], [lo[0], hi[1], lo[2]]])
+    c = np.concatenate([c, c + [0, 0, height]])
+    quads = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+    return [c[[a, b, d]] for a, b, _, d in quads] + [c[[b, e, d]] for _, b, e, d in quads]
+
+
+def city_soup():
+    """A grid of boxes 50 m apart over the test camera's view, one 600 m apart around and beyond it
+    (one group per box, id = box), a box through the camera plane (200 m to its right) and one
+    100 km away (the last two groups)."""
+    near = [(x, y) for x in range(499900, 500600, 50) for y in range(4400350, 4401300, 50)]
+    far = [(x, y) for x in range(498500, 501700, 600) for y in range(4398500, 4403000, 600)]
+    boxes = [(x, y, 14.0, 10.0 + (i * 7) % 40) for i, (x, y) in enumerate(near + far)]
+    side = CAMERA.exterior.position + 200.0 * CAMERA.exterior.rotation_cv[0] - 7.0
+    boxes += [(side[0], side[1], 14.0, 14.0, side[2]), (600000.0, 4500000.0, 30.0, 20.0)]
+    parts = [split_long_edges(np.asarray(box_triangles(*b)) - LOCAL_ORIGIN, MAX_WORLD_EDGE_M) for b in boxes]
+    n = [3 * len(p) for p in parts]
+    first = np.cumsum([0] + n[:-1])
+    mesh = FacadeMesh(np.concatenate(parts).reshape(-1, 3).astype(np.float32),
+                      np.repeat(np.arange(len(boxes), dtype=np.uint32), n), np.stack([first, n], axis=1))
+    return mesh, len(boxes)
+
+
+def test_culling_keeps_every_building_that_covers_a_pixel_of_the_box(gl_clean):
+    """The depth + id buffers inside a scissor box (and over the whole frame) are the same with and
+    without culling, bit for bit, while most of the city (and the box 100 km away) is not drawn."""
+    mesh, n_boxes = city_soup()
+    # the test camera's pose and distortion on a 1200 x 800 frame (llvmpipe time)
+    c = CAMERA.calibration
+    cam = Camera(replace(c, width=1200, height=800, f=c.f / 5, cx=c.cx / 5, cy=c.cy / 5), CAMERA.exterior)
+    with DepthIdRenderer(gl_clean, mesh) as r:
+        for box in [(440, 260, 280, 180), (0, 740, 120, 60), None]:
+            x, y, w, h = box or (0, 0, 1200, 800)
+            r.render(cam, LOCAL_ORIGIN, box, cull=False)
+            ids_all, dist_all = (a[y:y + h, x:x + w] for a in r.read())
+            assert r.last_drawn == len(mesh.positions)
+            r.render(cam, LOCAL_ORIGIN, box)
+            ids_cut, dist_cut = (a[y:y + h, x:x + w] for a in r.read())
+            assert r.last_drawn < len(mesh.positions)
+            seen = np.unique(ids_all[ids_all > 0])
+            assert len(seen) >= (2 if box else 10)          # the box shows several buildings
+            np.testing.assert_array_equal(ids_cut, ids_all)
+            np.testing.assert_array_equal(dist_cut.view(np.uint32), dist_all.view(np.uint32))
+        keep = reachable_groups(r.group_lo, r.group_hi, cam, LOCAL_ORIGIN, (440, 260, 280, 180))
+    assert not keep[n_boxes - 1]                 # 100 km away: dropped
+    assert keep[n_boxes - 2]                     # through the camera plane: kept
+    assert 0 < keep.sum() < n_boxes // 2
+
+
+def test_culling_drops_a_building_just_off_the_box_and_keeps_one_that_touches_it():
+    """Sensitivity of the bound on a distortion-free camera: a box whose image ends 5 px before the
+    scissor box is dropped; moved 5 px further in, so that it overlaps the box by about 1 px, kept."""
+    # boxes 0.6 x 1 x 1 m, 100-101 m ahead: x (metres) maps to u = 600 + 10 x at the near face
+    box = (700, 300, 100, 100)
+    lo = np.array([[8.9, -5.0, 100.0], [9.5, -5.0, 100.0]])
+    keep = reachable_groups(lo, lo + [0.6, 1.0, 1.0], PLAIN, np.zeros(3), box)
+    assert not keep[0] and keep[1]
+
+
+def test_culling_bounds_a_building_far_off_the_frame_by_the_frozen_projection():
+    """Beyond the clamp radius the rasterizer's projection is linear (the frozen radial factor):
+    a building 60 degrees off the axis of a distorted camera is dropped for a box on the frame,
+    and kept for a box where its frozen-branch image falls (the bound is not just 'off-frame')."""
+    c = CAMERA.calibration
+    cam = Camera(replace(c, width=1200, height=800, f=c.f / 5, cx=c.cx / 5, cy=c.cy / 5), PLAIN.exterior)
+    lo = np.array([[170.0, -5.0, 100.0]])            # x / z = 1.7: far outside the clamp radius
+    hi = lo + [1.0, 1.0, 1.0]
+    assert not reachable_groups(lo, hi, cam, np.zeros(3), (0, 0, 1200, 800))[0]
+    rad = 1.0 + raster_r2_clamp(cam) * (c.k1 + raster_r2_clamp(cam) * (c.k2 + raster_r2_clamp(cam) * c.k3))
+    u = 600 + cam.calibration.cx + rad * (cam.calibration.f + c.b1) * 1.7      # its frozen image's left edge
+    assert reachable_groups(lo, hi, cam, np.zeros(3), (int(u), 300, 50, 100))[0]
