@@ -6,6 +6,11 @@ schema_errors), every CityObject id, attribute and semantic surface kept, vertic
 as read, textured; Rotterdam's own theme still there. Prints one line of figures per model.
 
     .venv/bin/python benchmarks/citymodels.py [WORKDIR] [--only zurich|rotterdam|denhaag]
+    .venv/bin/python benchmarks/citymodels.py --read-copies N   # reader speed only: Zurich N times over
+
+--read-copies N writes a CityJSON of N shifted copies of the Zurich sample (N x 2039 polygons) and
+prints the time of fxtex's reader (read_model: parse, transform, triangulation, non-planarity,
+Buildings) and of extract_facades at 0.1 m, best of 3.
 """
 from __future__ import annotations
 
@@ -45,6 +50,37 @@ def check(src: dict, out: dict) -> list[str]:
     return problems
 
 
+def read_speed(copies: int, work: Path) -> None:
+    """Reader and facade timings on ``copies`` shifted copies of the Zurich sample."""
+    from common import best
+
+    from fxtex.scene.facades import extract_facades
+    from fxtex.scene.formats.mesh import read_model
+
+    src = json.loads((DATA / MODELS["zurich"]).read_text())
+    n = len(src["vertices"])
+    objs, verts = {}, []
+    for k in range(copies):
+        shift = [k * 20000, 0, 0]          # 20 km apart in integer units of 1 mm
+        verts += [[x + shift[0], y, z] for x, y, z in src["vertices"]]
+        for oid, o in src["CityObjects"].items():
+            o = json.loads(json.dumps(o))
+            for g in o.get("geometry", []):
+                g["boundaries"] = json.loads(json.dumps(g["boundaries"]), parse_int=lambda t, k=k: int(t) + k * n)
+            o["children"] = [f"{c}_{k}" for c in o.get("children", [])]
+            o["parents"] = [f"{c}_{k}" for c in o.get("parents", [])]
+            objs[f"{oid}_{k}"] = {kk: v for kk, v in o.items() if v != []}
+    doc = dict(src, CityObjects=objs, vertices=verts)
+    path = work / f"zurich_x{copies}.city.json"
+    work.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc))
+    t_read, (buildings, model) = best(lambda: read_model(path), 3)
+    t_fac, _ = best(lambda: extract_facades(buildings, 0.1), 3)
+    s = model.summary()
+    print(f"read_model: {path.stat().st_size / 1e6:.1f} MB, {s['polygons']} polygons, {len(buildings)} buildings, "
+          f"{sum(len(b.faces) for b in buildings)} triangles: {t_read:.2f} s; extract_facades: {t_fac:.2f} s")
+
+
 def main() -> int:
     from fxtex.cli import main as fxtex
     from fxtex.synth.citymodel_files import photograph_city_model
@@ -53,8 +89,12 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("work", nargs="?", default=None)
     ap.add_argument("--only", choices=sorted(MODELS), default=None)
+    ap.add_argument("--read-copies", type=int, default=0, metavar="N")
     args = ap.parse_args()
     work = Path(args.work or tempfile.mkdtemp(prefix="fxtex-citymodels-"))
+    if args.read_copies:
+        read_speed(args.read_copies, work)
+        return 0
     bad = 0
     for key, name in MODELS.items():
         if args.only and key != args.only:

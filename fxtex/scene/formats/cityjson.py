@@ -302,18 +302,23 @@ def read_cityjson(path: Path, lod: str | None = None) -> CityModel:
     if want is not None and not objects:
         raise SceneError(f"{path}: no geometry of LOD {want} in a textured city object "
                          f"(LODs found: {', '.join(sorted(lods_found, key=_lod_key)) or 'none'})")
-    try:
-        flat = np.array(corners, dtype=np.int64) if corners else np.zeros(0, np.int64)
-    except (ValueError, TypeError, OverflowError):
-        flat = None
-    if flat is None:
-        raise SceneError(f"{path}: malformed vertex index in a ring")     # _walk checks each ring's type
-    if seq and len(flat):
-        flat = flat + np.repeat(np.asarray(ring_base, np.int64), ring_sizes)
-
     def describe(p: int) -> str:
         sid = surfaces[p].id
         return f"{objects[poly_object[p]].source} geometry {sid.split('/')[0]} surface {sid}"
+
+    try:
+        flat = np.array(corners) if corners else np.zeros(0, np.int64)
+        ok = flat.ndim == 1 and flat.dtype.kind in "iu"
+    except (ValueError, TypeError, OverflowError):
+        ok = False
+    if not ok:       # name the first corner that is not a whole number (a Python step only here)
+        k = next(i for i, c in enumerate(corners) if not (isinstance(c, int) and not isinstance(c, bool)))
+        r = int(np.searchsorted(np.cumsum(ring_sizes), k, side="right"))
+        p = int(np.searchsorted(np.cumsum(poly_rings), r, side="right"))
+        raise SceneError(f"{describe(p)}: vertex index {json.dumps(corners[k])[:40]} is not a whole number")
+    flat = flat.astype(np.int64)
+    if seq and len(flat):
+        flat = flat + np.repeat(np.asarray(ring_base, np.int64), ring_sizes)
 
     buildings, stats = make_buildings(path, V, flat, np.asarray(ring_sizes, np.int64),
                                       np.asarray(poly_rings, np.int64), np.asarray(poly_object, np.int64),
@@ -373,7 +378,7 @@ def _walk(geom: dict, g: int, base: int, where: str, corners: list, ring_sizes: 
             if not node:
                 raise SceneError(f"{where} surface {sid}: polygon without a ring")
             for r, ring in enumerate(node):
-                if not isinstance(ring, list) or not all(isinstance(i, int) and not isinstance(i, bool) for i in ring):
+                if not isinstance(ring, list):    # its elements are checked in bulk (read_cityjson)
                     raise SceneError(f"{where} surface {sid}: ring {r} is not a list of vertex indices")
                 if len(ring) < 3:
                     which = "exterior ring" if r == 0 else f"interior ring {r}"

@@ -14,8 +14,9 @@ onto which the polygon has the largest projected area, the least-squares plane f
 near-planar rings, and the one where its outline folds least):
 
 - one ring, strictly convex: a fan from the first corner (vectorised over all such polygons);
-- one ring, concave, at most MAX_EAR_CLIP_CORNERS corners: ``_ear_clip``, the OBJ reader's ear
-  clipping (mesh.py uses it), so a polygon gives the same triangles from a city model as from an OBJ;
+- one ring, concave, at most SAME_AS_OBJ_CORNERS corners: ``_ear_clip``, the OBJ reader's ear
+  clipping (mesh.py uses it), so such a polygon gives the same triangles from a city model as from
+  an OBJ (a synthetic city bakes to the same texels either way);
 - interior rings, or more corners: mapbox_earcut (the C++ earcut of Mapbox, hole bridging by
   its eliminate-holes step; maintained, wheels for current Pythons; far faster than Python
   ear clipping, which costs corners² steps).
@@ -42,6 +43,10 @@ MAX_COORDINATE_M = 1e9
 #: Most corners of a concave polygon: ear clipping costs ~corners² Python steps (1000 corners ~0.3 s),
 #: so one hostile polygon of 100,000 corners would take hours. Convex polygons (fans) have no limit.
 MAX_EAR_CLIP_CORNERS = 1000
+#: City-model polygons (one ring, concave) of at most this many corners are ear-clipped as the OBJ
+#: reader does (same triangles: the synthetic city's L outlines are hexagons); larger ones go to
+#: mapbox_earcut (C++: Python ear clipping costs about a millisecond a polygon, earcut microseconds).
+SAME_AS_OBJ_CORNERS = 6
 
 
 def _default_describe(p: int) -> str:
@@ -168,7 +173,7 @@ def triangulate_polygons(vertices: np.ndarray, corners: np.ndarray, ring_sizes: 
         c1 = int(ring_start[r0 + nr - 1] + ring_sizes[r0 + nr - 1])
         idx = corners[c0:c1]
         pts = V[idx] - poly_ref[p]
-        if nr == 1 and len(idx) <= MAX_EAR_CLIP_CORNERS:
+        if nr == 1 and len(idx) <= SAME_AS_OBJ_CORNERS:
             local = _ear_clip(pts, outer_n[p])
         else:
             local = _earcut(pts, ring_sizes[r0:r0 + nr], outer_n[p])
@@ -197,10 +202,14 @@ def _earcut(points: np.ndarray, ring_sizes: np.ndarray, normal: np.ndarray) -> n
     import mapbox_earcut    # on use: only polygons with holes (or huge ones) need it
 
     n = normal / np.linalg.norm(normal)
-    axis = np.eye(3)[int(np.argmin(np.abs(n)))]
-    e1 = np.cross(n, axis)
+    # a frame in the plane: e1 = n x (the axis n is least along), e2 = n x e1 (np.cross's overhead
+    # is most of this function's time on small polygons)
+    i = int(np.argmin(np.abs(n)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    e1 = np.zeros(3)
+    e1[j], e1[k] = n[k], -n[j]
     e1 /= np.linalg.norm(e1)
-    e2 = np.cross(n, e1)
+    e2 = np.array([n[1] * e1[2] - n[2] * e1[1], n[2] * e1[0] - n[0] * e1[2], n[0] * e1[1] - n[1] * e1[0]])
     xy = np.ascontiguousarray(np.column_stack([points @ e1, points @ e2]), dtype=np.float64)
     ends = np.cumsum(np.asarray(ring_sizes, np.int64)).astype(np.uint32)
     out = np.asarray(mapbox_earcut.triangulate_float64(xy, ends), np.int64)
