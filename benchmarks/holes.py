@@ -26,14 +26,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from common import cached_scene  # noqa: E402
+from common import cached_scene
 
-from fxtex.gl import GLContext  # noqa: E402
-from fxtex.pipeline import bake  # noqa: E402
-from fxtex.scene.load import load_scene  # noqa: E402
-from fxtex.stages.atlas import fill_chart  # noqa: E402
-from fxtex.stages.holes import apply_policy  # noqa: E402
-from fxtex.synth import SynthSpec, load_truth  # noqa: E402
+from fxtex.gl import GLContext
+from fxtex.pipeline import bake
+from fxtex.scene.load import load_scene
+from fxtex.stages.atlas import fill_chart
+from fxtex.stages.holes import apply_policy
+from fxtex.synth import SynthSpec, load_truth
 
 MIN_TEXELS = 2000
 
@@ -42,7 +42,7 @@ def hide_rectangle(seen: np.ndarray, mask: np.ndarray, share: float, rng: np.ran
     """(h, w) bool: seen texels inside a random rectangle sqrt(share) of the polygon's box a side."""
     rows, cols = np.nonzero(mask)
     r0, r1, c0, c1 = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
-    hh, ww = max(1, int(round((r1 - r0) * share ** 0.5))), max(1, int(round((c1 - c0) * share ** 0.5)))
+    hh, ww = max(1, round((r1 - r0) * share ** 0.5)), max(1, round((c1 - c0) * share ** 0.5))
     y = int(rng.integers(r0, r1 - hh + 1))
     x = int(rng.integers(c0, c1 - ww + 1))
     hide = np.zeros(mask.shape, bool)

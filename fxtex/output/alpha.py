@@ -11,8 +11,9 @@ and every page under the other policies, stay opaque."""
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PIL import Image
@@ -34,7 +35,7 @@ def page_alpha(png: bytes) -> np.ndarray:
         return np.asarray(im.getchannel("A"))
 
 
-def write_alpha_masks(result: "BakeResult", folder: Path, pngs: Sequence[bytes]) -> list[int]:
+def write_alpha_masks(result: BakeResult, folder: Path, pngs: Sequence[bytes]) -> list[int]:
     """Under settings.holes == "mask": the pages (indices) holding a hole inside a chart, each
     one's ``mask_file`` written into ``folder``; [] under the other policies (nothing written)."""
     if getattr(result.settings, "holes", "fill") != "mask":

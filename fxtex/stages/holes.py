@@ -20,8 +20,8 @@ Per texel, the policy's content is a CONTENT_* code and the reason a polygon tex
 REASON_* code (``unseen_reasons``); the quality layer (fxtex.output.quality) stores both."""
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Sequence
 
 import numpy as np
 
@@ -278,7 +278,7 @@ def _lattice_offsets(py: float | None, px: float | None, h: int, w: int) -> list
     cand = []
     for a in ky:
         for b in kx:
-            dy, dx = int(round(a * py)) if py else 0, int(round(b * px)) if px else 0
+            dy, dx = round(a * py) if py else 0, round(b * px) if px else 0
             if (dy, dx) == (0, 0) or abs(dy) >= h or abs(dx) >= w:
                 continue
             cand.append((VERTICAL_COST * abs(dy) + abs(dx), abs(a), a, b, dy, dx))
@@ -379,8 +379,8 @@ def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tupl
     py, px = facade_periods(rgb, seen)
     if py or px:
         offsets = _lattice_offsets(py, px, h, w)
-        cy = max(1, int(round(py))) if py else h
-        cx = max(1, int(round(px))) if px else w
+        cy = max(1, round(py)) if py else h
+        cx = max(1, round(px)) if px else w
         cells = (np.arange(h)[:, None] // cy) * (-(-w // cx)) + np.arange(w)[None, :] // cx
         copied |= _copy(out, seen, need, offsets, cells)
         copied |= _copy(out, seen, need & ~copied, offsets, None)
