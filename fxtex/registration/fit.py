@@ -2,24 +2,27 @@
 
 Model-to-image "moving edges", per photo, coarse to fine over a grey pyramid of the photo:
 1. points every ``register_edge_spacing_px`` pixels along the model's creases and boundaries
-   (edges.py), kept where the depth + facade-ID pass (stages/render.py, rendered once per level at
-   the current pose, at reduced size) shows one of the edge's two facades on one side and nothing
-   nearer on either side (hidden edges removed, silhouettes kept);
+   (edges.py), kept where the depth + facade-ID pass (stages/render.py, at 1/4 of the photo's
+   size, at the published pose and again for the finest level if the pose moved) shows one of the
+   edge's two facades on one side and nothing nearer on either side (hidden edges removed,
+   silhouettes kept);
 2. for each point the photo's grey profile along the projected edge normal gives the nearest
-   gradient peak (image.py), a signed normal distance;
+   gradient peak of the edge's polarity (image.py), a signed normal distance;
 3. Gauss-Newton on the six parameters (position shift in metres, a small rotation vector in the
    camera frame composed with the current M) with an analytic Jacobian through the full camera
-   model (distortion included) and Tukey weights (trees, cars, windows and exposure differences
-   make outliers), re-matching every iteration.
-Safety: a photo whose refinement does not lower the robust cost, does not converge, matches too
-few edges or moves more than ``register_max_shift_m`` / ``register_max_rotation_deg`` keeps its
-published orientation (kept=False, with the reason)."""
+   model (distortion included), Tukey weights per point (trees, cars, windows, exposure
+   differences) and, on the finest level, per model edge (a whole edge matched to a parallel
+   line), re-matching every iteration.
+Safety: a photo whose refinement does not converge, moves more than ``register_max_shift_m`` /
+``register_max_rotation_deg``, matches too few edges, does not lower the per-edge cost, or
+moves the model by less than MIN_MOVE_PX keeps its published orientation (kept=False, with the
+reason). docs/design.md "Registration" has the measurements behind the constants."""
 from __future__ import annotations
 
 import logging
 import time
-from functools import lru_cache
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -58,19 +61,22 @@ HIDE_TOLERANCE_M = 0.3
 #: gradient peaks: at least this many grey levels per pixel and this share of the profile's largest
 MIN_GRADIENT = 3.0
 PEAK_SHARE = 0.25
-#: an edge's points take only peaks of the edge's polarity (image.edge_offsets)
+#: an edge's points take only peaks of the edge's polarity (image.edge_offsets), voted anew
+#: every iteration (REVOTE) or once a level
 POLARITY = True
 REVOTE = True
 #: Tukey's constant (times the robust sigma) and the sigma's floor, pixels of the level
 TUKEY_C = 4.685
 MIN_SIGMA = 0.5
-#: edge-level weights (_edge_weights): constant EDGE_C x the median edge offset, >= EDGE_C_MIN level px
+#: edge-level weights (_edge_weights) on the levels up to EDGE_MAX_LEVEL: Tukey's constant
+#: EDGE_C x the median edge offset, at least EDGE_C_MIN level pixels; then (POLISH) the finest
+#: level once more with the constant fixed at POLISH_C
 EDGE_WEIGHTS = True
-#: ... on the levels up to this one (coarser levels only need to come within reach)
 EDGE_MAX_LEVEL = 0
-POLISH = True
 EDGE_C = 3.0
 EDGE_C_MIN = 0.65
+POLISH = True
+POLISH_C = 0.65
 #: the fit has converged when the last step moved the points by less than this (median, pixels of level 0)
 CONVERGED_PX = 0.02
 #: ... on the coarser levels, pixels of the level (they only need to bring it within reach of the next)
@@ -81,10 +87,9 @@ MIN_POINTS = 40
 #: residual at this shift / rotation
 PRIOR_SHIFT_M = 5.0
 PRIOR_ROTATION_RAD = np.radians(1.0)
-#: the safety cost: Tukey's rho of the finest level's normal distances with this constant,
-#: pixels of the photo (an unmatched point costs the most)
+#: the safety cost (_edge_cost): points within this normal distance (pixels) count, and
 SAFETY_C_PX = 3.0
-#: ... per edge (_edge_cost): Tukey's constant for an edge's mean normal distance, pixels
+#: ... Tukey's constant for an edge's mean normal distance, pixels
 SAFETY_EDGE_C_PX = 1.0
 #: ... and the refinement is kept only when it lowers that cost by at least this share
 MIN_GAIN = 0.0
@@ -294,7 +299,7 @@ def _edge_weights(res: np.ndarray, w: np.ndarray, edge: np.ndarray, s: int, adap
     have = sw > 0
     if not have.any():
         return np.ones_like(w)
-    c = max(EDGE_C * float(np.median(np.abs(mean[have]))) if adaptive else 0.0, EDGE_C_MIN * s)
+    c = max(EDGE_C * float(np.median(np.abs(mean[have]))), EDGE_C_MIN * s) if adaptive else POLISH_C * s
     we = np.where(np.abs(mean) < c, (1 - (mean / c) ** 2) ** 2, 0.0)
     return we[edge]
 
@@ -314,14 +319,6 @@ def _edge_cost(res: np.ndarray, edge: np.ndarray) -> float:
     c = SAFETY_EDGE_C_PX
     rho = np.where((n >= 3) & (np.abs(mean) < c), 1 - (1 - (np.minimum(np.abs(mean), c) / c) ** 2) ** 3, 1.0)
     return float((rho * total).sum() / max(total.sum(), 1.0))
-
-
-def _safety_cost(res: np.ndarray) -> float:
-    """Mean Tukey rho (pixels^2) with constant SAFETY_C_PX; an unmatched point costs c^2 / 6."""
-    c = SAFETY_C_PX
-    r = np.where(np.isfinite(res), np.abs(res), np.inf)
-    rho = np.where(r < c, c * c / 6 * (1 - (1 - (np.minimum(r, c) / c) ** 2) ** 3), c * c / 6)
-    return float(rho.mean()) if len(rho) else float("inf")
 
 
 def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings: BakeSettings, gl, mesh,
