@@ -250,6 +250,8 @@ def _remap(x, m):
      r"CityObject 'b1' geometry 1 surface 1/0: interior ring 1 has 2 points"),
     (lambda t: t.replace("[[1, 8, 9, 2]]", "[[1, 8, 99, 2]]", 1),
      r"CityObject 'b1' geometry 1 surface 1/1: vertex index 99 out of range \(10 vertices\)"),
+    (lambda t: t.replace("[[1, 8, 9, 2]]", "[[1, 8, 9.5, 2]]", 1),
+     r"CityObject 'b1' geometry 1 surface 1/1: vertex index 9.5 is not a whole number"),
     (lambda t: t.replace('"type": "MultiSurface", "lod": 2', '"type": "MultiBlob", "lod": 2', 1),
      r"CityObject 'b1' geometry 1: unknown geometry type 'MultiBlob'"),
     (lambda t: t.replace('"values": [0, 0]', '"values": [0, 3]', 1),
