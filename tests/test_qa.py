@@ -350,11 +350,11 @@ def test_chromium_plots_have_data(demo_out, demo_report, chromium):
     baked = [e for e in demo_report["facades"] if e["baked"]]
     got = probe(chromium, demo_out / "report.html", """
       out.plots = Array.prototype.map.call(document.querySelectorAll("svg.plot"), function (svg) {
-        var bars = svg.querySelectorAll("rect.bar"), dots = svg.querySelectorAll("circle.dot"), counted = 0, tall = 0;
-        bars.forEach(function (r) { counted += +r.dataset.count; if (+r.getAttribute("height") > 0) tall++; });
+        var bars = svg.querySelectorAll("rect.col"), dots = svg.querySelectorAll("circle.dot"), counted = 0, tall = 0, top = 0;
+        bars.forEach(function (r) { counted += +r.dataset.count; var h = r.getBoundingClientRect().height; if (h > 0.5) tall++; top = Math.max(top, h); });
         var box = svg.getBoundingClientRect();
         return {id: svg.id, points: +svg.dataset.points, bars: bars.length, counted: counted, tall: tall,
-                dots: dots.length, w: box.width, h: box.height};
+                dots: dots.length, w: box.width, h: box.height, top: top};
       });
       out.external = Array.prototype.filter.call(document.querySelectorAll("[src],[href]"), function (e) {
         return /^(https?:)?\\/\\//.test(e.getAttribute("src") || e.getAttribute("href") || ""); }).length;
@@ -365,6 +365,7 @@ def test_chromium_plots_have_data(demo_out, demo_report, chromium):
         assert p["points"] > 0 and p["w"] > 100 and p["h"] > 100, p
     hist = plots["plot-coverage-histogram"]
     assert hist["bars"] == qa.HISTOGRAM_BINS and hist["counted"] == len(baked) and hist["tall"] >= 2
+    assert hist["top"] > 0.5 * hist["h"]        # the fullest bin drawn as tall as the plot (as rendered, CSS included)
     for key in ("plot-coverage-incidence", "plot-coverage-gsd"):
         assert plots[key]["dots"] == plots[key]["points"] == len(baked)
     assert got["external"] == 0     # self-contained: nothing from the network

@@ -461,7 +461,7 @@ def coverage_histogram(coverages: list[float], bins: int = HISTOGRAM_BINS) -> st
     for i, n in enumerate(counts):
         h = (y0 - y1) * n / top
         lo, hi = 100 * i / bins, 100 * (i + 1) / bins
-        bars.append(f"<rect class='bar {_cov_class((i + 0.5) / bins)}' data-count='{int(n)}' x='{x0 + i * bw + 1:.1f}' "
+        bars.append(f"<rect class='col {_cov_class((i + 0.5) / bins)}' data-count='{int(n)}' x='{x0 + i * bw + 1:.1f}' "
                     f"y='{y0 - h:.1f}' width='{bw - 2:.1f}' height='{h:.1f}'><title>{lo:.0f}–{hi:.0f} %: {int(n)} facades"
                     f"</title></rect>")
     xt = [(x0 + (x1 - x0) * f, f"{100 * f:.0f} %") for f in (0, 0.25, 0.5, 0.75, 1.0)]

@@ -87,7 +87,7 @@ table.grid{border-collapse:collapse;width:100%;margin-top:6px}
 .kv td{text-align:right}details{margin-top:18px}summary{font-weight:600;cursor:pointer}.warn{color:#b3001b}
 .plots{display:flex;flex-wrap:wrap;gap:12px}.plot{border:1px solid #e3e6ea;border-radius:4px;background:#fff;font-size:10px}
 .plot .axis{stroke:#556;stroke-width:1}.plot .tick{stroke:#889}.plot text{fill:#445}.plot .label{font-size:11px;fill:#223}
-.plot .bar.cov-ok{fill:#3c9a55}.plot .bar.cov-warn{fill:#e0a020}.plot .bar.cov-bad{fill:#d0303a}
+.plot .col.cov-ok{fill:#3c9a55}.plot .col.cov-warn{fill:#e0a020}.plot .col.cov-bad{fill:#d0303a}
 .plot .dot{fill-opacity:.7}.plot .dot.cov-ok{fill:#3c9a55}.plot .dot.cov-warn{fill:#e0a020}.plot .dot.cov-bad{fill:#d0303a}
 .plot .limit{stroke-dasharray:4 3}.plot .limit.warn{stroke:#e0a020}.plot .limit.bad{stroke:#d0303a}
 .delivered{background:repeating-conic-gradient(#ddd 0 25%,#fff 0 50%) 0 0/10px 10px}
