@@ -174,8 +174,8 @@ def _building_rows(report: dict, names: list[str]) -> list[dict]:
 def write_tiles(out: str | Path, *, crs: str | None = None, say: Callable[[str], None] = log.info) -> Path:
     """Write ``OUT/tiles/`` (see the module docstring) from the finished output folder ``out``.
 
-    crs : the buildings' CRS when report.json has none (an output of a scene without [crs]); else
-    report.json's. Returns the path of tileset.json. The tiles are written into a temporary folder
+    crs : the buildings' CRS (EPSG code, WKT, PROJ), for an output of a scene without one; given,
+    it wins over report.json's. Returns the path of tileset.json. The tiles are written into a temporary folder
     beside and renamed to ``OUT/tiles`` (replacing an older one) when complete. SceneError (exit 2)
     without a CRS or with one pyproj cannot use; OutputError when OUT is not a finished fxtex
     output."""
