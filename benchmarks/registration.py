@@ -2,13 +2,15 @@
 cities whose published orientations are perturbed in memory (seeded), the time per photo, and the
 registration time against the bake's.
 
-    .venv/bin/python benchmarks/registration.py [--sizes M,XL] [--trees] [--repeat 1] [--cache DIR]
+    .venv/bin/python benchmarks/registration.py [--sizes M,XL] [--trees] [--quality] [--repeat 1] [--cache DIR]
 
 Pose error of a photo: the mean pixel distance between the projections of the model vertices it
 sees through the true and through the used pose (fxtex.synth.evaluate.pose_reprojection_errors);
 median and 95th percentile over the photos. Cases: exact, sigma 0.3 m / 0.02 deg and 1.0 m /
 0.1 deg per axis (all photos), and one photo 5 m / 1 deg off (gross: refused or converged).
-Scenes are those of benchmarks/bake.py (cached); --trees adds trees, cars and per-photo gains."""
+Scenes are those of benchmarks/bake.py (cached); --trees adds trees, cars and per-photo gains.
+--quality also bakes (default settings) from the true, the perturbed and the registered
+orientations and prints PSNR and leak against the truth (fxtex.synth.evaluate.evaluate_bake)."""
 from __future__ import annotations
 
 import argparse
@@ -33,7 +35,7 @@ from fxtex.pipeline import bake  # noqa: E402
 from fxtex.registration.fit import register  # noqa: E402
 from fxtex.scene.load import load_scene  # noqa: E402
 from fxtex.synth import SynthSpec  # noqa: E402
-from fxtex.synth.evaluate import error_median, error_p95, pose_reprojection_errors  # noqa: E402
+from fxtex.synth.evaluate import error_median, error_p95, evaluate_bake, pose_reprojection_errors  # noqa: E402
 from fxtex.synth.truth import load_truth  # noqa: E402
 
 TREES = dict(occluders=60, gain_jitter=0.1)
@@ -62,12 +64,13 @@ def main() -> None:
     ap.add_argument("--sizes", default="M,XL")
     ap.add_argument("--trees", action="store_true", help="scenes with trees, cars and per-photo gains")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
+    ap.add_argument("--quality", action="store_true", help="bake true / perturbed / registered: PSNR and leak")
     ap.add_argument("--repeat", type=int, default=1, help="bakes and registrations timed, the fastest counts")
     args = ap.parse_args()
     cache = Path(args.cache)
     gl = GLContext.shared()
     print(f"renderer: {gl.renderer}; {os.cpu_count()} CPUs")
-    rows = []
+    rows, quality = [], []
     for name in args.sizes.split(","):
         extra = TREES if args.trees else {}
         tag = f"{name}-{PHOTO['width']}x{PHOTO['height']}" + ("-trees" if args.trees else "")
@@ -91,6 +94,13 @@ def main() -> None:
             rows.append((name, len(scene.photos), case, error_median(before), error_p95(before), error_median(after),
                          error_p95(after), len(refused), t_reg, t_bake, moved, gross))
             print(f"# {name} {case}: refused {len(refused)}: {'; '.join(refused[:6])}", file=sys.stderr)
+            if args.quality and not case.startswith("gross"):
+                if case == "exact":
+                    quality.append((name, "true orientations", evaluate_bake(bake(scene, settings, gl=gl), truth)))
+                    continue
+                quality.append((name, f"{case}, published", evaluate_bake(bake(sc, settings, gl=gl), truth)))
+                quality.append((name, f"{case}, registered",
+                                evaluate_bake(bake(with_orientations(sc, res.orientations), settings, gl=gl), truth)))
     head = ["scene", "photos", "case", "median before (px)", "p95 before (px)", "median after (px)", "p95 after (px)",
             "refused", "register (s)", "ms / photo", "bake (s)", "register / bake", "note"]
     print("| " + " | ".join(head) + " |")
@@ -100,6 +110,19 @@ def main() -> None:
         print(f"| {name} | {n} | {case} | {mb:.2f} | {pb:.2f} | {ma:.3f} | {pa:.3f} | {nref} | {t_reg:.2f} | "
               f"{1000 * t_reg / n:.0f} | {t_bake:.2f} | {t_reg / t_bake:.2f} | {note} |")
     print("(bake: the default bake with every pass, registration not included; register: fxtex.register, photo decodes included)")
+    if quality:
+        print()
+        print("| scene | bake from | PSNR (dB) | leak (%) | coverage (%) |")
+        print("|---|---|---|---|---|")
+        for name, what, ev in quality:
+            print(f"| {name} | {what} | {ev.psnr_db:.2f} | {100 * ev.leak_rate:.3f} | {100 * ev.coverage:.2f} |")
+
+
+def with_orientations(scene, orientations):
+    """A copy of ``scene`` whose photos carry ``orientations`` ({PhotoID: ExteriorOrientation})."""
+    out = copy.copy(scene)
+    out.photos = [replace(p, exterior=orientations[p.id]) for p in scene.photos]
+    return out
 
 
 def _timed(fn) -> float:
