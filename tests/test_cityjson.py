@@ -486,3 +486,25 @@ def test_den_haag_bakes_from_synthetic_photos_into_valid_textured_cityjson(tmp_p
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["files"]["cityjson"] == "model.city.json" and report["totals"]["coverage"] > 0.5
     shutil.rmtree(tmp_path / "scene" / "images")
+
+
+def test_scene_toml_lod_and_the_scene_crs_and_source_model(tmp_path):
+    from scenefiles import write_scene
+
+    from fxtex.scene.load import load_scene
+
+    root = write_scene(tmp_path / "s")
+    (root / "model.city.json").write_text(json.dumps(_v10_doc()))
+    toml = (root / "scene.toml").read_text()
+    (root / "scene.toml").write_text(toml.replace('path = "buildings.obj"', 'path = "model.city.json"\nlod = "1"'))
+    scene = load_scene(root)
+    assert scene.crs == "EPSG:7415" and scene.source_model.format == "CityJSON"
+    assert [s.id for s in scene.buildings[0].surfaces] == ["0/0"]
+    (root / "scene.toml").write_text(toml.replace('path = "buildings.obj"', 'path = "model.city.json"\nlod = "3"'))
+    with pytest.raises(SceneError, match="model.city.json: no geometry of LOD 3"):
+        load_scene(root)
+    (root / "scene.toml").write_text(toml.replace('path = "buildings.obj"', 'path = "buildings.obj"\nlod = "2"'))
+    with pytest.raises(SceneError, match="lod = '2' is for city models"):
+        load_scene(root)
+    (root / "scene.toml").write_text(toml)
+    assert load_scene(root).source_model is None and load_scene(root).crs is None
