@@ -82,9 +82,10 @@ def read_speed(copies: int, work: Path) -> None:
 
 
 def main() -> int:
+    from test_cityjson import schema_errors
+
     from fxtex.cli import main as fxtex
     from fxtex.synth.citymodel_files import photograph_city_model
-    from test_cityjson import schema_errors
 
     ap = argparse.ArgumentParser()
     ap.add_argument("work", nargs="?", default=None)

@@ -16,8 +16,8 @@ import pytest
 from fxtex.errors import SceneError
 from fxtex.scene.building import Building, SourceSurface
 from fxtex.scene.facades import extract_facades
-from fxtex.scene.formats.citymodel import epsg_from_reference
 from fxtex.scene.formats.cityjson import read_cityjson
+from fxtex.scene.formats.citymodel import epsg_from_reference
 from fxtex.scene.formats.mesh import read_model, sniff_format
 from fxtex.scene.formats.polygons import non_planarity, triangulate_polygons
 from fxtex.settings import BakeSettings

@@ -38,8 +38,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import OutputError
-from ..scene.formats.citymodel import epsg_from_reference
 from ..scene.formats.cityjson import SURFACE_DEPTH, normalise_lod
+from ..scene.formats.citymodel import epsg_from_reference
 from .texcoords import SurfaceTexcoords
 
 if TYPE_CHECKING:

@@ -199,7 +199,7 @@ def _earcut(points: np.ndarray, ring_sizes: np.ndarray, normal: np.ndarray) -> n
 
     points : (k, 3) float64 corners of all its rings (exterior first), metres relative to a point
     of the polygon; normal : its exterior ring's Newell vector (any length)."""
-    import mapbox_earcut    # on use: only polygons with holes (or huge ones) need it
+    import mapbox_earcut  # on use: only polygons with holes (or huge ones) need it
 
     n = normal / np.linalg.norm(normal)
     # a frame in the plane: e1 = n x (the axis n is least along), e2 = n x e1 (np.cross's overhead
