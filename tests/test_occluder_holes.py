@@ -174,3 +174,46 @@ def test_a_misregistered_photo_does_not_turn_the_walls_colours_foreign(gl_clean)
     on = consensus_samples(gl_clean, _samples({0: stack}), {0: mask}, ON)
     assert _rejected(off, 0)[3].mean() > 0.3
     np.testing.assert_array_equal(_rejected(on, 0), _rejected(off, 0))
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 5, 8, 33])
+def test_gpu_pass_equals_numpy_reference(gl_clean, k):
+    """Steps 7-8 on random stacks (random shares, statuses, vote rejections, polygon mask): the
+    GPU's final rejections equal occluder_reference's wherever no sample's 3 x 3 mean share lies
+    within OCCLUDER_GPU_TOLERANCE of the limit."""
+    rng = np.random.default_rng(200 + k)
+    h, w = 23, 37
+    rgba = rng.integers(0, 256, (k, h, w, 4)).astype(np.uint8)
+    rgba[..., 3] = np.where(rng.random((k, h, w)) < 0.8, STATUS_USABLE, STATUS_OCCLUDED)
+    mask = rng.random((h, w)) < 0.9
+    usable = (rgba[..., 3] == STATUS_USABLE) & mask[None]
+    vote = usable & (rng.random((k, h, w)) < 0.2)
+    share = rng.random(N_LAB_BINS) ** 3
+    limit = 0.2
+    ref, _ = consensus.occluder_reference(rgba, mask, vote, share, limit)
+    bins = consensus._sample_bins(rgba, usable)
+    score = np.where(bins >= 0, share[np.maximum(bins, 0)], -1.0).astype(np.float32)
+    got = consensus.occluder_gpu(gl_clean, {7: (score, vote, limit)})[7]
+    mean = consensus._box_mean(np.where(usable, share[np.maximum(bins, 0)], 0.0), usable, 1)
+    clear = ~(np.abs(mean - limit) <= consensus.OCCLUDER_GPU_TOLERANCE).any(axis=0)
+    assert clear.mean() > 0.99
+    np.testing.assert_array_equal(got[:, clear], ref[:, clear])
+    assert ref.any() and (~ref & usable).any()     # the stacks exercise both outcomes
+
+
+def test_gpu_pass_in_bands_and_batches_gives_each_facade_its_own_result(gl_clean, monkeypatch):
+    rng = np.random.default_rng(9)
+    inputs, want = {}, {}
+    for key, (k, h, w) in enumerate([(4, 61, 37), (2, 9, 13), (9, 20, 20)]):
+        rgba = rng.integers(0, 256, (k, h, w, 4)).astype(np.uint8)
+        rgba[..., 3] = STATUS_USABLE
+        mask = np.ones((h, w), bool)
+        vote = rng.random((k, h, w)) < 0.2
+        share = rng.random(N_LAB_BINS) ** 3
+        want[key] = consensus.occluder_reference(rgba, mask, vote, share, 0.25)[0]
+        bins = consensus._sample_bins(rgba, np.ones((k, h, w), bool))
+        inputs[key] = (share[bins].astype(np.float32), vote, 0.25)
+    monkeypatch.setattr(consensus, "MAX_DISPATCH_SAMPLE_TEXELS", 4 * 37 * 9)   # facade 0 in bands
+    got = consensus.occluder_gpu(gl_clean, inputs)
+    for key in inputs:
+        np.testing.assert_array_equal(got[key], want[key])

@@ -51,8 +51,11 @@ whole buildings, so a chunk decides as the whole city), after the vote:
    there are restored. A texel left with no usable sample is a hole for the hole policy: "unseen
    through an occluder" rather than the tree on the wall.
 
-Steps 6-8 are numpy over the usable samples (bincount, a 3 x 3 box mean: ``occluder_reference``);
-the figure is ``fxtex.synth.evaluate.few_view_leak`` (benchmarks/occluder_holes.py)."""
+Step 6 is numpy over the usable samples (a colour's bin by a lookup table, ``lab_bins``; the
+histograms by bincount); steps 7-8, per texel, are shaders/consensus_occluder.glsl, a dispatch
+per batch of facades (pieces and bands as the vote's; ``occluder_gpu``), numpy twin
+``occluder_reference`` (tolerance OCCLUDER_GPU_TOLERANCE). The figure is
+``fxtex.synth.evaluate.few_view_leak`` (benchmarks/occluder_holes.py)."""
 from __future__ import annotations
 
 import logging
@@ -289,6 +292,87 @@ def occluder_reference(rgba: np.ndarray, mask: np.ndarray, vote_reject: np.ndarr
     elected = kept.any(axis=0) & ~(kept & ~foreign).any(axis=0)   # every sample the vote kept is foreign
     reject = foreign | (vote_reject & usable & ~elected[None])
     return reject, foreign
+
+
+#: the occluder pass on the GPU (float32 shares and means) against ``occluder_reference``
+#: (float64): the decisions agree at every texel where no sample's 3 x 3 mean share lies within
+#: this of the limit
+OCCLUDER_GPU_TOLERANCE = 1e-6
+
+
+def _pack_bits(flags: np.ndarray) -> np.ndarray:
+    """(k, h, w) bool -> (ceil(k / 32), h, w) uint32, bit j % 32 of word j / 32 = flags[j]."""
+    k = flags.shape[0]
+    out = np.zeros((-(-k // 32),) + flags.shape[1:], np.uint32)
+    for j in range(out.shape[0]):
+        part = flags[32 * j:32 * j + 32].astype(np.uint32)
+        out[j] = np.bitwise_or.reduce(part << np.arange(len(part), dtype=np.uint32)[:, None, None], axis=0)
+    return out
+
+
+def occluder_gpu(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float]],
+                 radius: int = NEIGHBOURHOOD_RADIUS) -> dict[int, np.ndarray]:
+    """Steps 7-8 (``occluder_reference``) for many facades in a few dispatches
+    (shaders/consensus_occluder.glsl; pieces and bands as the vote's).
+
+    inputs : {key: (score, vote, limit)}: score (k, h, w) float, the occluder share of each usable
+    sample's colour (``occluder_share_table`` at its bin), negative where not usable; vote (k, h, w)
+    bool, the vote's rejections; limit: the share above which a sample is foreign. Returns {key:
+    (k, h, w) bool final rejections} (see OCCLUDER_GPU_TOLERANCE)."""
+    pieces: list[_Piece] = []
+    out: dict = {}
+    for key, (score, vote, limit) in inputs.items():
+        k, h, w = score.shape
+        # no share above the limit: no mean above it, nothing foreign, the vote stands (exact)
+        if not (score > limit).any():
+            out[key] = np.array(vote, bool, copy=True)
+            continue
+        out[key] = np.zeros(score.shape, bool)
+        pieces += _facade_pieces(key, k, h, w, radius)
+    if not pieces:
+        return out
+    buffers = _Buffers(gl)
+    try:
+        for batch in _batches(pieces):
+            texels = [p.texels for p in batch]
+            s_off = np.concatenate([[0], np.cumsum([p.k * n for p, n in zip(batch, texels)])]).astype(np.int64)
+            r_off = np.concatenate([[0], np.cumsum([-(-p.k // 32) * n for p, n in zip(batch, texels)])]).astype(np.int64)
+            scores = np.empty(int(s_off[-1]), np.float32)
+            votes = np.empty(int(r_off[-1]), np.uint32)
+            table = np.zeros((len(batch), 2, 4), np.int32)
+            tiles = []
+            for i, p in enumerate(batch):
+                score, vote, limit = inputs[p.key]
+                h = p.a1 - p.a0
+                scores[s_off[i]:s_off[i + 1]] = score[:, p.a0:p.a1].ravel()
+                votes[r_off[i]:r_off[i + 1]] = _pack_bits(vote[:, p.a0:p.a1]).ravel()
+                table[i] = [[s_off[i], 0, p.w, h], [p.k, r_off[i], np.float32(limit).view(np.int32), 0]]
+                ty, tx = np.mgrid[0:-(-h // _GROUP), 0:-(-p.w // _GROUP)]
+                tiles.append(np.stack([np.full(tx.size, i), tx.ravel() * _GROUP, ty.ravel() * _GROUP,
+                                       np.zeros(tx.size, int)], 1))
+            tiles = np.concatenate(tiles).astype(np.int32)
+            gx = min(len(tiles), 1 << 15)
+            for binding, (role, data) in enumerate((("score", scores), ("vote", votes), ("reject", None),
+                                                    ("pieces", table), ("tiles", tiles))):
+                b = buffers.get(role, 4 * len(votes) if data is None else data.nbytes)
+                if data is not None:
+                    b.write(data)
+                b.bind_to_storage_buffer(binding)
+            prog = gl.program("consensus_occluder", MAX_WORDS=-(-batch[0].variant // 32))
+            prog["n_tiles"].value = len(tiles)
+            prog["radius"].value = int(radius)
+            prog.run(gx, -(-len(tiles) // gx))
+            gl.ctx.memory_barrier()
+            bits = np.frombuffer(buffers.bufs["reject"].read(size=4 * len(votes)), np.uint32)
+            for i, p in enumerate(batch):
+                h, kk = p.a1 - p.a0, np.arange(p.k)
+                wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, h, p.w)
+                rej = ((wd[kk // 32] >> (kk % 32).astype(np.uint32)[:, None, None]) & 1) != 0
+                out[p.key][:, p.y0:p.y1] = rej[:, p.y0 - p.a0:p.y1 - p.a0]
+        gl.check("consensus occluders")
+    finally:
+        buffers.release()
+    return out
 
 
 def srgb8_decode_table() -> np.ndarray:
@@ -608,10 +692,14 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
         shares = {key: occluder_share_table(o, w) for key, (o, w) in hists.items()}
         limits = {key: max(share_max, OCCLUDER_BASE_FACTOR * o.sum() / max(o.sum() + w.sum(), 1))
                   for key, (o, w) in hists.items()}
-        # the final rejections replace the vote's (those the occluder won are not applied)
-        rejects = {fid: occluder_reference(stack, fmasks[fid], rejects[fid], shares[pool_of(fid)], limits[pool_of(fid)],
-                                           bins=bins.pop(fid))[0]
-                   for fid, stack in stacks.items()}
+        # steps 7-8 on the GPU; the final rejections replace the vote's (those the occluder won
+        # are not applied)
+        inputs = {}
+        for fid, stack in stacks.items():
+            b = bins.pop(fid)
+            score = np.where(b >= 0, shares[pool_of(fid)][np.maximum(b, 0)], -1.0).astype(np.float32)
+            inputs[fid] = (score, rejects[fid] & (b >= 0), limits[pool_of(fid)])
+        rejects = occluder_gpu(gl, inputs)
     rejected = considered = 0
     for fid, stack in stacks.items():
         reject, mask = rejects[fid], fmasks[fid]
