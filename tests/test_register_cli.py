@@ -354,3 +354,15 @@ def test_real_fit_runs_through_the_farm(city, tmp_path):
     assert model_bytes(a) == model_bytes(b)
     rep = report(a)
     assert rep["registration"]["enabled"] is True and all(p["registration"] is not None for p in rep["photos"])
+
+
+def test_dask_workers_bake_the_stored_registration(city, tmp_path, fake_fit):
+    """Dask workers never fit: they plan on OUT/registration.json (farm.registration.stored_scene),
+    so their chunk hashes are the driver's (else "the inputs changed") and the pages a single run's."""
+    pytest.importorskip("distributed")
+    single, dask_out = tmp_path / "single", tmp_path / "dask"
+    assert main(["bake", str(city), "-o", str(single), "--chunks", "1", "--no-balance"]) == 0
+    assert main(["bake", str(city), "-o", str(dask_out), "--workers", "2", "--no-balance"]) == 0
+    assert fake_fit.calls == 2                          # once per OUT, in the driver
+    assert model_bytes(single) == model_bytes(dask_out)
+    assert report(dask_out)["registration"]["source"] == "fit"
