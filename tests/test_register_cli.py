@@ -366,3 +366,20 @@ def test_dask_workers_bake_the_stored_registration(city, tmp_path, fake_fit):
     assert fake_fit.calls == 2                          # once per OUT, in the driver
     assert model_bytes(single) == model_bytes(dask_out)
     assert report(dask_out)["registration"]["source"] == "fit"
+
+
+def test_chunk_tasks_and_merge_with_an_exterior_file(city, tmp_path, fake_fit):
+    """--chunk K/N tasks with --exterior FILE, then `fxtex merge OUT` (which knows the file from
+    OUT/registration.json): the pages of one run with the same file."""
+    truth = load_truth(city)
+    true_file = tmp_path / "true.txt"
+    write_opk(true_file, {k: ExteriorOrientation(v.position, v.rotation) for k, v in truth.true_exteriors.items()},
+              template=city / "exterior.txt")
+    single, tasks = tmp_path / "single", tmp_path / "tasks"
+    assert main(["bake", str(city), "-o", str(single), "--exterior", str(true_file), "--no-balance"]) == 0
+    for k in (1, 2):
+        assert main(["bake", str(city), "-o", str(tasks), "--chunk", f"{k}/2", "--exterior", str(true_file),
+                     "--no-balance"]) == 0
+    assert main(["merge", str(tasks)]) == 0
+    assert fake_fit.calls == 0 and model_bytes(single) == model_bytes(tasks)
+    assert report(tasks)["registration"]["source"] == "file:true.txt"
