@@ -9,7 +9,12 @@ import pytest
 from fxtex.errors import SceneError
 from fxtex.settings import BakeSettings, validate_settings
 from fxtex.stages import consensus
-from fxtex.stages.consensus import N_LAB_BINS, consensus_samples, lab_bins, occluder_share_table
+from fxtex.stages.consensus import (
+    N_LAB_BINS,
+    consensus_samples,
+    lab_bins,
+    occluder_share_table,
+)
 from fxtex.stages.mosaic import FacadeSample
 from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE
 
@@ -69,7 +74,7 @@ def _scene(rng):
     d = _disc(shape, (20, 30), 6)
     _tree(s1, 0, d, rng)
     masks = {0: np.ones(shape, bool), 1: np.ones(shape, bool)}
-    return {0: s0, 1: s1}, masks, dict(a=a, b=b, c=c, d=d)
+    return {0: s0, 1: s1}, masks, {"a": a, "b": b, "c": c, "d": d}
 
 
 def test_texels_every_photo_sees_through_a_tree_become_holes(gl_clean):

@@ -53,7 +53,7 @@ def chromium(tmp_path):
                 f"--user-data-dir={tmp_path / 'chromium-profile'}", f"--window-size={window[0]},{window[1]}",
                 f"--virtual-time-budget={VIRTUAL_TIME_MS}"]
         args.append(f"--screenshot={screenshot}" if screenshot else "--dump-dom")
-        done = subprocess.run(args + [page.resolve().as_uri() + fragment], capture_output=True, text=True,
+        done = subprocess.run(args + [page.resolve().as_uri() + fragment], capture_output=True, text=True, check=False,
                               timeout=CHROMIUM_TIMEOUT_S, env={**os.environ, "HOME": str(tmp_path)})
         assert done.returncode == 0, done.stderr[-2000:]
         return done.stdout
@@ -99,7 +99,7 @@ class Dom(HTMLParser):
 
 def embedded(page: Path) -> dict:
     text = page.read_text(encoding="utf-8")
-    m = re.search(r'<script type="application/json" id="qa-data">(.*?)</script>', text, re.S)
+    m = re.search(r'<script type="application/json" id="qa-data">(.*?)</script>', text, re.DOTALL)
     return json.loads(m.group(1))
 
 
@@ -330,7 +330,7 @@ def probe(chromium, page: Path, body: str, *, fragment: str = "", window=WINDOW)
     copy = page.with_name("probe.html")
     copy.write_text(text.replace("</body>", PROBE.replace("BODY", body) + "</body>"), encoding="utf-8")
     dom = chromium(copy, fragment=fragment, window=window)
-    m = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.S)
+    m = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.DOTALL)
     assert m, "the probe did not run"
     import html as _html
     got = json.loads(_html.unescape(m.group(1)))

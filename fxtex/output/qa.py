@@ -224,8 +224,8 @@ def _quality_seen(out: Path, report: dict, k: int, problems: list[str]) -> np.nd
     if not entry or not entry.get("file"):
         return None
     try:
-        from .quality import read_png16
         from ..stages.holes import REASON_SEEN
+        from .quality import read_png16
         return (read_png16(out / str(entry["file"]))[..., 3] & 255) == REASON_SEEN
     except (OSError, ValueError, ImportError) as exc:
         problems.append(f"qa: {entry['file']}: cannot read the quality layer ({exc}); hole maps from the atlas alpha")
@@ -503,7 +503,7 @@ def coverage_scatter(plot_id: str, x: list[float], coverages: list[float], label
     xt = [(x0 + (x1 - x0) * f, x_fmt(f * x_max)) for f in (0, 0.25, 0.5, 0.75, 1.0)]
     yt = [(y0 - (y0 - y1) * f, f"{100 * f:.0f} %") for f in (0, 0.5, 1.0)]
     note = f"{len(pick)} of {len(xs)} facades" if len(pick) < len(xs) else f"{len(xs)} facades"
-    return _svg(plot_id, f"Coverage against {x_label} ({note})", int(len(pick)),
+    return _svg(plot_id, f"Coverage against {x_label} ({note})", len(pick),
                 _axes(x_label, "coverage", xt, yt) + lines + "".join(dots))
 
 
