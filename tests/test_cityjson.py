@@ -508,3 +508,23 @@ def test_scene_toml_lod_and_the_scene_crs_and_source_model(tmp_path):
         load_scene(root)
     (root / "scene.toml").write_text(toml)
     assert load_scene(root).source_model is None and load_scene(root).crs is None
+
+
+@needs_data
+def test_written_cityjson_keeps_the_input_bytes_it_did_not_change(tmp_path):
+    """The writer splices its values into the input's text: formatting, number spelling
+    ("3.030000") and the vertices' text stay the input's bytes."""
+    from fxtex.output.cityjson import cityjson_text
+
+    for sample in SAMPLES:
+        src = sample.read_text()
+        out = cityjson_text(_fake_result(read_cityjson(sample)))
+        assert json.loads(out)["version"] == "2.0"
+        a = src.index('"vertices"')
+        end = json.JSONDecoder().raw_decode(src, src.index("[", a))[1]
+        assert src[a:end] in out                                    # the vertices as written
+        kept = set(out.splitlines())
+        lines = [x for x in src.splitlines() if '"version"' not in x]
+        assert sum(x in kept for x in lines) >= 0.98 * len(lines), sample.name
+    out = cityjson_text(_fake_result(read_cityjson(ROTTERDAM)))
+    assert '"TerrainHeight":3.030000' in out and '"rgbTexture":{"values":[[[0,0,1,2,3,4]]' in out

@@ -17,7 +17,11 @@ The input document as read (fxtex.scene.formats.cityjson.CityJSONDocument), with
 Everything else is the input's: CityObjects (ids, attributes, parents/children), every geometry
 (boundaries, semantics, other LODs), other themes and materials, metadata, extensions, and the
 ``vertices`` and ``transform`` untouched (the integer vertices written as read: the geometry is
-the input's, bit for bit).
+the input's, bit for bit). For a 2.0 input (and a 1.1 one that needs nothing but its version
+changed) the file is the input's text with these values spliced in (``_splice``: the members
+found by the C JSON decoder, no Python step per value), so every byte fxtex did not change --
+formatting, number spelling such as "3.030000" -- is the input's; otherwise it is written anew
+(compact JSON, the same values).
 
 Written as CityJSON 2.0; an older input is upgraded as cjio's ``upgrade`` does (``upgrade``):
 1.1 -> 2.0: "version"; "+GenericCityObject" becomes the core "GenericCityObject" (its "Generic"
@@ -32,6 +36,7 @@ from __future__ import annotations
 import copy
 import json
 import logging
+import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -99,6 +104,13 @@ def cityjson_text(result: BakeResult, page_names: list[str] | None = None) -> st
     index = {b.object_id: bi for bi, b in enumerate(result.scene.buildings) if b.object_id is not None}
     for fi, feat in enumerate(features):
         _texture_feature(doc, fi, feat, tx, index, theme, names)
+    if doc.texts and all(c.startswith("version ") for c in changes):
+        # the input's text with only the changed values spliced in (every other byte kept)
+        if not doc.seq:
+            return _splice(doc.texts[0], doc.header, header, doc, 0, theme)
+        out = [_splice(doc.texts[0], doc.header, header, doc, -1, theme)]
+        out += [_splice(t, doc.features[fi], features[fi], doc, fi, theme) for fi, t in enumerate(doc.texts[1:])]
+        return "\n".join(s.rstrip("\n") for s in out) + "\n"
     if not doc.seq:
         return json.dumps(header, separators=(",", ":"), ensure_ascii=False, allow_nan=False) + "\n"
     lines = [json.dumps(header, separators=(",", ":"), ensure_ascii=False, allow_nan=False)]
@@ -158,6 +170,116 @@ def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict
     appearance["vertices-texture"] = vt
     appearance.setdefault("default-theme-texture", theme)
     feat["appearance"] = appearance
+
+
+_WS = re.compile(r"[ \t\n\r]*")
+_DECODER = json.JSONDecoder()
+
+
+def _dumps(value) -> str:
+    return json.dumps(value, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+
+def _object_spans(text: str, i: int, deeper=None):
+    """The JSON object at ``text[i]`` ("{"): ({key: (value start, value end, deeper's result)},
+    index of its closing brace). deeper(key) gives a parser for that member's value
+    ((text, start) -> (result, end)) or None to skip it with the C decoder (no Python per value)."""
+    members = {}
+    i = _WS.match(text, i + 1).end()
+    if text[i] == "}":
+        return members, i
+    while True:
+        key, j = _DECODER.raw_decode(text, i)
+        j = _WS.match(text, j).end() + 1                  # the colon
+        j = _WS.match(text, j).end()
+        parse = deeper(key) if deeper else None
+        if parse is None:
+            sub, end = None, _DECODER.raw_decode(text, j)[1]
+        else:
+            sub, end = parse(text, j)
+        members[key] = (j, end, sub)
+        k = _WS.match(text, end).end()
+        if text[k] == "}":
+            return members, k
+        i = _WS.match(text, k + 1).end()                  # past the comma
+
+
+def _geometry_list(text: str, i: int):
+    """The spans of a "geometry" array's objects: [(members, closing brace)], and its end."""
+    out = []
+    i = _WS.match(text, i + 1).end()
+    if text[i] == "]":
+        return out, i + 1
+    while True:
+        members, close = _object_spans(text, i, lambda k: _appearance if k == "texture" else None)
+        out.append((members, close))
+        k = _WS.match(text, close + 1).end()
+        if text[k] == "]":
+            return out, k + 1
+        i = _WS.match(text, k + 1).end()
+
+
+def _city_object(text: str, i: int):
+    members, close = _object_spans(text, i, lambda k: _geometry_list if k == "geometry" else None)
+    return members, close + 1
+
+
+def _appearance(text: str, i: int):
+    """An object's members and closing brace (appearance, a geometry's texture), and its end."""
+    members, close = _object_spans(text, i)
+    return (members, close), close + 1
+
+
+def _city_objects(text: str, i: int):
+    members, close = _object_spans(text, i, lambda k: _city_object)
+    return members, close + 1
+
+
+def _splice(text: str, old: dict, new: dict, doc, fi: int, theme: str) -> str:
+    """``text`` (a document as read) with the values the writer changed replaced or added:
+    "version", each textured geometry's "texture", "appearance". Everything else, formatting
+    and number spelling included, stays the input's bytes."""
+    start = _WS.match(text).end()
+    root, close = _object_spans(text, start, lambda k: {"CityObjects": _city_objects,
+                                                        "appearance": _appearance}.get(k))
+    edits = []                                            # (position, end, replacement)
+
+    def put(members: dict, close_at: int, key: str, value) -> None:
+        if key in members:
+            a, b, _ = members[key]
+            edits.append((a, b, _dumps(value)))
+        else:
+            at = max((m[1] for m in members.values()), default=close_at)
+            edits.append((at, at, ("," if members else "") + _dumps(key) + ":" + _dumps(value)))
+
+    if new.get("version") != old.get("version"):
+        put(root, close, "version", new["version"])
+    if new.get("appearance") != old.get("appearance"):
+        if "appearance" in root:          # the members that changed (textures, vertices-texture, default theme)
+            app_members, app_close = root["appearance"][2]
+            for key, value in new["appearance"].items():
+                if value != (old.get("appearance") or {}).get(key):
+                    put(app_members, app_close, key, value)
+        else:
+            put(root, close, "appearance", new["appearance"])
+    objects = root.get("CityObjects", (0, 0, {}))[2] or {}
+    for (f, oid), g in doc.chosen.items():
+        if f != fi or oid not in objects:
+            continue
+        geom_new = new["CityObjects"][oid]["geometry"][g]
+        if geom_new.get("texture") == old["CityObjects"][oid]["geometry"][g].get("texture"):
+            continue
+        members, gclose = objects[oid][2]["geometry"][2][g]
+        if "texture" in members:          # the theme beside the input's own
+            tex_members, tex_close = members["texture"][2]
+            put(tex_members, tex_close, theme, geom_new["texture"][theme])
+        else:
+            put(members, gclose, "texture", geom_new["texture"])
+    pieces, at = [], 0
+    for a, b, s in sorted(edits):
+        pieces += [text[at:a], s]
+        at = b
+    return "".join(pieces) + text[at:]
 
 
 def upgrade(header: dict, features: list[dict], seq: bool) -> list[str]:

@@ -62,7 +62,9 @@ class CityJSONDocument:
     feature_lines : 1-based line of each feature (1 for a plain file).
     vertex_offset : (len(features),) int64 first global vertex index of each feature.
     chosen : {(feature index, object id): geometry index} of every textured object's geometry,
-    in the order of the scene's buildings (keys of objects that got a Building)."""
+    in the order of the scene's buildings (keys of objects that got a Building).
+    texts : the text each document was parsed from ([file] for a plain file, [header line,
+    feature lines...] for a sequence), for the writer, which changes only what it must."""
 
     header: dict
     features: list[dict]
@@ -70,6 +72,7 @@ class CityJSONDocument:
     feature_lines: list[int]
     vertex_offset: np.ndarray
     chosen: dict[tuple[int, str], int] = field(default_factory=dict)
+    texts: list[str] | None = None
 
     @property
     def version(self) -> str:
@@ -184,6 +187,7 @@ def read_cityjson(path: Path, lod: str | None = None) -> CityModel:
     if seq:
         header = head
         features, lines = [], []
+        texts = [first_line]
         for i, line in enumerate(text.split("\n")[lead + 1:], start=lead + 2):
             if not line.strip():
                 continue
@@ -193,9 +197,11 @@ def read_cityjson(path: Path, lod: str | None = None) -> CityModel:
                                  f"{(feat.get('type') if isinstance(feat, dict) else type(feat).__name__)!r}")
             features.append(feat)
             lines.append(i)
+            texts.append(line)
     else:
         header = _loads(path, text)
         features, lines = [header], [1]
+        texts = [text]
     if not isinstance(header, dict) or header.get("type") != "CityJSON":
         got = header.get("type") if isinstance(header, dict) else type(header).__name__
         raise SceneError(f"{path}:1: not a CityJSON file (\"type\" is {got!r}, expected \"CityJSON\")")
@@ -234,7 +240,7 @@ def read_cityjson(path: Path, lod: str | None = None) -> CityModel:
         worlds.append(w)
     V = np.concatenate(worlds) if worlds else np.zeros((0, 3))
     doc = CityJSONDocument(header=header, features=features, seq=seq, feature_lines=lines,
-                           vertex_offset=np.asarray(offsets, np.int64))
+                           vertex_offset=np.asarray(offsets, np.int64), texts=texts)
 
     corners: list = []
     ring_sizes: list[int] = []
