@@ -584,3 +584,25 @@ def test_chromium_shows_hole_policy_and_per_facade_counts(tmp_path, chromium):
     assert "complete" in got["policyNote"]
     colour = write_out(tmp_path / "c", [facade_entry(0, 0, "a")], holes={"policy": "colour", "colour": [200, 10, 10]})
     assert "colour (200, 10, 10)" in qa.write_qa_report(colour).read_text(encoding="utf-8")
+
+
+def test_chromium_loads_a_citys_flat_table_on_a_click(tmp_path, chromium, monkeypatch):
+    monkeypatch.setattr(qa, "FLAT_AUTOLOAD_FACADES", 3)
+    out = write_out(tmp_path / "out", [facade_entry(i, i // 2, f"b{i // 2}") for i in range(8)])
+    got = probe(chromium, qa.write_qa_report(out), """
+      out.before = document.querySelectorAll("table.flat tr.row").length;
+      var b = document.querySelector("#facades button.load");
+      out.button = b ? b.textContent : null;
+    """)
+    assert got["before"] == 0 and got["button"] == "load the table of all 8 facades"
+    # the click loads qa/facades.js (a local script); the rows are there a moment later
+    text = (out / "report.html").read_text(encoding="utf-8")
+    copy = out / "probe2.html"
+    copy.write_text(text.replace("</body>", """<script>
+      setTimeout(function () { document.querySelector("#facades button.load").click(); }, 500);
+      setTimeout(function () { var p = document.createElement("pre"); p.id = "probe";
+        p.textContent = JSON.stringify({rows: document.querySelectorAll("table.flat tr.row").length});
+        document.body.appendChild(p); }, 3000);
+    </script></body>"""), encoding="utf-8")
+    m = re.search(r'<pre id="probe">(.*?)</pre>', chromium(copy), re.DOTALL)
+    assert json.loads(m.group(1))["rows"] == 8
