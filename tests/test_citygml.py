@@ -118,7 +118,10 @@ def test_srs_names():
     assert parse_crs("EPSG:2056") == "EPSG:2056"
     assert parse_crs("http://www.opengis.net/def/crs/EPSG/0/6697") == "EPSG:6697"
     assert parse_crs("urn:ogc:def:crs,crs:EPSG::25832,crs:EPSG::7837") == "EPSG:25832"
-    assert parse_crs("urn:adv:crs:ETRS89_UTM32*DE_DHHN2016_NH") is None
+    assert parse_crs("urn:adv:crs:ETRS89_UTM32*DE_DHHN2016_NH") == "EPSG:25832"     # German state surveys
+    assert parse_crs("urn:adv:crs:DE_DHDN_3GK3*DE_DHHN92_NH") == "EPSG:31467"
+    assert parse_crs("urn:adv:crs:SOMETHING_ELSE") is None
+    assert parse_crs("EPSG 25832") is None
 
 
 def _line_of(text: str, needle: str) -> int:
@@ -143,7 +146,7 @@ def test_bad_input_names_file_and_line(tmp_path, case):
         text = text.replace('xlink:href="#b1_east"/>', '\n xlink:href="#nowhere"/>')
         needle, want = 'xlink:href="#nowhere"', 'xlink:href "#nowhere" points to no polygon'
     elif case in ("unknown_crs", "unknown_epsg"):
-        srs = "urn:adv:crs:ETRS89_UTM32" if case == "unknown_crs" else "EPSG:999999"
+        srs = "urn:x-local:crs:my_grid" if case == "unknown_crs" else "EPSG:999999"
         text = text.replace('srsName="urn:ogc:def:crs:EPSG::25832"', f'\nsrsName="{srs}"')
         needle, want = f'srsName="{srs}"', "unknown srsName" if case == "unknown_crs" else "not a known coordinate"
     elif case == "two_d":

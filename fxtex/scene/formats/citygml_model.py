@@ -107,11 +107,17 @@ def open_source(path: Path):
     return f, False
 
 
+#: horizontal CRS of the AdV's srsNames (German state surveys' LoD2 deliveries) -> EPSG code
+ADV_CRS = {"ETRS89_UTM32": 25832, "ETRS89_UTM33": 25833, "DE_DHDN_3GK2": 31466, "DE_DHDN_3GK3": 31467,
+           "DE_DHDN_3GK4": 31468, "DE_DHDN_3GK5": 31469}
+
+
 def parse_crs(name: str) -> str | None:
     """"EPSG:xxxx" of an srsName in the EPSG:, urn:ogc:def:crs, opengis.net/def/crs and
     opengis.net/gml/srs/epsg.xml# forms; of a compound one (urn:ogc:def:crs,crs:EPSG::h,crs:EPSG::v
     or def/crs-compound?1=...&2=...) the first, horizontal code, as citymodel.epsg_from_reference
-    gives it for CityJSON; None for a form not known."""
+    gives it for CityJSON; the German surveys' AdV names (urn:adv:crs:ETRS89_UTM32*DE_DHHN2016_NH,
+    DE_DHDN_3GK3*...: ADV_CRS, the horizontal part); None for a form not known."""
     s = name.strip()
     m = re.fullmatch(r"(?i)epsg:(\d+)", s) or re.fullmatch(r"(?i)urn:(?:x-)?ogc:def:crs:epsg:[\d.]*:(\d+)", s) \
         or re.fullmatch(r"(?i)https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s) \
@@ -125,11 +131,13 @@ def parse_crs(name: str) -> str | None:
                      r"[\d.]+/(\d+)&(?:amp;)?2=https?://www\.opengis\.net/def/crs/epsg/[\d.]+/(\d+)", s)
     if m:
         return f"EPSG:{m.group(1)}"
+    m = re.fullmatch(r"(?i)urn:adv:crs:([A-Z0-9_]+)(?:\*[A-Z0-9_]+)?", s)
+    if m and m.group(1).upper() in ADV_CRS:
+        return f"EPSG:{ADV_CRS[m.group(1).upper()]}"
     return None
 
 
 _LOCAL: dict = {}
-
 
 
 def local_name(tag) -> str:
