@@ -128,7 +128,7 @@ def _line_of(text: str, needle: str) -> int:
     return text[:text.index(needle)].count("\n") + 1
 
 
-@pytest.mark.parametrize("case", ["broken", "short_ring", "dangling_href", "unknown_crs", "unknown_epsg",
+@pytest.mark.parametrize("case", ["broken", "short_ring", "dangling_href", "unknown_crs", "unknown_epsg", "geographic",
                                   "two_d", "not_a_number", "entities"])
 def test_bad_input_names_file_and_line(tmp_path, case):
     text = document("2.0").replace("<core:cityObjectMember>", "\n<core:cityObjectMember>")
@@ -145,10 +145,13 @@ def test_bad_input_names_file_and_line(tmp_path, case):
     elif case == "dangling_href":
         text = text.replace('xlink:href="#b1_east"/>', '\n xlink:href="#nowhere"/>')
         needle, want = 'xlink:href="#nowhere"', 'xlink:href "#nowhere" points to no polygon'
-    elif case in ("unknown_crs", "unknown_epsg"):
-        srs = "urn:x-local:crs:my_grid" if case == "unknown_crs" else "EPSG:999999"
+    elif case in ("unknown_crs", "unknown_epsg", "geographic"):
+        srs = {"unknown_crs": "urn:x-local:crs:my_grid", "unknown_epsg": "EPSG:999999",
+               "geographic": "http://www.opengis.net/def/crs/EPSG/0/6697"}[case]
         text = text.replace('srsName="urn:ogc:def:crs:EPSG::25832"', f'\nsrsName="{srs}"')
-        needle, want = f'srsName="{srs}"', "unknown srsName" if case == "unknown_crs" else "not a known coordinate"
+        needle = f'srsName="{srs}"'
+        want = {"unknown_crs": "unknown srsName", "unknown_epsg": "not a known coordinate",
+                "geographic": "is geographic (degrees)"}[case]
     elif case == "two_d":
         text = text.replace('<gml:Polygon gml:id="b3_ground"><gml:exterior><gml:LinearRing><gml:posList srsDimension="3">',
                             '<gml:Polygon gml:id="b3_ground"><gml:exterior><gml:LinearRing>\n<gml:posList srsDimension="2">')

@@ -153,13 +153,17 @@ def gml_id(el) -> str | None:
 
 
 def known_crs(path: Path, line: int, name: str, crs: str) -> None:
-    """SceneError unless pyproj knows the EPSG code(s) of ``crs``."""
+    """SceneError unless pyproj knows the EPSG code of ``crs`` and it is not geographic (fxtex
+    works in metres: a model in degrees, as PLATEAU's EPSG:6697, must be reprojected first)."""
     import pyproj  # function-local: ~0.1 s to import, only for files that name a CRS
 
     try:
-        pyproj.CRS.from_user_input(crs)
+        c = pyproj.CRS.from_user_input(crs)
     except pyproj.exceptions.CRSError:
         raise SceneError(f"{path}:{line}: srsName {name[:80]!r}: {crs} is not a known coordinate reference system") from None
+    if c.is_geographic:
+        raise SceneError(f"{path}:{line}: srsName {name[:80]!r}: {crs} ({c.name}) is geographic (degrees); fxtex needs "
+                         "projected coordinates in metres: reproject the model first (e.g. to the local UTM zone)")
 
 
 def inherited(el, attr: str) -> str | None:
