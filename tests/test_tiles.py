@@ -3,10 +3,13 @@
 Checked without trusting the writer: the tiles' vertices, taken back through the tileset's
 transform and pyproj, land on model.obj's vertices; every vertex's feature id names the building it
 belongs to; the chunk tiles hold the buildings report.json gives each chunk; the tiles' textures
-show the atlas's texels. Then the official 3D Tiles validator (tests/viewer, vendored) on the demo's
-tiles and on those of the real Zurich sample, and CesiumJS in headless Chromium: a screenshot of the
-demo's tiles shows textured buildings. The node tools are installed by .ci/run (npm ci in
-tests/viewer); those tests skip only where Chromium or tests/viewer/node_modules are absent.
+show the atlas's texels. Then, on the demo's tiles and on those of the real Zurich sample, the Khronos
+glTF validator (npm gltf-validator, tests/viewer) on every tile's GLB and our own 3D Tiles 1.1 checks
+(tests/tiles_checks.py: tileset.json, GLB layout, EXT_mesh_features, EXT_structural_metadata; a test
+feeds them one defect at a time), and CesiumJS in headless Chromium: a screenshot of the tiles shows
+textured buildings. The npm registry the tests install from has no official 3D Tiles validator. The
+node tools are installed by .ci/run (npm ci in tests/viewer); those tests skip only where Chromium or
+tests/viewer/node_modules are absent.
 """
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ import functools
 import http.server
 import json
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -23,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+from tiles_checks import check_tileset
 
 from fxtex.cli.main import main
 from fxtex.errors import SceneError
@@ -31,7 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent
 DEMO = ROOT / "scenes" / "demo"
 VIEWER = ROOT / "tests" / "viewer"
 NODE_MODULES = VIEWER / "node_modules"
-VALIDATOR = NODE_MODULES / "3d-tiles-validator" / "lib" / "main.js"
+GLTF_VALIDATOR = NODE_MODULES / "gltf-validator" / "index.js"
 CESIUM_BUILD = NODE_MODULES / "cesium" / "Build" / "Cesium"
 CHROMIUM = Path(os.environ.get("CHROMIUM", "/usr/bin/chromium"))
 ZURICH = ROOT.parent / "shared" / "data" / "citymodels" / "zurich_lod2.city.json"
@@ -40,7 +45,7 @@ SHOTS = ROOT / "test-output" / "tiles"
 
 
 def node_tools():
-    if shutil.which("node") is None or not VALIDATOR.is_file() or not CESIUM_BUILD.is_dir():
+    if shutil.which("node") is None or not GLTF_VALIDATOR.is_file() or not CESIUM_BUILD.is_dir():
         pytest.skip(f"{NODE_MODULES} is not installed (cd tests/viewer && npm ci; .ci/run does it)")
 
 
@@ -436,45 +441,78 @@ def test_a_merge_that_changes_the_model_removes_stale_tiles(demo_out, tmp_path):
 # --------------------------------------------------------------------------- validator and CesiumJS
 
 
-def validate(tileset: Path, report: Path) -> dict:
-    done = subprocess.run(["node", str(VALIDATOR), "--tilesetFile", str(tileset), "--reportFile", str(report)],
+def gltf_validate(glbs: list[Path]) -> list[dict]:
+    """The Khronos glTF validator (tests/viewer/validate_glb.mjs) on ``glbs``: one report each."""
+    done = subprocess.run(["node", str(VIEWER / "validate_glb.mjs"), *map(str, glbs)],
                           capture_output=True, text=True, timeout=300, cwd=VIEWER, check=False)
-    assert report.is_file(), done.stdout[-2000:] + done.stderr[-2000:]
-    return json.loads(report.read_text())
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def _issues(report: dict) -> list[str]:
-    found = []
-
-    def walk(issues):
-        for i in issues:
-            if i["severity"] in ("ERROR", "WARNING"):
-                found.append(f"{i['severity']} {i['type']} {i.get('path')}: {i['message'][:300]}")
-            walk(i.get("causes", []))
-    walk(report.get("issues", []))
-    return found
+def _metadata_views(doc: dict) -> set[int]:
+    """The buffer views EXT_structural_metadata's property tables name (the glTF validator does
+    not know the extension, so it calls them unused: tiles_checks reads them instead)."""
+    views = set()
+    for table in doc.get("extensions", {}).get("EXT_structural_metadata", {}).get("propertyTables", []):
+        for col in table["properties"].values():
+            views |= {col[k] for k in ("values", "arrayOffsets", "stringOffsets") if k in col}
+    return views
 
 
-def test_validator_passes_the_demo_tiles_and_catches_a_broken_one(demo_out, tmp_path):
+def gltf_validator_verdict(tiles: Path) -> tuple[list[str], list[str]]:
+    """The glTF validator on every tile of ``tiles``: (the issues that fail a tile, the accepted
+    infos). Accepted: infos UNSUPPORTED_EXTENSION (EXT_mesh_features, EXT_structural_metadata: the
+    validator has no code for them; tiles_checks checks them) and UNUSED_OBJECT of a buffer view
+    that EXT_structural_metadata names. Everything else (errors, warnings, other infos, hints) fails."""
+    tileset = json.loads((tiles / "tileset.json").read_text())
+    glbs = [tiles / t["content"]["uri"] for t in leaves(tileset["root"])]
+    bad, accepted = [], []
+    for glb, report in zip(glbs, gltf_validate(glbs)):
+        views = _metadata_views(read_glb(glb)[0])
+        for m in report["messages"]:
+            line = f"{glb.name} {m['code']} (severity {m['severity']}) {m['pointer']}: {m['message']}"
+            ok = m["severity"] == 2 and (
+                m["code"] == "UNSUPPORTED_EXTENSION"
+                or (m["code"] == "UNUSED_OBJECT" and m["pointer"].startswith("/bufferViews/")
+                    and int(m["pointer"].split("/")[2]) in views))
+            (accepted if ok else bad).append(line)
+        assert report["numErrors"] + report["numWarnings"] + report["numInfos"] + report["numHints"] == len(report["messages"])
+    return bad, accepted
+
+
+def _summary(lines: list[str]) -> str:
+    import collections
+
+    counts = collections.Counter(" ".join(x.split(" ")[1:2]) + " " + (x.split(": ", 1)[1] if "UNSUPPORTED" in x else "(metadata bufferView)")
+                                 for x in lines)
+    return "; ".join(f"{n} x {what}" for what, n in sorted(counts.items()))
+
+
+def test_gltf_validator_passes_the_demo_tiles_and_catches_a_broken_one(demo_out, tmp_path):
     node_tools()
-    report = validate(demo_out / "tiles" / "tileset.json", tmp_path / "demo.json")
-    assert report["numErrors"] == 0 and report["numWarnings"] == 0, _issues(report)
-    # control: the validator reads the glTF content's EXT_mesh_features (a feature id naming no table)
+    bad, accepted = gltf_validator_verdict(demo_out / "tiles")
+    print(f"gltf-validator on the demo tiles, accepted infos: {_summary(accepted)}")
+    assert not bad, f"glTF validator: {bad}; accepted infos: {_summary(accepted)}"
+    assert any("EXT_mesh_features" in a for a in accepted)        # it did read the documents
+    # control: an accessor running past its buffer view is an error to it
     broken = tmp_path / "broken"
     shutil.copytree(demo_out / "tiles", broken)
     glb = broken / leaves(json.loads((broken / "tileset.json").read_text())["root"])[0]["content"]["uri"]
     doc, binary = read_glb(glb)
-    doc["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["propertyTable"] = 7
+    doc["accessors"][0]["count"] *= 1000
     write_glb(glb, doc, binary)
-    assert validate(broken / "tileset.json", tmp_path / "broken.json")["numErrors"] > 0
+    bad, _ = gltf_validator_verdict(broken)
+    assert any("(severity 0)" in b for b in bad), bad
 
 
-def test_validator_passes_the_zurich_tiles(zurich_out, tmp_path):
-    node_tools()
+def test_tileset_checks_pass_the_demo_tiles(demo_out):
+    assert check_tileset(demo_out / "tiles" / "tileset.json") == []
+
+
+def test_zurich_tiles_pass_the_gltf_validator_and_the_tileset_checks(zurich_out):
     tileset = json.loads((zurich_out / "tiles" / "tileset.json").read_text())
     assert tileset["asset"]["extras"]["fxtex"]["crs"] == "EPSG:2056"
-    report = validate(zurich_out / "tiles" / "tileset.json", tmp_path / "zurich.json")
-    assert report["numErrors"] == 0 and report["numWarnings"] == 0, _issues(report)
+    assert check_tileset(zurich_out / "tiles" / "tileset.json") == []
     # the CityJSON ids are the features' ids
     ids = set()
     for tile in leaves(tileset["root"]):
@@ -483,6 +521,135 @@ def test_validator_passes_the_zurich_tiles(zurich_out, tmp_path):
                                  ["properties"]["id"]))
     cityjson = json.loads(ZURICH.read_text())
     assert len(ids) >= 3 and ids <= set(cityjson["CityObjects"])
+    node_tools()
+    bad, accepted = gltf_validator_verdict(zurich_out / "tiles")
+    print(f"gltf-validator on the Zurich tiles, accepted infos: {_summary(accepted)}")
+    assert not bad, f"glTF validator: {bad}; accepted infos: {_summary(accepted)}"
+
+
+# --------------------------------------------------------------------------- each check, fed one defect
+
+
+def _edit_glb(tiles: Path, edit) -> None:
+    """``edit(doc, binary)`` on the first tile's GLB: its JSON in place, new BIN bytes if it returns them."""
+    glb = tiles / leaves(json.loads((tiles / "tileset.json").read_text())["root"])[0]["content"]["uri"]
+    doc, binary = read_glb(glb)
+    new = edit(doc, binary)
+    write_glb(glb, doc, new if isinstance(new, bytes) else binary)
+
+
+def _edit_glb_bytes(tiles: Path, edit) -> None:
+    glb = tiles / leaves(json.loads((tiles / "tileset.json").read_text())["root"])[0]["content"]["uri"]
+    glb.write_bytes(edit(bytearray(glb.read_bytes())))
+
+
+def _meta(doc):
+    return doc["extensions"]["EXT_structural_metadata"]
+
+
+def _fid(doc):
+    return doc["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]
+
+
+def _string_offsets_backwards(doc, binary):
+    view = doc["bufferViews"][_meta(doc)["propertyTables"][0]["properties"]["name"]["stringOffsets"]]
+    b = bytearray(binary)
+    struct.pack_into("<I", b, view["byteOffset"] + 4, 10 ** 6)        # the second offset past the third
+    return bytes(b)
+
+
+def _unpadded_json_chunk(b: bytearray) -> bytearray:
+    n = struct.unpack_from("<I", b, 12)[0]
+    js = bytes(b[20:20 + n]).rstrip(b" ") + b" "                       # 4k + 1 bytes, then the BIN chunk
+    js += b" " * ((1 - len(js)) % 4)
+    rest = b[20 + n:]
+    body = struct.pack("<II", len(js), 0x4E4F534A) + js + rest
+    return bytearray(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+
+
+def _root(ts):
+    return ts["root"]
+
+
+def _child(ts):
+    return ts["root"]["children"][0]
+
+
+DEFECTS = {
+    # tileset.json
+    "asset version": (lambda ts, d: ts["asset"].update(version="1.0"), r"asset\.version is '1\.0'"),
+    "negative geometric error": (lambda ts, d: _child(ts).update(geometricError=-1.0), r"children\[0\]\.geometricError -1"),
+    "child error above parent's": (lambda ts, d: _child(ts).update(geometricError=_root(ts)["geometricError"] + 1),
+                                   r"exceeds its parent's"),
+    "box of 11 numbers": (lambda ts, d: _child(ts)["boundingVolume"].update(box=_child(ts)["boundingVolume"]["box"][:11]),
+                          r"box: must be 12 finite numbers"),
+    "degenerate box": (lambda ts, d: _child(ts)["boundingVolume"]["box"].__setitem__(slice(6, 9), _child(ts)["boundingVolume"]["box"][3:6]),
+                       r"half-axes degenerate"),
+    "child box outside its parent": (lambda ts, d: _child(ts)["boundingVolume"]["box"].__setitem__(0, 1000.0),
+                                     r"children\[0\]\.boundingVolume \(not inside its parent's\)"),
+    "bad region": (lambda ts, d: _child(ts).update(boundingVolume={"region": [0.1, 0.8, 0.0, 0.7, 0, 10]}), r"region: must be"),
+    "refine lower case": (lambda ts, d: _child(ts).update(refine="add"), r"refine 'add' is neither"),
+    "root without refine": (lambda ts, d: _root(ts).pop("refine"), r"root\.refine missing"),
+    "transform of 15 numbers": (lambda ts, d: _root(ts).update(transform=_root(ts)["transform"][:15]), r"must be 16 finite"),
+    "transform row-major": (lambda ts, d: _root(ts).update(
+        transform=np.array(_root(ts)["transform"]).reshape(4, 4).T.ravel().tolist()), r"not a column-major affine"),
+    "transform singular": (lambda ts, d: _root(ts)["transform"].__setitem__(slice(0, 3), [0.0, 0.0, 0.0]), r"not invertible"),
+    "content uri to nothing": (lambda ts, d: _child(ts)["content"].update(uri="nowhere.glb"), r"no such file"),
+    "vertices outside the box": (lambda ts, d: _child(ts)["boundingVolume"]["box"].__setitem__(
+        slice(3, 12), (np.array(_child(ts)["boundingVolume"]["box"][3:]) * 0.5).tolist()), r"vertices not inside"),
+    "tileset extension not declared": (lambda ts, d: _child(ts).update(extensions={"3DTILES_bounding_volume_S2": {}}),
+                                       r"3DTILES_bounding_volume_S2 is used but not listed"),
+    # the GLB container
+    "GLB magic": (lambda ts, d: _edit_glb_bytes(d, lambda b: b.__setitem__(slice(0, 4), b"gltf") or b), r"magic is b'gltf'"),
+    "GLB version 1": (lambda ts, d: _edit_glb_bytes(d, lambda b: struct.pack_into("<I", b, 4, 1) or b), r"GLB version 1"),
+    "GLB length": (lambda ts, d: _edit_glb_bytes(d, lambda b: b + b"\0\0\0\0"), r"header length \d+ but the file has"),
+    "GLB chunk not 4-byte aligned": (lambda ts, d: _edit_glb_bytes(d, _unpadded_json_chunk), r"not a multiple of 4"),
+    # EXT_mesh_features
+    "feature id attribute missing": (lambda ts, d: _edit_glb(d, lambda doc, b: _fid(doc).update(attribute=1)),
+                                     r"no attribute _FEATURE_ID_1"),
+    "featureCount wrong": (lambda ts, d: _edit_glb(d, lambda doc, b: _fid(doc).update(featureCount=_fid(doc)["featureCount"] + 1)),
+                           r"featureCount is \d+ but the ids hold"),
+    "propertyTable index": (lambda ts, d: _edit_glb(d, lambda doc, b: _fid(doc).update(propertyTable=7)),
+                            r"propertyTable 7 names no"),
+    # EXT_structural_metadata
+    "property type unknown": (lambda ts, d: _edit_glb(d, lambda doc, b: _meta(doc)["schema"]["classes"]["building"]["properties"]
+                                                      ["walls"].update(type="INTEGER")), r"walls\.type 'INTEGER' is not one of"),
+    "componentType missing": (lambda ts, d: _edit_glb(d, lambda doc, b: _meta(doc)["schema"]["classes"]["building"]["properties"]
+                                                      ["coverage"].pop("componentType")), r"coverage\.componentType None is required"),
+    "table count not the features'": (lambda ts, d: _edit_glb(d, lambda doc, b: _meta(doc)["propertyTables"][0].update(
+        count=_meta(doc)["propertyTables"][0]["count"] + 1)), r"property table 0 has count \d+ but \d+ distinct features"),
+    "values byte length": (lambda ts, d: _edit_glb(d, lambda doc, b: doc["bufferViews"][
+        _meta(doc)["propertyTables"][0]["properties"]["coverage"]["values"]].update(
+        byteLength=doc["bufferViews"][_meta(doc)["propertyTables"][0]["properties"]["coverage"]["values"]]["byteLength"] - 8)),
+        r"coverage\.values: bufferView \d+ has \d+ bytes; \d+ SCALAR FLOAT64 values need"),
+    "values bufferView missing": (lambda ts, d: _edit_glb(d, lambda doc, b: _meta(doc)["propertyTables"][0]["properties"]
+                                                          ["walls"].update(values=999)), r"bufferView 999 does not exist"),
+    "string offsets backwards": (lambda ts, d: _edit_glb(d, _string_offsets_backwards), r"name\.stringOffsets are not non-decreasing"),
+    "bufferView not 8-byte aligned": (lambda ts, d: _edit_glb(d, lambda doc, b: doc["bufferViews"][
+        _meta(doc)["propertyTables"][0]["properties"]["walls"]["values"]].update(
+        byteOffset=doc["bufferViews"][_meta(doc)["propertyTables"][0]["properties"]["walls"]["values"]]["byteOffset"] + 4)),
+        r"walls: bufferView \d+ starts at byte \d+ of its buffer, not a multiple of 8"),
+    # extension lists
+    "extensionsUsed lacks one": (lambda ts, d: _edit_glb(d, lambda doc, b: doc["extensionsUsed"].remove("EXT_mesh_features")),
+                                 r"EXT_mesh_features is used but not listed in extensionsUsed"),
+    "extensionsRequired unused": (lambda ts, d: _edit_glb(d, lambda doc, b: doc.update(
+        extensionsUsed=doc["extensionsUsed"] + ["KHR_draco_mesh_compression"], extensionsRequired=["KHR_draco_mesh_compression"])),
+        r"extensionsRequired lists KHR_draco_mesh_compression, which nothing uses"),
+}
+
+
+@pytest.mark.parametrize("defect", list(DEFECTS))
+def test_tileset_checks_catch_each_defect(demo_out, tmp_path, defect):
+    """The demo's tiles with one defect: the check meant for it fires (and the copy unbroken passes)."""
+    tiles = tmp_path / "tiles"
+    shutil.copytree(demo_out / "tiles", tiles)
+    assert check_tileset(tiles / "tileset.json") == []
+    tileset = json.loads((tiles / "tileset.json").read_text())
+    edit, expected = DEFECTS[defect]
+    edit(tileset, tiles)
+    (tiles / "tileset.json").write_text(json.dumps(tileset))
+    errors = check_tileset(tiles / "tileset.json")
+    assert any(re.search(expected, e) for e in errors), errors
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
