@@ -9,7 +9,7 @@ from typing import Any, Mapping
 import numpy as np
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slots: a 1 GB CityGML file holds ~1.5 M of them
 class SourceSurface:
     """One polygon of a city model as delivered (CityJSON, CityGML; issue 13).
 
