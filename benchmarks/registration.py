@@ -64,6 +64,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="M,XL")
     ap.add_argument("--trees", action="store_true", help="scenes with trees, cars and per-photo gains")
     ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
+    ap.add_argument("--no-bake", action="store_true", help="pose errors and registration time only")
     ap.add_argument("--quality", action="store_true", help="bake true / perturbed / registered: PSNR and leak")
     ap.add_argument("--repeat", type=int, default=1, help="bakes and registrations timed, the fastest counts")
     args = ap.parse_args()
@@ -78,9 +79,11 @@ def main() -> None:
         scene = load_scene(root)
         truth = load_truth(root / "truth")
         settings = replace(scene.settings, register=False)   # the bake alone
-        bake(scene, gl=gl, photo_ids=[p.id for p in scene.photos[:2]])      # warm-up
         register(perturbed(scene, 0.3, 0.02, 1), gl=gl)                        # warm-up
-        t_bake = min(_timed(lambda: bake(scene, settings, gl=gl)) for _ in range(args.repeat))
+        t_bake = float("nan")
+        if not args.no_bake:
+            bake(scene, gl=gl, photo_ids=[p.id for p in scene.photos[:2]])  # warm-up
+            t_bake = min(_timed(lambda: bake(scene, settings, gl=gl)) for _ in range(args.repeat))
         cases = [("exact", scene), ("0.3 m / 0.02 deg", perturbed(scene, 0.3, 0.02, 1)),
                  ("1.0 m / 0.1 deg", perturbed(scene, 1.0, 0.1, 2)),
                  ("gross 5 m / 1 deg, photo 0", perturbed(scene, 5.0, 1.0, 3, only=0))]

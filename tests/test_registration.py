@@ -154,7 +154,8 @@ def test_the_caps_refuse_a_correction_they_do_not_allow(city, gl):
     sc = perturbed(scene, 0.3, 0.02, 1)
     res = register(sc, replace(sc.settings, register_max_shift_m=0.01, register_max_rotation_deg=0.001))
     assert all(not p.kept and "cap" in p.reason for p in res.photos), [p.reason for p in res.photos]
-    assert all(p.refined is p.published for p in res.photos)
+    assert all(p.refined is p.published and p.d_position_m == (0.0, 0.0, 0.0) for p in res.photos)
+    assert all(np.linalg.norm(p.tried_position_m) > 0.01 for p in res.photos)
 
 
 def test_an_unreadable_photo_keeps_its_published_orientation(city, gl, tmp_path):

@@ -133,9 +133,11 @@ def register(scene: Scene, settings: BakeSettings | None = None, *, progress: Pr
 
 def _refused(photo: Photo, reason: str, before: float = float("nan"), after: float = float("nan"),
              iterations: int = 0, refined: ExteriorOrientation | None = None) -> PhotoRegistration:
+    """The published orientation kept; ``refined``: the fit's pose, reported as tried_*."""
     ext = photo.exterior
-    d_pos, d_ang = _corrections(ext, refined) if refined is not None else ((0.0,) * 3, (0.0,) * 3)
-    return PhotoRegistration(photo.id, ext, ext, d_pos, d_ang, before, after, False, reason, iterations)
+    tried = _corrections(ext, refined) if refined is not None else ((0.0,) * 3, (0.0,) * 3)
+    return PhotoRegistration(photo.id, ext, ext, (0.0,) * 3, (0.0,) * 3, before, after, False, reason, iterations,
+                             *tried)
 
 
 def _corrections(a: ExteriorOrientation, b: ExteriorOrientation):
@@ -410,7 +412,7 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
         return _refused(photo, f"correction of {move:.2f} px, under {MIN_MOVE_PX:g} px: published kept",
                         before, after, iterations, refined)
     d_pos, d_ang = _corrections(ext0, refined)
-    return PhotoRegistration(photo.id, ext0, refined, d_pos, d_ang, before, after, True, "", iterations)
+    return PhotoRegistration(photo.id, ext0, refined, d_pos, d_ang, before, after, True, "", iterations, d_pos, d_ang)
 
 
 def _median_abs(res: np.ndarray) -> float:

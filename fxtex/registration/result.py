@@ -33,6 +33,10 @@ class PhotoRegistration:
     kept: bool
     reason: str = ""
     iterations: int = 0
+    #: the fit's correction, (dX, dY, dZ) metres and (d omega, d phi, d kappa) degrees, also where it
+    #: was refused (then d_position_m / d_angles_deg are zeros); not in as_dict
+    tried_position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tried_angles_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def as_dict(self) -> dict:
         """The report.json record (plain JSON types)."""
