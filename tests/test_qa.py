@@ -606,3 +606,31 @@ def test_chromium_loads_a_citys_flat_table_on_a_click(tmp_path, chromium, monkey
     </script></body>"""), encoding="utf-8")
     m = re.search(r'<pre id="probe">(.*?)</pre>', chromium(copy), re.DOTALL)
     assert json.loads(m.group(1))["rows"] == 8
+
+
+def test_hole_map_comes_from_the_quality_layer_when_the_atlas_is_opaque(tmp_path):
+    """Under colour / complete the atlas has alpha 255 everywhere; the hole map takes "seen" from
+    the quality layer report.json lists, and the delivered texture is the opaque atlas."""
+    from fxtex.output.quality import encode, png16_bytes
+    from fxtex.stages.holes import CONTENT_COMPLETED, REASON_SEEN, REASON_UNSEEN
+
+    page, charts = two_chart_page()
+    hole = page[..., 3] == 0
+    page[..., 3] = 255                        # opaque: the policy completed the hole
+    reason = np.where(hole, REASON_UNSEEN, REASON_SEEN)
+    reason[:, 2:4] = 0                         # a strip of the chart outside its polygon
+    content = np.where(hole, CONTENT_COMPLETED, 0)
+    none = np.full(page.shape[:2], np.nan)
+    out = write_out(tmp_path / "out", [facade_entry(0, 0, "a", chart=charts[0])], [page],
+                    holes={"policy": "complete", "colour": None})
+    (out / "atlas_0_quality.png").write_bytes(png16_bytes(encode(np.zeros(page.shape[:2], int), none, none, reason, content)))
+    report = json.loads((out / "report.json").read_text())
+    report["files"]["quality"] = [{"file": "atlas_0_quality.png", "width": 64, "height": 40}]
+    (out / "report.json").write_text(json.dumps(report))
+    html_text = qa.write_qa_report(out).read_text(encoding="utf-8")
+    assert "cannot read the quality layer" not in html_text
+    holes = np.asarray(Image.open(out / qa.thumb_path(0)))
+    np.testing.assert_array_equal(holes[..., 3] == 0, (reason != REASON_SEEN)[3:13, 2:22])
+    delivered = np.asarray(Image.open(out / qa.thumb_path(0, qa.DELIVERED_FOLDER)))
+    assert (delivered[..., 3] == 255).all()
+    np.testing.assert_array_equal(delivered[..., :3], page[3:13, 2:22, :3])
