@@ -47,7 +47,7 @@ LEVELS = 3
 #: search half-width along each edge normal, pixels of the level being fitted
 SEARCH_RADIUS = 6
 #: points per photo at most (the spacing grows to fit); 6 parameters need far fewer
-MAX_POINTS = 1500
+MAX_POINTS = 1000
 #: the depth + ID pass is rendered this many times smaller than the photo (visibility needs no
 #: finer grid; it is the pass's cost per pixel, and its read-back, that matter)
 RENDER_REDUCTION = 4

@@ -14,13 +14,14 @@ STEP_PX = 0.5
 
 
 def grey_pyramid(rgb: np.ndarray, levels: int) -> list[np.ndarray]:
-    """[(h, w) float32 level 0, (ceil(h/2), ceil(w/2)) level 1, ...]: ``levels`` grey images
-    (PIL box reductions: exact 2 x 2 means where whole)."""
+    """[(h, w) uint8 level 0, (ceil(h/2), ceil(w/2)) level 1, ...]: ``levels`` grey images
+    (PIL box reductions: 2 x 2 means where whole, rounded). uint8: only the sampled pixels are
+    ever converted (bilinear), not the whole frame."""
     im = Image.fromarray(np.ascontiguousarray(rgb)).convert("L")
-    out = [np.asarray(im, dtype=np.float32)]
+    out = [np.asarray(im)]
     for _ in range(1, levels):
         im = im.reduce(2)
-        out.append(np.asarray(im, dtype=np.float32))
+        out.append(np.asarray(im))
     return out
 
 
@@ -40,8 +41,9 @@ def bilinear(img: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     fy = (y - y0).astype(np.float32)
     flat = img.ravel()
     i = y0 * w + x0
-    top = flat[i] * (1 - fx) + flat[i + 1] * fx
-    bot = flat[i + w] * (1 - fx) + flat[i + w + 1] * fx
+    f32 = np.float32
+    top = flat[i].astype(f32) * (1 - fx) + flat[i + 1].astype(f32) * fx
+    bot = flat[i + w].astype(f32) * (1 - fx) + flat[i + w + 1].astype(f32) * fx
     out = top * (1 - fy) + bot * fy
     return np.where(inside, out, np.float32(np.nan))
 
