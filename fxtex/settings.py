@@ -58,7 +58,10 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
 #: the valid values of setting ``holes``.
 HOLE_POLICIES = ("fill", "colour", "mask", "complete")
 #: Settings whose value is one of a few words.
-CHOICES: dict[str, tuple[str, ...]] = {"holes": HOLE_POLICIES}
+#: Image formats of the atlas pages (setting ``texture_format``; issue 14.5): PNG and JPEG are glTF core,
+#: WebP goes through EXT_texture_webp.
+TEXTURE_FORMATS = ("png", "jpeg", "webp")
+CHOICES: dict[str, tuple[str, ...]] = {"holes": HOLE_POLICIES, "texture_format": TEXTURE_FORMATS}
 
 
 def _hole_colour(value: Any, where: str) -> str:
@@ -160,7 +163,17 @@ def validate_settings(values: Mapping[str, Any], where: Callable[[str], str],
     ``check_setting``; ``where(key)`` is the message prefix of a bad value ("scene.toml:12",
     "--texel-size"). Raises SceneError."""
     out = {key: check_setting(key, value, where(key)) for key, value in values.items()}
-    return replace(base if base is not None else BakeSettings(), **out)
+    base = base if base is not None else BakeSettings()
+    both = {k: out.get(k, getattr(base, k)) for k in ("texture_format", "holes")}
+    if both["texture_format"] == "jpeg" and both["holes"] == "mask":
+        raise SceneError(_jpeg_mask_message(where("texture_format" if "texture_format" in out else "holes")))
+    return replace(base, **out)
+
+
+def _jpeg_mask_message(where: str) -> str:
+    # a JPEG has no alpha: the glTF material's alphaMode MASK would have nothing to cut with
+    return (f"{where}: bake setting texture_format = 'jpeg' cannot carry the alpha of holes = 'mask' "
+            "(JPEG has no alpha channel); use texture_format png or webp")
 
 
 @dataclass(frozen=True)
@@ -214,11 +227,15 @@ class BakeSettings:
     formats: str = _knob("", "models written, comma-separated: obj, glb, cityjson, citygml; empty: obj, glb and "
                              "the input city model's own format (model.city.json / model.gml)")
     theme: str = _knob("fxtex", "appearance theme of the textures written into CityJSON / CityGML output")
+    texture_format: str = _knob("png", "atlas page images: png (lossless, alpha), jpeg (quality 90, no alpha: not "
+                                       "with holes = mask) or webp (lossy, quality 90, alpha kept; glTF EXT_texture_webp)")
 
     def __post_init__(self):
         # every construction path (API, replace(), TOML, CLI) is checked here, with one message
         for f in fields(self):
             object.__setattr__(self, f.name, check_setting(f.name, getattr(self, f.name), "BakeSettings"))
+        if self.texture_format == "jpeg" and self.holes == "mask":
+            raise SceneError(_jpeg_mask_message("BakeSettings"))
 
     @classmethod
     def keys(cls) -> set[str]:

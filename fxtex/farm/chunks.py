@@ -147,7 +147,9 @@ def bake_chunk(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progre
             arrays.update({f"rgba_{fid}": tex.rgba, f"source_{fid}": tex.source, f"mask_{fid}": tex.mask,
                            f"chart_{fid}": chart_block(tex.rgba, plan.layout.gutter),
                            f"quality_{fid}": tex.quality})      # the quality layer's chart (issue 15)
-        np.savez_compressed(tmp / TEXTURES_FILE, **arrays)
+        # stored, not deflated (issue 14.5): zip-deflate cost more than the bake's passes to write and
+        # the merge's reads inflate it again; an uncompressed member is a plain copy each way
+        np.savez(tmp / TEXTURES_FILE, **arrays)
         del arrays
         summary = {"chunk": chunk.name, "k": chunk.k, "n": chunk.n, "hash": digest, "facades": len(chunk.facades),
                    "texels": sum(e["polygon_texels"] for e in entries),

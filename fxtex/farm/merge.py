@@ -19,8 +19,10 @@ from ..errors import OutputError, write_error
 from ..output import outdir, qa
 from ..output.export import (
     REPORT_FILE,
+    encode_pages,
     facade_report,
     model_file_names,
+    page_files,
     png_bytes,
     report_from_entries,
     write_model_files,
@@ -156,9 +158,11 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                         py1, px1 = min(y0 + block.shape[0], img.shape[0]), min(x0 + block.shape[1], img.shape[1])
                         if py1 > py0 and px1 > px0:     # clipped to the page, as build_pages does
                             img[py0:py1, px0:px1] = block[py0 - y0:py1 - y0, px0 - x0:px1 - x0]
-                    yield png_bytes(img)
+                    yield img
 
-            write_model_files(result, tmp, pages())
+            # pasted here, encoded in threads (export.encode_pages) as the next page is pasted
+            fmt = plan.settings.texture_format
+            write_model_files(result, tmp, encode_pages(pages(), fmt, encode=png_bytes if fmt == "png" else None))
             # the quality layer (issue 15): each chart's block as its chunk computed it
             write_quality_pages(tmp, lay, lambda c: npz[where[plan.targets[c]]][f"quality_{plan.targets[c]}"])
             if manifest.get("facade_pngs"):
@@ -176,17 +180,17 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
             qa.write_qa_report(tmp)
             # into OUT: the model files, the pages (and no stale page of an earlier merge), report.json last
             n_pages = len(lay.page_sizes)
+            page_names = page_files(plan.settings, n_pages)        # atlas_<k>.png / .jpg / .webp
             extras = sorted(p.name for p in tmp.glob("atlas_*_*.png"))     # quality layers, alpha masks
-            for old in out.glob("atlas_*.png"):
-                if (old.stem.split("_")[1].isdigit() and int(old.stem.split("_")[1]) >= n_pages) or (
-                        "_" in old.stem[6:] and old.name not in extras):
+            for old in out.glob("atlas_*"):     # an earlier merge's pages: more of them, or in another format
+                if outdir.FXTEX_ENTRY.fullmatch(old.name) and old.name not in page_names and old.name not in extras:
                     old.unlink()
             # tiles/ (fxtex tiles OUT) show the old model: gone with it (bake --tiles writes them anew)
             for folder in ("facades", qa.QA_FOLDER, "tiles"):
                 remove_path(out / folder, missing_ok=True)
                 if (tmp / folder).exists():
                     os.rename(tmp / folder, out / folder)
-            for name in models + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [qa.REPORT_HTML]:
+            for name in models + page_names + extras + [qa.REPORT_HTML]:
                 os.replace(tmp / name, out / name)
             os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
         except OSError as exc:
@@ -200,7 +204,7 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
         for z in npz:
             z.close()
 
-    written = (models + [f"atlas_{k}.png" for k in range(n_pages)] + extras + [REPORT_FILE, qa.REPORT_HTML, qa.QA_FOLDER]
+    written = (models + page_names + extras + [REPORT_FILE, qa.REPORT_HTML, qa.QA_FOLDER]
                + (["facades"] if manifest.get("facade_pngs") else []))
 
     def done(m: dict) -> None:

@@ -129,6 +129,11 @@ def _numbers(uv: np.ndarray) -> str:
     return " ".join(f"{x:.{UV_DECIMALS}f}" for x in np.asarray(uv, np.float64).ravel().tolist())
 
 
+def _mime(name: str) -> str:
+    """The mime type of an atlas page file (export.page_file: .png, .jpg or .webp)."""
+    return {".jpg": "image/jpeg", ".webp": "image/webp"}.get(name[name.rfind("."):], "image/png")
+
+
 def appearance_text(version: str, theme: str, page_names: list[str], textures: dict) -> str:
     """The appearance member inserted into the CityModel (module docstring), with its own
     namespace declarations (whatever prefixes the file uses)."""
@@ -151,7 +156,8 @@ def appearance_text(version: str, theme: str, page_names: list[str], textures: d
     member = "surfaceData" if v3 else "surfaceDataMember"
     textures_xml = "".join(
         f"\n   <app:{member}><app:ParameterizedTexture>\n    <app:imageURI>{_esc(page_names[page])}</app:imageURI>"
-        f"\n    <app:mimeType>image/png</app:mimeType>{''.join(items)}\n   </app:ParameterizedTexture></app:{member}>"
+        f"\n    <app:mimeType>{_mime(page_names[page])}</app:mimeType>{''.join(items)}"
+        f"\n   </app:ParameterizedTexture></app:{member}>"
         for page, items in sorted(by_page.items()))
     body = f"<app:Appearance>\n   <app:theme>{_esc(theme)}</app:theme>{textures_xml}\n  </app:Appearance>"
     if v3:

@@ -161,7 +161,8 @@ def _texture_feature(doc, fi: int, feat: dict, tx: SurfaceTexcoords, index: dict
     if not touched:
         return
     textures = list(appearance.get("textures") or [])
-    textures += [{"type": "PNG", "image": names[p], "textureType": "specific"} for p in pages]
+    textures += [{"type": "JPG" if names[p].endswith(".jpg") else "PNG", "image": names[p],     # texture_format
+                  "textureType": "specific"} for p in pages]
     uv = np.concatenate(uv_parts) if uv_parts else np.zeros((0, 2))
     uv = np.round(uv, UV_DECIMALS) + 0.0           # + 0.0: no "-0.0" in the file
     vt = list(appearance.get("vertices-texture") or []) + uv.tolist()

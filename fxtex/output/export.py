@@ -1,7 +1,8 @@
 """The output folder (shared/scene-format.md, "Output folder"): ``write_output(result, out)``.
 
     model.obj, model.mtl   vertices exactly as read (repr floats), outward faces, UV per facade corner
-    atlas_<k>.png          atlas pages, RGBA 8-bit, alpha 0 = no photo supplied the texel (atlas.build_pages)
+    atlas_<k>.png          atlas pages, RGBA 8-bit, alpha 0 = no photo supplied the texel (atlas.build_pages);
+                           .jpg (RGB, no alpha) or .webp (lossy RGB, lossless alpha) under texture_format
     model.glb              glTF 2.0 binary: positions relative to the scene's local origin (float32),
                            one primitive per atlas page (+ one untextured), a root node turning Z-up to Y-up
     facades/<id>.png       each baked facade's own texture (only with write_facade_pngs)
@@ -25,10 +26,12 @@ import math
 import os
 import struct
 import tomllib
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Iterable, Iterator
 
 import numpy as np
 from PIL import Image
@@ -61,8 +64,24 @@ UNTEXTURED = "untextured"
 UNTEXTURED_RGB = (0.7, 0.7, 0.7)
 #: Decimal places of OBJ texture coordinates (1e-9 of a 16384-texel page is 2e-5 texel).
 UV_DECIMALS = 9
-#: zlib level of the PNG pages (6: Pillow's default balance of size and speed).
-PNG_COMPRESS_LEVEL = 6
+#: zlib level of the PNG pages. 1 (issue 14.5): on the M scene's 4096 x 512 page 0.17 s instead of
+#: 0.78 s at Pillow's default 6, for 18 % more bytes (1.46 MB instead of 1.23 MB; BENCHMARKS.md).
+PNG_COMPRESS_LEVEL = 1
+#: JPEG quality of the pages under texture_format = jpeg (90: no visible blocking on facade photos),
+#: chroma subsampled 4:2:0 (stated, so another Pillow's default cannot change the bytes).
+JPEG_QUALITY = 90
+JPEG_SUBSAMPLING = "4:2:0"
+#: WebP (lossy) quality and effort of the pages under texture_format = webp; the alpha is lossless
+#: and ``exact`` keeps the RGB under alpha 0 (an opaque material shows the filled holes' colours).
+WEBP_QUALITY, WEBP_METHOD = 90, 4
+#: WebP's largest image edge, pixels (libwebp)
+WEBP_MAX_EDGE = 16383
+#: file extension and glTF / CityGML mime type of each texture_format (settings.TEXTURE_FORMATS)
+TEXTURE_EXTENSIONS = {"png": ".png", "jpeg": ".jpg", "webp": ".webp"}
+TEXTURE_MIME = {"png": "image/png", "jpeg": "image/jpeg", "webp": "image/webp"}
+#: threads encoding atlas pages (zlib, libjpeg and libwebp release the GIL: the pages encode side
+#: by side, and beside the OBJ / GLB / report work of the main thread)
+ENCODE_THREADS = max(1, min(4, os.cpu_count() or 1))
 
 # glTF 2.0 constants
 _FLOAT, _UINT32 = 5126, 5125
@@ -130,7 +149,11 @@ def _check_replace(out: Path, overwrite: bool) -> bool:
 
 def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
     pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
-    write_model_files(result, folder, (png_bytes(page) for page in pages))
+    # the encoding starts now, in threads, while the main thread writes model.obj (each page is
+    # encoded once: the page file and model.glb hold the same bytes)
+    encoded = encode_pages(pages, texture_format(result.settings))
+    del pages
+    write_model_files(result, folder, encoded)
     write_quality_pages(folder, result.layout, lambda c: texture_quality(result.textures[result.atlas_facades[c]]))
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
@@ -148,12 +171,39 @@ def model_formats(settings, scene) -> list[str]:
     own = {"CityJSON": "cityjson", "CityJSONSeq": "cityjson", "CityGML": "citygml"}.get(source)
     asked = [f for f in str(getattr(settings, "formats", "") or "").split(",") if f]
     if not asked:
-        return ["obj", "glb"] + ([own] if own else [])
+        asked = ["obj", "glb"] + ([own] if own else [])
+        _check_texture_format(settings, asked)
+        return asked
+    _check_texture_format(settings, asked)
     for f in asked:
         if f in ("cityjson", "citygml") and f != own:
             raise SceneError(f"bake setting formats: {f} output needs a {'CityJSON' if f == 'cityjson' else 'CityGML'} "
                              f"input model (the buildings were read from {source or 'a mesh file'})")
     return asked
+
+
+def _check_texture_format(settings, formats: list[str]) -> None:
+    """SceneError for a texture_format a model format cannot name: CityJSON textures are PNG or JPG
+    only (CityJSON 2.0 "type"), so webp pages with CityJSON output are refused."""
+    if texture_format(settings) == "webp" and "cityjson" in formats:
+        raise SceneError("bake setting texture_format: CityJSON textures are PNG or JPG only; "
+                         "use texture_format png or jpeg, or leave cityjson out of formats")
+
+
+def texture_format(settings) -> str:
+    """The atlas pages' image format of ``settings`` ("png" for settings without the field)."""
+    return str(getattr(settings, "texture_format", "png") or "png")
+
+
+def page_file(page: int, fmt: str = "png") -> str:
+    """File name of atlas page ``page`` in texture format ``fmt``: atlas_<k>.png / .jpg / .webp."""
+    return f"atlas_{page}{TEXTURE_EXTENSIONS[fmt]}"
+
+
+def page_files(settings, n_pages: int) -> list[str]:
+    """The atlas pages' file names of a bake with ``settings``."""
+    fmt = texture_format(settings)
+    return [page_file(k, fmt) for k in range(n_pages)]
 
 
 def model_file_names(settings, scene) -> list[str]:
@@ -174,36 +224,42 @@ def model_file_names(settings, scene) -> list[str]:
 
 def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[bytes]) -> None:
     """The model files (``model_formats``: model.obj + model.mtl, model.glb, model.city.json,
-    model.gml) and atlas_<k>.png into the existing ``folder``.
+    model.gml) and the atlas pages (``page_files``: atlas_<k>.png, .jpg or .webp) into the existing
+    ``folder``.
 
     Needs of ``result`` only the scene, settings, facades, layout and atlas_facades (not the
     textures), so the render farm's merge (fxtex.farm) writes a city's model through it.
-    page_pngs : the PNG file of each atlas page in page order, written as it comes (a page at a
-    time in memory)."""
+    page_pngs : the encoded file (settings.texture_format; ``encode_pages``) of each atlas page in
+    page order, written as it comes; model.glb embeds these same bytes."""
     formats = model_formats(result.settings, result.scene)
+    fmt = texture_format(result.settings)
     pieces = facade_pieces(result) if ("obj" in formats or "glb" in formats) else []
     n_pages = len(result.layout.page_sizes)
+    names = page_files(result.settings, n_pages)
     if "obj" in formats:
         (folder / OBJ_FILE).write_text(obj_text(result, pieces), encoding="utf-8")
     pngs = []
     for k, data in enumerate(page_pngs):
-        (folder / f"atlas_{k}.png").write_bytes(data)
+        if k >= n_pages:
+            raise ValueError(f"page_pngs: more than the layout's {n_pages} pages")
+        (folder / names[k]).write_bytes(data)
         pngs.append(data)
     if len(pngs) != n_pages:
         raise ValueError(f"page_pngs: expected {n_pages} pages, got {len(pngs)}")
     masked = write_alpha_masks(result, folder, pngs)     # holes = mask: the pages with holes (issue 15)
     if "obj" in formats:
-        (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces), masked), encoding="utf-8")
+        (folder / MTL_FILE).write_text(mtl_text(n_pages, any(p.chart < 0 for p in pieces), masked, names),
+                                       encoding="utf-8")
     if "glb" in formats:
-        (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked))
+        (folder / GLB_FILE).write_bytes(glb_bytes(result, pieces, pngs, masked, fmt))
     if "cityjson" in formats:
-        write_cityjson(result, folder)
+        write_cityjson(result, folder, names)
     if "citygml" in formats:
         try:
             from .citygml import write_citygml   # on use: expat and the CityGML writer for CityGML scenes only
         except ImportError as e:
             raise OutputError(f"CityGML output is not supported by this fxtex yet ({e})") from e
-        write_citygml(result, folder)         # writes CITYGML_FILE
+        write_citygml(result, folder, names)  # writes CITYGML_FILE
 
 
 def write_report(folder: Path, content: dict) -> None:
@@ -236,12 +292,89 @@ def _commit(tmp: Path, out: Path, replace: bool) -> None:
 
 
 def png_bytes(rgba: np.ndarray) -> bytes:
-    """PNG file of an (h, w, 4) uint8 RGBA image (8 bits per channel)."""
+    """PNG file of an (h, w, 4) uint8 RGBA image (8 bits per channel, zlib level PNG_COMPRESS_LEVEL)."""
 
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgba, dtype=np.uint8), "RGBA").save(
         buf, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
     return buf.getvalue()
+
+
+def image_bytes(rgba: np.ndarray, fmt: str = "png") -> bytes:
+    """The file of an (h, w, 4) uint8 RGBA atlas page in texture format ``fmt``: PNG (``png_bytes``),
+    JPEG (RGB only: the alpha is dropped; JPEG_QUALITY) or lossy WebP with lossless alpha
+    (WEBP_QUALITY; OutputError for an edge over WEBP_MAX_EDGE). Deterministic: the same texels
+    give the same bytes (a chunked bake's merge writes what an unchunked bake writes)."""
+    if fmt == "png":
+        return png_bytes(rgba)
+    rgba = np.ascontiguousarray(rgba, dtype=np.uint8)
+    buf = io.BytesIO()
+    if fmt == "jpeg":
+        Image.fromarray(np.ascontiguousarray(rgba[..., :3]), "RGB").save(
+            buf, format="JPEG", quality=JPEG_QUALITY, subsampling=JPEG_SUBSAMPLING, optimize=False)
+    elif fmt == "webp":
+        if max(rgba.shape[:2]) > WEBP_MAX_EDGE:
+            raise OutputError(f"an atlas page of {rgba.shape[1]} x {rgba.shape[0]} texels is larger than WebP "
+                              f"allows ({WEBP_MAX_EDGE}); use texture_format png or jpeg")
+        Image.fromarray(rgba, "RGBA").save(buf, format="WEBP", quality=WEBP_QUALITY, method=WEBP_METHOD,
+                                           alpha_quality=100, exact=True)
+    else:
+        raise ValueError(f"unknown texture format {fmt!r}")
+    return buf.getvalue()
+
+
+def encode_pages(pages: Iterable[np.ndarray], fmt: str = "png", threads: int | None = None,
+                 encode=None) -> Iterator[bytes]:
+    """The encoded file (``image_bytes``; ``encode(rgba)`` when given) of each page of ``pages``, in
+    order, encoded in a pool of ``threads`` (ENCODE_THREADS) threads. The first pages are handed to the pool at once (before
+    the result is iterated), later ones as earlier ones are taken, so at most threads + 1 pages wait
+    encoded or raw beside the one being built; an encoding error is raised when its page is taken."""
+    return _PageEncoder(iter(pages), fmt, ENCODE_THREADS if threads is None else max(1, int(threads)), encode)
+
+
+class _PageEncoder:
+    def __init__(self, pages: Iterator[np.ndarray], fmt: str, threads: int, encode=None):
+        if fmt not in TEXTURE_EXTENSIONS:
+            raise ValueError(f"unknown texture format {fmt!r}")
+        self._pages, self._fmt, self._ahead, self._encode = pages, fmt, threads + 1, encode
+        self._pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="fxtex-encode")
+        self._queue: deque = deque()
+        self._fill()
+
+    def _fill(self) -> None:
+        while len(self._queue) < self._ahead:
+            page = next(self._pages, None)
+            if page is None:
+                return
+            # the module-level functions, looked up per page (tests replace png_bytes)
+            job = self._encode or ((lambda p: png_bytes(p)) if self._fmt == "png" else
+                                   (lambda p, f=self._fmt: image_bytes(p, f)))
+            self._queue.append(self._pool.submit(job, page))
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> bytes:
+        try:
+            if not self._queue:
+                self._fill()
+            if not self._queue:
+                raise StopIteration
+            data = self._queue.popleft().result()
+            self._fill()
+            return data
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self) -> None:
+        for f in self._queue:
+            f.cancel()
+        self._queue.clear()
+        self._pool.shutdown(wait=True)
+
+    def __del__(self):
+        self._pool.shutdown(wait=False)
 
 
 # --------------------------------------------------------------------------- geometry
@@ -345,14 +478,16 @@ def obj_text(result: BakeResult, pieces: list[FacadePiece]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def mtl_text(n_pages: int, untextured: bool, masked: Iterable[int] = ()) -> str:
-    """model.mtl: ``atlas_<k>`` per page (map_Kd atlas_<k>.png, white, opaque; a ``masked`` page
-    also map_d atlas_<k>_mask.png, output/alpha.py) and, when used, ``untextured`` (grey, opaque)."""
+def mtl_text(n_pages: int, untextured: bool, masked: Iterable[int] = (), page_names: list[str] | None = None) -> str:
+    """model.mtl: ``atlas_<k>`` per page (map_Kd the page's file, ``page_names`` [default
+    atlas_<k>.png], white, opaque; a ``masked`` page also map_d atlas_<k>_mask.png, output/alpha.py)
+    and, when used, ``untextured`` (grey, opaque)."""
     lines = ["# fxtex " + fxtex_version()]
     masked = set(masked)
     for k in range(n_pages):
         lines += ["", f"newmtl atlas_{k}", "Ka 1 1 1", "Kd 1 1 1", "Ks 0 0 0", "d 1", "illum 1",
-                  f"map_Kd atlas_{k}.png"] + ([f"map_d {mask_file(k)}"] if k in masked else [])
+                  f"map_Kd {page_names[k] if page_names else page_file(k)}"] + (
+                      [f"map_d {mask_file(k)}"] if k in masked else [])
     if untextured:
         r, g, b = UNTEXTURED_RGB
         lines += ["", f"newmtl {UNTEXTURED}", f"Ka {r} {g} {b}", f"Kd {r} {g} {b}", "Ks 0 0 0", "d 1", "illum 1"]
@@ -388,9 +523,11 @@ class _Bin:
         return data + b"\0" * ((-len(data)) % 4)
 
 
-def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], masked: Iterable[int] = ()) -> bytes:
-    """model.glb: one mesh, one primitive per atlas page (material with the page's PNG as
-    baseColorTexture) plus one untextured primitive; POSITION float32 = vertex - scene.origin
+def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], masked: Iterable[int] = (),
+              fmt: str = "png") -> bytes:
+    """model.glb: one mesh, one primitive per atlas page (material with the page's image, ``pngs``
+    in texture format ``fmt``, as baseColorTexture; webp through EXT_texture_webp, required, no
+    fallback image) plus one untextured primitive; POSITION float32 = vertex - scene.origin
     (E, N, H metres), NORMAL the facade's (flat), TEXCOORD_0 (u = X / W, v = Y / H), uint32
     indices; the root node rotates Z-up to Y-up. The local origin is in asset.extras and the
     scene's extras as ``fxtex_local_origin``."""
@@ -438,7 +575,8 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], 
             material = len(materials) - 1
         primitives.append({"attributes": attributes, "indices": accessor(idx, "SCALAR", _ELEMENT_ARRAY_BUFFER),
                            "material": material, "mode": _TRIANGLES})
-    images = [{"name": f"atlas_{k}", "bufferView": buf.add(data), "mimeType": "image/png"} for k, data in enumerate(pngs)]
+    images = [{"name": f"atlas_{k}", "bufferView": buf.add(data), "mimeType": TEXTURE_MIME[fmt]}
+              for k, data in enumerate(pngs)]
 
     extras = {"fxtex_local_origin": [float(x) for x in origin],
               "crs": "projected metres, Z up; node applies Z-up -> Y-up"}
@@ -464,7 +602,12 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], 
         doc["samplers"] = [{"magFilter": _LINEAR, "minFilter": _LINEAR_MIPMAP_LINEAR,
                             "wrapS": _CLAMP_TO_EDGE, "wrapT": _CLAMP_TO_EDGE}]
         doc["images"] = images
-        doc["textures"] = [{"sampler": 0, "source": k} for k in range(len(images))]
+        if fmt == "webp":       # EXT_texture_webp without a PNG/JPEG fallback: the extension is required
+            doc["textures"] = [{"sampler": 0, "extensions": {"EXT_texture_webp": {"source": k}}}
+                               for k in range(len(images))]
+            doc["extensionsUsed"] = doc["extensionsRequired"] = ["EXT_texture_webp"]
+        else:
+            doc["textures"] = [{"sampler": 0, "source": k} for k in range(len(images))]
     if not buf.views:
         del doc["buffers"], doc["bufferViews"], doc["accessors"]
     js = json.dumps(doc, separators=(",", ":"), allow_nan=False).encode("utf-8")
@@ -566,7 +709,7 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
     covered = sum(e["covered_texels"] for e in baked)
     lay = result.layout
     files = {"obj": OBJ_FILE, "mtl": MTL_FILE, "glb": GLB_FILE,
-             "atlas": [{"file": f"atlas_{k}.png", "width": int(w), "height": int(h)}
+             "atlas": [{"file": page_file(k, texture_format(result.settings)), "width": int(w), "height": int(h)}
                        for k, (w, h) in enumerate(lay.page_sizes)]}
     if getattr(result.scene, "source_model", None) is not None or getattr(result.settings, "formats", ""):
         names = model_file_names(result.settings, result.scene)

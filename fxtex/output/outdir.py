@@ -32,7 +32,7 @@ log = logging.getLogger(__name__)
 HOST = socket.gethostname()
 
 #: The entries of an output folder that fxtex writes (export, qa, the farm); anything else is the user's.
-FXTEX_ENTRY = re.compile(r"model\.(obj|mtl|glb|gml|city\.json|city\.jsonl)|atlas_\d+(_quality|_mask)?\.png|report\.(json|html)|qa|facades|chunks|balance|tiles"
+FXTEX_ENTRY = re.compile(r"model\.(obj|mtl|glb|gml|city\.json|city\.jsonl)|atlas_\d+((_quality|_mask)?\.png|\.jpg|\.webp)|report\.(json|html)|qa|facades|chunks|balance|tiles"
                          r"|manifest\.json|registration\.json|\.manifest\.lock|\.locks|\.(merge|manifest\.json)\.tmp-.+")
 #: fxtex's temporary names: ``.<base>.<tmp|old>-<host>-<pid>[.npz]`` (older versions: ``-<pid>`` only)
 LEFTOVER = re.compile(r"\.(?P<base>.+?)\.(?P<kind>tmp|old)-(?:(?P<host>.+)-)?(?P<pid>\d+)(?:\.npz)?")
