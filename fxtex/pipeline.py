@@ -43,7 +43,7 @@ from .stages.consensus import consensus_samples
 from .stages.holes import deliver
 from .stages.mosaic import FacadeSample, mosaic_facade, photo_score
 from .stages.render import DepthIdRenderer, facade_mesh
-from .stages.resample import STATUS_USABLE, Resampler
+from .stages.resample import STATUS_USABLE, RankProbe, Resampler, probe_texels
 from .stages.trim import trim_samples
 from .stages.visibility import facade_corners, visible_facades
 
@@ -51,6 +51,14 @@ log = logging.getLogger(__name__)
 
 #: texels per (facade, photo) sampled for the mean incidence and ground sampling distance
 STATS_TEXELS = 256
+
+#: rank each facade's photos before resampling and resample only those that can be kept (issue 14.2;
+#: resample_photos). Off: every photo resamples every facade it sees (the reference; benchmarks)
+RANK_PHOTOS = True
+#: besides its max_photos_per_facade best estimates, a facade resamples every photo whose estimated
+#: score is at least (1 - RANK_MARGIN) x the last of them: the estimate is taken at RANK_POINTS probed
+#: texels, the kept samples' score over every texel (tests/test_rank.py measures the spread)
+RANK_MARGIN = 0.25
 
 #: points per edge of a chart's rectangle projected for the depth pass's scissor box (_depth_box)
 BOX_EDGE_POINTS = 33
@@ -245,64 +253,176 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                     timer: "_Timer", progress: Progress, *, load, prune: bool):
     """Per photo (paper 2.2-2.4): visibility, depth + facade-ID z-buffer, texture-space resampling,
     imaging geometry; decoding one photo ahead in a thread. Returns ({chart: [FacadeSample]},
-    [PhotoReport], [skipped photo])."""
+    [PhotoReport], [skipped photo]).
+
+    Unless ``prune`` (which keeps every sample that fills a texel) or RANK_PHOTOS is off, each
+    facade's photos are ranked first (``_rank``: the mosaic's score estimated from the depth + ID
+    pass at a few texel centres, no photo decoded) and a photo resamples only the facades where it
+    can be among the max_photos_per_facade kept (``_plan``); a photo with none is not decoded. A
+    planned photo that cannot be decoded is replaced by the next-ranked ones in a second round."""
     local, masks, centres = charts.local, charts.masks, charts.centres
     samples: dict[int, list[FacadeSample]] = {f.id: [] for f in local}
-    reports: list[PhotoReport] = []
+    reports: dict[int, PhotoReport] = {}
     skipped: list[dict] = []
     photo_index = {p.id: i for i, p in enumerate(scene.photos)}
-    renderer = resampler = None
+    ranked = RANK_PHOTOS and not prune
+    renderer = resampler = probe = None
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="fxtex-decode")
     try:
         with timer.stage("gl setup"):
             # every building occludes, whatever subset is being baked
             renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, charts.all_facades, scene.origin))
-            resampler = Resampler(gl, local, charts.layout, scene.origin,
-                                  depth_ids=np.array([f.id for f in charts.targets]))
-        # decode one photo ahead while the GPU works on the current one
-        pending = pool.submit(load, photos[0]) if photos else None
-        for k, photo in enumerate(photos):
-            t_photo = time.perf_counter()
-            rep = PhotoReport(photo.id)
-            with timer.stage("decode (waiting)"):
-                try:
-                    image = pending.result()
-                except SceneError as exc:   # corrupt or vanished file: go on without it
-                    image = None
-                    skipped.append(_skipped(photo, exc))
-                    log.warning("skipped photo %s: %s", photo.id, exc)
-            pending = pool.submit(load, photos[k + 1]) if k + 1 < len(photos) else None
-            if image is None:
-                progress("photos", k + 1, len(photos), photo.id)
-                continue
-            cam = photo.camera
-            with timer.stage("visibility"):
-                vis = visible_facades(local, cam, charts.corners)
-            rep.facades_visible = int(len(vis))
-            if len(vis):
-                with timer.stage("depth + id"):
-                    # rasterised inside the box of these charts only, drawing the buildings that can reach it;
-                    # its pixels are those of the whole frame's render of every building (render.py)
-                    renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
-                with timer.stage("resample"):
-                    resampler.upload_photo(image)
-                    tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
-                with timer.stage("imaging geometry"):
-                    for fid, s in _samples(photo_index[photo.id], tex, masks, centres, local, cam, scene.origin):
-                        if prune:
-                            _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
-                        else:
-                            _keep_best(samples[fid], s, settings)
-                        rep.facades_served += 1
-            rep.seconds = time.perf_counter() - t_photo
-            reports.append(rep)
-            progress("photos", k + 1, len(photos), photo.id)
+            depth_ids = np.array([f.id for f in charts.targets])
+            resampler = Resampler(gl, local, charts.layout, scene.origin, depth_ids=depth_ids)
+        plan = None
+        if ranked:
+            with timer.stage("rank"):
+                probes = [probe_texels(m) for m in masks]
+                probe = RankProbe(gl, [centres[i][probes[i]] for i in range(len(local))],
+                                  np.array([f.normal for f in local]).reshape(-1, 3), depth_ids)
+                candidates = _rank(scene, settings, photos, charts, renderer, probe, probes)
+                plan = _plan(candidates, len(photos), settings.max_photos_per_facade)
+
+        def one_round(plan, first: bool) -> set[int]:
+            """Resample the planned (or every visible) facade of each photo; returns the photos
+            that could not be decoded."""
+            todo = [k for k in range(len(photos)) if plan is None or len(plan[k])]
+            failed = set()
+            if first:
+                for k in range(len(photos)):
+                    if plan is not None and not len(plan[k]):
+                        # ranked out of every facade it sees: not decoded
+                        reports[k] = PhotoReport(photos[k].id, facades_visible=int(charts_seen[k]))
+            pending = pool.submit(load, photos[todo[0]]) if todo else None
+            for j, k in enumerate(todo):
+                photo = photos[k]
+                t_photo = time.perf_counter()
+                rep = reports.get(k) or PhotoReport(photo.id)
+                with timer.stage("decode (waiting)"):
+                    try:
+                        image = pending.result()
+                    except SceneError as exc:   # corrupt or vanished file: go on without it
+                        image = None
+                        skipped.append(_skipped(photo, exc))
+                        log.warning("skipped photo %s: %s", photo.id, exc)
+                pending = pool.submit(load, photos[todo[j + 1]]) if j + 1 < len(todo) else None
+                if image is None:
+                    failed.add(k)
+                    reports.pop(k, None)
+                    progress("photos", j + 1, len(todo), photo.id)
+                    continue
+                cam = photo.camera
+                if plan is None:
+                    with timer.stage("visibility"):
+                        vis = visible_facades(local, cam, charts.corners)
+                    rep.facades_visible = int(len(vis))
+                else:
+                    vis = plan[k]
+                    rep.facades_visible = int(charts_seen[k])
+                if len(vis):
+                    with timer.stage("depth + id"):
+                        # rasterised inside the box of these charts only, drawing the buildings that can reach it;
+                        # its pixels are those of the whole frame's render of every building (render.py)
+                        renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
+                    with timer.stage("resample"):
+                        resampler.upload_photo(image)
+                        tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
+                    with timer.stage("imaging geometry"):
+                        for fid, s in _samples(photo_index[photo.id], tex, masks, centres, local, cam, scene.origin):
+                            if prune:
+                                _keep_sample(samples[fid], s, masks[fid], settings.texel_size)
+                            else:
+                                _keep_best(samples[fid], s, settings)
+                            rep.facades_served += 1
+                rep.seconds += time.perf_counter() - t_photo
+                reports[k] = rep
+                progress("photos", j + 1, len(todo), photo.id)
+            return failed
+
+        charts_seen = [len(c) for c in candidates.seen] if ranked else None
+        failed = one_round(plan, True)
+        if ranked and failed and any(len(plan[k]) for k in failed):
+            # the facades those photos would have served take their next-ranked photos instead
+            again = _plan(candidates, len(photos), settings.max_photos_per_facade, exclude=failed)
+            extra = [np.setdiff1d(again[k], plan[k]) if k not in failed else np.zeros(0, np.int64)
+                     for k in range(len(photos))]
+            one_round(extra, False)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-        for obj in (renderer, resampler):
+        for obj in (renderer, resampler, probe):
             if obj is not None:
                 obj.release()
-    return samples, reports, skipped
+    return samples, [reports[k] for k in sorted(reports)], skipped
+
+
+@dataclass
+class _Candidates:
+    """The ranking's result: seen[k] = the charts photo k sees (visible_facades); per chart, the
+    (estimated score, scene photo index, k) of every photo that sees it."""
+
+    seen: list[np.ndarray]
+    per_chart: list[list[tuple[float, int, int]]]
+
+
+def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts, renderer: DepthIdRenderer,
+          probe: RankProbe, probes: list[np.ndarray]) -> _Candidates:
+    """Every photo's estimated score of every facade it sees, before any is resampled: the depth +
+    ID pass as the resample would draw it, then the resample's usability test at the probed texel
+    centres (RankProbe): coverage = usable share of the probes; mean incidence and GSD over (at
+    most STATS_TEXELS of) the usable probes, as ``_samples`` takes them over the usable texels."""
+    local = charts.local
+    photo_index = {p.id: i for i, p in enumerate(scene.photos)}
+    seen, per_chart = [], [[] for _ in local]
+    for k, photo in enumerate(photos):
+        cam = photo.camera
+        vis = visible_facades(local, cam, charts.corners)
+        seen.append(vis)
+        if not len(vis):
+            continue
+        renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
+        status = probe.status(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
+        picked, order = [], []
+        for fid, st in zip(vis, status):
+            usable = np.flatnonzero(st == STATUS_USABLE)
+            if len(usable) == 0:
+                continue    # no probe usable: it supplies (almost) nothing, it is not resampled
+            idx = usable[:: max(1, len(usable) // STATS_TEXELS)]
+            picked.append(charts.centres[fid][probes[fid][idx]])
+            order.append((int(fid), len(usable) / len(st), len(idx)))
+        if not order:
+            continue
+        pts = np.concatenate(picked) + scene.origin
+        normals = np.concatenate([np.broadcast_to(local[fid].normal, (n, 3)) for fid, _, n in order])
+        inc = incidence_angle(pts, normals, cam.exterior.position)
+        gsd = ground_sampling_distance(pts, cam, normals=normals)
+        starts = np.cumsum([0] + [n for *_, n in order])[:-1]
+        ok = np.isfinite(gsd)
+        n_ok = np.add.reduceat(ok.astype(np.float64), starts)
+        mean_inc = np.add.reduceat(inc, starts) / np.array([n for *_, n in order], np.float64)
+        mean_gsd = np.add.reduceat(np.where(ok, gsd, 0.0), starts) / np.maximum(n_ok, 1)
+        mean_gsd[n_ok == 0] = np.nan
+        pi = photo_index[photo.id]
+        for (fid, cov, _), mi, mg in zip(order, mean_inc, mean_gsd):
+            score = photo_score(FacadeSample(pi, None, cov, float(mi), float(mg)), settings.texel_size)
+            if score > 0:
+                per_chart[fid].append((score, pi, k))
+    return _Candidates(seen, per_chart)
+
+
+def _plan(candidates: _Candidates, n_photos: int, keep: int, exclude: set[int] = frozenset()) -> list[np.ndarray]:
+    """Per photo k, the charts it resamples: for each chart, its ``keep`` best photos by estimated
+    score (ties by photo index, as _keep_best) and every other whose estimate is within RANK_MARGIN
+    of the keep-th best (the estimate comes from probes, the kept samples from every texel).
+    A chart's plan depends on its own candidates only, so chunks plan as the whole city."""
+    plan = [[] for _ in range(n_photos)]
+    for fid, cands in enumerate(candidates.per_chart):
+        cands = sorted((c for c in cands if c[2] not in exclude), key=lambda c: (-c[0], c[1]))
+        if len(cands) > keep:
+            floor = cands[keep - 1][0] * (1.0 - RANK_MARGIN)
+            cands = cands[:keep] + [c for c in cands[keep:] if c[0] >= floor]
+        for _, _, k in cands:
+            plan[k].append(fid)
+    return [np.array(sorted(p), np.int64) for p in plan]
 
 
 def _depth_box(camera, corners: np.ndarray) -> tuple[int, int, int, int] | None:

@@ -31,6 +31,8 @@ STATUS_REJECTED = 5  # disagrees with the consensus of 3+ photos (consensus.py)
 DEPTH_BIAS_M = 0.05
 DEPTH_BIAS_PX = 1.5
 ANISOTROPY = 16.0
+#: a page's charts are read back in one box when they fill at least this share of it, else one by one
+READ_BOX_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -152,11 +154,18 @@ class Resampler:
                 x0, x1 = int(lay.x[ids].min()), int((lay.x[ids] + lay.w[ids]).max())
                 self._bind_target(size, (x0, y0, x1 - x0, y1 - y0))
                 vao.render(self.gl.mgl.TRIANGLES)
-                data = self._fbo.read(viewport=(x0, y0, x1 - x0, y1 - y0), components=4)
-                band = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)
-                for i in ids:
-                    ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
-                    out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
+                if (lay.w[ids] * lay.h[ids]).sum() >= READ_BOX_SHARE * (x1 - x0) * (y1 - y0):
+                    data = self._fbo.read(viewport=(x0, y0, x1 - x0, y1 - y0), components=4)
+                    band = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)
+                    for i in ids:
+                        ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
+                        out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
+                else:
+                    # a few charts scattered over the page (the ranking leaves most out): each its own read
+                    for i in ids:
+                        w, h = int(lay.w[i]), int(lay.h[i])
+                        data = self._fbo.read(viewport=(int(lay.x[i]), int(lay.y[i]), w, h), components=4)
+                        out[int(i)] = np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
             finally:
                 vao.release()
                 ibo.release()
@@ -174,3 +183,91 @@ class Resampler:
 
     def __exit__(self, *exc):
         self.release()
+
+
+#: texel centres per facade probed for the ranking (strided over its polygon texels)
+RANK_POINTS = 256
+
+
+def probe_texels(mask: np.ndarray, n: int | None = None) -> np.ndarray:
+    """Flat indices of about ``n`` (default RANK_POINTS) of the polygon texels of ``mask`` on an
+    even 2-D grid (a flat stride would line up in a few columns when it nears a multiple of the
+    width); every texel when the polygon has fewer. The same for every photo and every chunk: they
+    depend on the facade only."""
+    n = RANK_POINTS if n is None else n
+    h, w = mask.shape
+    n_mask = int(mask.sum())
+    if n_mask <= n:
+        return np.flatnonzero(mask.ravel())
+    step = np.sqrt(n_mask / n)
+    while True:
+        rows = np.unique(np.floor(np.arange(step / 2, h, step)).astype(np.int64))
+        cols = np.unique(np.floor(np.arange(step / 2, w, step)).astype(np.int64))
+        idx = (rows[:, None] * w + cols[None, :]).ravel()
+        idx = idx[mask.ravel()[idx]]
+        if len(idx) >= n // 2 or step <= 1.0:     # thin or slanted polygons: a finer grid
+            return idx
+        step = max(1.0, step / 1.5)
+
+
+class RankProbe:
+    """The resample pass's usability test (STATUS_* per texel, resample.glsl) at a few texel centres
+    of each facade (shaders/resample_rank.glsl), from a photo's depth + ID buffers alone: the
+    coverage part of the ranking that decides which facades a photo resamples (pipeline.py).
+    ``release()`` frees the buffers."""
+
+    def __init__(self, gl: GLContext, points: list[np.ndarray], normals: np.ndarray, depth_ids: np.ndarray):
+        """points : per chart, (k, 3) float64 local metres of its probed texel centres;
+        normals : (n, 3) outward unit normals; depth_ids : (n,) the charts' ids in the depth pass."""
+        self.gl = gl
+        self.program = gl.program("resample_rank")
+        self._points = [np.asarray(p, np.float64) for p in points]
+        self._normals = np.asarray(normals, np.float32)
+        self._ids = np.asarray(depth_ids, np.uint32)
+        self._bufs = None
+        self._capacity = 0
+
+    def _buffers(self, n: int):
+        if n > self._capacity:
+            self.release()
+            self._capacity = max(n, 2 * self._capacity, 4096)
+            ctx = self.gl.ctx
+            self._bufs = (ctx.buffer(reserve=16 * self._capacity), ctx.buffer(reserve=16 * self._capacity),
+                          ctx.buffer(reserve=4 * self._capacity))
+        return self._bufs
+
+    def status(self, camera: Camera, origin: np.ndarray, depth: DepthIdRenderer, facade_ids: np.ndarray,
+               max_incidence_deg: float) -> list[np.ndarray]:
+        """Per listed chart, (k,) uint8 STATUS_* of its probed texels as the resample would mark them
+        from this photo (``depth`` must hold this camera's depth + ID buffers)."""
+        facade_ids = np.asarray(facade_ids, np.int64)
+        counts = np.array([len(self._points[i]) for i in facade_ids], np.int64)
+        n = int(counts.sum())
+        if n == 0:
+            return [np.zeros(0, np.uint8) for _ in facade_ids]
+        pts = np.zeros((n, 4), np.float32)
+        pts[:, :3] = np.concatenate([self._points[i] for i in facade_ids])
+        pts[:, 3] = np.repeat(self._ids[facade_ids], counts).view(np.float32)
+        nrm = np.zeros((n, 4), np.float32)
+        nrm[:, :3] = np.repeat(self._normals[facade_ids], counts, axis=0)
+        src, nbuf, dst = self._buffers(n)
+        src.write(pts.tobytes())
+        nbuf.write(nrm.tobytes())
+        prog = self.program
+        set_uniforms(prog, camera_uniforms(camera, origin))
+        set_uniforms(prog, {"max_incidence_deg": float(max_incidence_deg), "depth_bias_m": DEPTH_BIAS_M,
+                            "depth_bias_px": DEPTH_BIAS_PX, "id_buffer": 1, "distance_buffer": 2, "n_points": n})
+        depth.id_texture.use(1)
+        depth.distance_texture.use(2)
+        src.bind_to_storage_buffer(0)
+        nbuf.bind_to_storage_buffer(1)
+        dst.bind_to_storage_buffer(2)
+        prog.run((n + 63) // 64)
+        out = np.frombuffer(dst.read(size=4 * n), np.uint32).astype(np.uint8)
+        return np.split(out, np.cumsum(counts)[:-1])
+
+    def release(self) -> None:
+        for b in self._bufs or ():
+            b.release()
+        self._bufs = None
+        self._capacity = 0
