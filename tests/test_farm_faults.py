@@ -212,7 +212,7 @@ def test_a_full_disk_is_not_retried_names_the_file_and_leaves_nothing(scene_dir,
         tries.append(path)
         raise OSError(errno.ENOSPC, "No space left on device")
 
-    monkeypatch.setattr(np, "savez_compressed", full)
+    monkeypatch.setattr(np, "savez", full)      # chunk textures.npz: stored (issue 14.5)
     out = tmp_path / "out"
     assert main(["bake", str(scene_dir), "-o", str(out), "--chunks", "2", "--no-balance"]) == 1
     line = one_error_line(capsys.readouterr().err)
