@@ -44,7 +44,9 @@ import numpy as np
 from PIL import Image
 
 from ..errors import OutputError
+from ..stages.holes import REASON_SEEN
 from .qa_page import PAGE_CSS, PAGE_HTML, PAGE_JS
+from .quality import read_png16
 
 log = logging.getLogger(__name__)
 
@@ -224,8 +226,6 @@ def _quality_seen(out: Path, report: dict, k: int, problems: list[str]) -> np.nd
     if not entry or not entry.get("file"):
         return None
     try:
-        from ..stages.holes import REASON_SEEN
-        from .quality import read_png16
         return (read_png16(out / str(entry["file"]))[..., 3] & 255) == REASON_SEEN
     except (OSError, ValueError, ImportError) as exc:
         problems.append(f"qa: {entry['file']}: cannot read the quality layer ({exc}); hole maps from the atlas alpha")
