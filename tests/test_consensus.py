@@ -9,12 +9,12 @@ import pytest
 from fxtex.pipeline import bake
 from fxtex.scene.load import load_scene
 from fxtex.settings import BakeSettings
+from fxtex.stages.cielab import srgb_to_lab
 from fxtex.stages.consensus import (
     GPU_TOLERANCE_DELTA_E,
     consensus_gpu,
     consensus_reference,
     consensus_samples,
-    srgb_to_lab,
 )
 from fxtex.stages.mosaic import FacadeSample
 from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE

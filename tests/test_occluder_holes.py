@@ -8,13 +8,9 @@ import pytest
 
 from fxtex.errors import SceneError
 from fxtex.settings import BakeSettings, validate_settings
-from fxtex.stages import consensus
-from fxtex.stages.consensus import (
-    N_LAB_BINS,
-    consensus_samples,
-    lab_bins,
-    occluder_share_table,
-)
+from fxtex.stages import cielab, consensus
+from fxtex.stages.cielab import N_LAB_BINS, lab_bins, occluder_share_table
+from fxtex.stages.consensus import consensus_samples
 from fxtex.stages.mosaic import FacadeSample
 from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_REJECTED, STATUS_USABLE
 
@@ -149,8 +145,8 @@ def test_the_share_table_needs_evidence_and_measures_the_share():
 
 
 def test_lab_bins_are_the_documented_cells():
-    lab = consensus.srgb_to_lab(np.array([TREE], np.uint8))[0]
-    q = np.floor(lab / consensus.OCCLUDER_BIN_DELTA_E).astype(int)
+    lab = cielab.srgb_to_lab(np.array([TREE], np.uint8))[0]
+    q = np.floor(lab / cielab.OCCLUDER_BIN_DELTA_E).astype(int)
     want = (q[0] * 26 + q[1] + 13) * 26 + q[2] + 13
     assert lab_bins(np.array([TREE], np.uint8))[0] == want
     assert lab_bins(np.array([[0, 255, 0], [0, 0, 255], [255, 255, 255]], np.uint8)).max() < N_LAB_BINS
@@ -196,7 +192,7 @@ def test_gpu_pass_equals_numpy_reference(gl_clean, k):
     share = rng.random(N_LAB_BINS) ** 3
     limit = 0.2
     ref, _ = consensus.occluder_reference(rgba, mask, vote, share, limit)
-    bins = consensus._sample_bins(rgba, usable)
+    bins = cielab.sample_bins(rgba, usable)
     score = np.where(bins >= 0, share[np.maximum(bins, 0)], -1.0).astype(np.float32)
     got = consensus.occluder_gpu(gl_clean, {7: (score, vote, limit)})[7]
     mean = consensus._box_mean(np.where(usable, share[np.maximum(bins, 0)], 0.0), usable, 1)
@@ -216,7 +212,7 @@ def test_gpu_pass_in_bands_and_batches_gives_each_facade_its_own_result(gl_clean
         vote = rng.random((k, h, w)) < 0.2
         share = rng.random(N_LAB_BINS) ** 3
         want[key] = consensus.occluder_reference(rgba, mask, vote, share, 0.25)[0]
-        bins = consensus._sample_bins(rgba, np.ones((k, h, w), bool))
+        bins = cielab.sample_bins(rgba, np.ones((k, h, w), bool))
         inputs[key] = (share[bins].astype(np.float32), vote, 0.25)
     monkeypatch.setattr(consensus, "MAX_DISPATCH_SAMPLE_TEXELS", 4 * 37 * 9)   # facade 0 in bands
     got = consensus.occluder_gpu(gl_clean, inputs)
