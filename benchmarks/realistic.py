@@ -1,0 +1,204 @@
+"""Realistic-scale benchmark (issue 14): a synthetic city of the size of two or three city blocks,
+baked with the defaults in a fresh process; per-stage times, CPU seconds, peak RSS, bake / decode
+and photos per hour.
+
+    .venv/bin/python benchmarks/realistic.py [--repeat 1] [--decode-repeat 3] [--cache DIR] [-- bake options]
+    .venv/bin/python benchmarks/realistic.py --isolated [--grid 7] [--tiles 3]
+
+--isolated (issue 14 point 2) instead bakes, in this process, a city of grid x grid isolated
+buildings 400 m apart (each tiles x tiles adjoining boxes of seeded heights) photographed by 5
+photos of 1200 x 900 per building (4 obliques, 1 nadir; each sees its building only; in-memory
+noise images), with the depth pass's culling on and off: per-stage times, vertices drawn, and
+the outputs compared byte for byte.
+
+Scene (generated once into the cache folder, default $TMPDIR/fxtex-bench, and reused): 100
+buildings, 4 directions x 10 stations = 40 photos of 2000 x 1500, about 11 M polygon texels at 0.10 m
+(printed). The bake runs as `python -m fxtex bake SCENE -o OUT` in a child process: its CPU time
+(user + system, every thread) and peak RSS come from os.wait4, its per-stage times from
+OUT/report.json ("timings"). decode is the least time of --decode-repeat loops that decode every
+photo once in this process (fxtex.scene.images.decode_image), the floor a bake cannot go under."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from common import cached_scene  # noqa: E402
+
+from fxtex.scene.facades import extract_facades, texel_masks  # noqa: E402
+from fxtex.scene.images import decode_image  # noqa: E402
+from fxtex.scene.load import load_scene  # noqa: E402
+from fxtex.scene.topology import orient_faces  # noqa: E402
+from fxtex.synth import SynthSpec  # noqa: E402
+
+#: >= 50 buildings, >= 40 photos of >= 2000 x 1500, >= 10 M texels at 0.10 m (issue 14 point 1).
+#: supersample 1 and truth texels of 3.5 cm (below gsd / 4) keep the one-off generation affordable.
+SPEC = SynthSpec(n_buildings=100, width=2000, height=1500, photos_per_direction=10, supersample=1,
+                 truth_texel_m=0.035, seed=14)
+TEXEL_M = 0.10
+
+
+def scene_path(cache: Path, spec: SynthSpec = SPEC) -> Path:
+    return cached_scene(cache / f"realistic-b{spec.n_buildings}-p{spec.photos_per_direction * len(spec.directions)}-"
+                               f"{spec.width}x{spec.height}-s{spec.seed}", spec)
+
+
+def run_bake(scene: Path, out: Path, args: list[str]) -> dict:
+    """One `fxtex bake` in a fresh process: wall s, CPU s, peak RSS MiB, exit status, timings."""
+    shutil.rmtree(out, ignore_errors=True)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t = time.perf_counter()
+    proc = subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(scene), "-o", str(out), *args],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t
+    err = proc.stderr.read().decode(errors="replace")
+    rc = os.waitstatus_to_exitcode(status)
+    if rc not in (0, 3):
+        raise SystemExit(f"fxtex bake exited {rc}:\n{err[-2000:]}")
+    report = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    return {"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc,
+            "timings": report.get("timings", {})}
+
+
+def isolated_city(grid: int, tiles: int):
+    """The --isolated scene: (buildings as (vertices, faces), photos as make_scene tuples)."""
+    import numpy as np
+
+    from fxtex.camera import Calibration, ExteriorOrientation
+    from fxtex.synth.spec import FLIP
+
+    rng = np.random.default_rng(14)
+    cube = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float)
+    quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]   # outward
+    cube_faces = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+    cal = Calibration(width=1200, height=900, f=1500.0, k1=-0.05, k2=0.01)
+    image = rng.integers(0, 256, (900, 1200, 3), dtype=np.uint8)     # one array shared by every photo
+    buildings, photos = [], []
+    tile = 8.0
+    for i in range(grid):
+        for j in range(grid):
+            base = np.array([500000.0 + 400.0 * i, 4400000.0 + 400.0 * j, 50.0])
+            for a in range(tiles):
+                for b in range(tiles):
+                    size = np.array([tile, tile, rng.uniform(8.0, 30.0)])
+                    buildings.append((base + [a * tile, b * tile, 0.0] + cube * size, cube_faces.copy()))
+            target = base + [0.5 * tiles * tile, 0.5 * tiles * tile, 10.0]
+            for k, (az, tilt) in enumerate([(0, 45), (90, 45), (180, 45), (270, 45), (0, 0)]):
+                look = np.array([np.sin(np.radians(az)) * np.sin(np.radians(tilt)),
+                                 np.cos(np.radians(az)) * np.sin(np.radians(tilt)), -np.cos(np.radians(tilt))])
+                centre = target - 120.0 * look
+                up = np.array([0.0, 0.0, 1.0]) if tilt else np.array([0.0, 1.0, 0.0])
+                x = np.cross(look, up)
+                x /= np.linalg.norm(x)
+                r_cv = np.stack([x, np.cross(look, x), look])
+                photos.append((f"b{i}_{j}_{k}", cal, ExteriorOrientation(centre, FLIP @ r_cv), image))
+    return buildings, photos
+
+
+def isolated(grid: int, tiles: int) -> None:
+    """Bake the --isolated city with the depth pass's culling on and off (in this process)."""
+    import numpy as np
+
+    from fxtex.gl import GLContext
+    from fxtex.pipeline import bake
+    from fxtex.scene.load import make_scene
+    from fxtex.stages import render
+
+    buildings, photos = isolated_city(grid, tiles)
+    scene = make_scene(buildings, photos)
+    gl = GLContext.shared()
+    drawn = []
+    plain = render.DepthIdRenderer.render
+
+    def counting(cull):
+        def f(self, camera, origin, box=None, cull_=cull):
+            plain(self, camera, origin, box, cull=cull_)
+            drawn.append((self.last_drawn, self.n_vertices))
+        return f
+    out = {}
+    bake(make_scene(buildings[:tiles * tiles], photos[:1]), gl=gl)       # programs compiled once, off the clock
+    for cull in (True, False):
+        render.DepthIdRenderer.render = counting(cull)
+        drawn.clear()
+        t = time.perf_counter()
+        cpu = time.process_time()
+        res = bake(scene, gl=gl)
+        wall, cpu = time.perf_counter() - t, time.process_time() - cpu
+        render.DepthIdRenderer.render = plain
+        out[cull] = res
+        tm = res.timings
+        frac = np.mean([d / n for d, n in drawn]) if drawn else float("nan")
+        print(f"cull {'on ' if cull else 'off'}: wall {wall:.1f} s, CPU {cpu:.1f} s, depth + id {tm.get('depth + id', 0):.2f} s "
+              f"({1000 * tm.get('depth + id', 0) / max(len(drawn), 1):.1f} ms a photo), resample {tm.get('resample', 0):.2f} s, "
+              f"{wall / len(photos) * 1000:.0f} ms a photo; vertices drawn {100 * frac:.2f} % of {drawn[0][1] if drawn else 0}",
+              flush=True)
+    same = all(np.array_equal(out[True].textures[f].rgba, out[False].textures[f].rgba) and
+               np.array_equal(out[True].textures[f].source, out[False].textures[f].source) for f in out[True].textures)
+    print(f"{len(scene.buildings)} boxes ({grid * grid} buildings), {len(out[True].textures)} facades, {len(photos)} photos "
+          f"1200 x 900; textures with and without culling: {'identical' if same else 'DIFFER'}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=1, help="bakes (the fastest is reported)")
+    ap.add_argument("--decode-repeat", type=int, default=3, help="decode-only loops (the fastest is the floor)")
+    ap.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "fxtex-bench"))
+    ap.add_argument("--buildings", type=int, default=SPEC.n_buildings, help="buildings of the scene (another scene)")
+    ap.add_argument("--isolated", action="store_true", help="the isolated-buildings culling benchmark instead")
+    ap.add_argument("--grid", type=int, default=7, help="--isolated: grid x grid buildings")
+    ap.add_argument("--tiles", type=int, default=3, help="--isolated: tiles x tiles boxes per building")
+    ap.add_argument("bake_args", nargs="*", help="extra `fxtex bake` options (after --)")
+    args = ap.parse_args()
+    if args.isolated:
+        isolated(args.grid, args.tiles)
+        return
+    cache = Path(args.cache)
+    cache.mkdir(parents=True, exist_ok=True)
+    root = scene_path(cache, replace(SPEC, n_buildings=args.buildings))
+    scene = load_scene(root)
+    facades = [f for f in extract_facades(scene.buildings, TEXEL_M) if f.kind != "floor"]
+    masks = texel_masks(facades, [b.vertices for b in scene.buildings], [orient_faces(b) for b in scene.buildings])
+    texels = sum(int(m.sum()) for m in masks)
+    chart_texels = sum(f.size[0] * f.size[1] for f in facades)
+    decode = float("inf")
+    for _ in range(args.decode_repeat):
+        t = time.perf_counter()
+        for p in scene.photos:
+            decode_image(p.image)
+        decode = min(decode, time.perf_counter() - t)
+    runs = [run_bake(root, cache / "realistic-out", args.bake_args) for _ in range(args.repeat)]
+    best = min(runs, key=lambda r: r["wall"])
+    n = len(scene.photos)
+    w, h = scene.photos[0].camera.calibration.width, scene.photos[0].camera.calibration.height
+    load = os.getloadavg()
+    print(f"{os.cpu_count()} CPUs, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min)")
+    print(f"scene {root.name}: {len(scene.buildings)} buildings, {n} photos of {w} x {h}, "
+          f"{len(facades)} facades, {texels / 1e6:.2f} M polygon texels ({chart_texels / 1e6:.2f} M chart texels) at "
+          f"{TEXEL_M} m; extra bake options: {args.bake_args or 'none'}")
+    print(f"bake (best of {args.repeat}): wall {best['wall']:.1f} s, CPU {best['cpu']:.1f} s, "
+          f"peak RSS {best['rss']:.0f} MiB, exit {best['rc']}")
+    print(f"decode only (best of {args.decode_repeat}): {decode:.2f} s; bake / decode {best['wall'] / decode:.1f}; "
+          f"{3600.0 * n / best['wall']:.0f} photos per hour")
+    tm = best["timings"]
+    total = tm.get("total", best["wall"])
+    print("| stage | s | share of report total |")
+    print("|---|---|---|")
+    for stage, s in sorted(tm.items(), key=lambda kv: -kv[1]):
+        if stage != "total":
+            print(f"| {stage} | {s:.2f} | {100.0 * s / total:.1f} % |")
+    print(f"| total (report.json) | {total:.2f} | |")
+
+
+if __name__ == "__main__":
+    main()
