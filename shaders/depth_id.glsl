@@ -71,13 +71,34 @@ float edge_level(vec3 a, vec3 b) {
     return clamp(ceil(n), 1.0, MAX_TESS_LEVEL);
 }
 
+// True when the whole triangle lies in the frozen (linear) branch of raster_clip and its image
+// (then the triangle of its vertices' images) is beyond one edge of the frame by > 1 px: it draws
+// no pixel however it is tessellated, so one piece an edge is enough. Its pinhole image lies in
+// the hull of its vertices' normalised images; all three beyond the same side of the square of
+// half-width sqrt(cam_r2_clamp) keep that hull outside the clamp disc.
+bool off_frame_linear(vec3 p0, vec3 p1, vec3 p2) {
+    vec3 c0 = camera_to_cv(p0), c1 = camera_to_cv(p1), c2 = camera_to_cv(p2);
+    if (c0.z <= NEAR_M || c1.z <= NEAR_M || c2.z <= NEAR_M) return false;
+    vec2 n0 = c0.xy / c0.z, n1 = c1.xy / c1.z, n2 = c2.xy / c2.z;
+    float r = sqrt(cam_r2_clamp);
+    bvec4 out_disc = bvec4(min(n0.x, min(n1.x, n2.x)) > r, max(n0.x, max(n1.x, n2.x)) < -r,
+                           min(n0.y, min(n1.y, n2.y)) > r, max(n0.y, max(n1.y, n2.y)) < -r);
+    if (!any(out_disc)) return false;
+    vec2 q0 = raster_px(p0), q1 = raster_px(p1), q2 = raster_px(p2);
+    vec2 lo = min(q0, min(q1, q2)), hi = max(q0, max(q1, q2));
+    return hi.x < -1.0 || hi.y < -1.0 || lo.x > cam_width + 1.0 || lo.y > cam_height + 1.0;
+}
+
 void main() {
     tc_position[gl_InvocationID] = vs_position[gl_InvocationID];
     tc_facade[gl_InvocationID] = vs_facade[gl_InvocationID];
     if (gl_InvocationID == 0) {
         vec3 p0 = vs_position[0], p1 = vs_position[1], p2 = vs_position[2];
         // outer level i is the edge opposite vertex i
-        float e0 = edge_level(p1, p2), e1 = edge_level(p2, p0), e2 = edge_level(p0, p1);
+        float e0 = 1.0, e1 = 1.0, e2 = 1.0;
+        if (!off_frame_linear(p0, p1, p2)) {
+            e0 = edge_level(p1, p2); e1 = edge_level(p2, p0); e2 = edge_level(p0, p1);
+        }
         gl_TessLevelOuter[0] = e0;
         gl_TessLevelOuter[1] = e1;
         gl_TessLevelOuter[2] = e2;

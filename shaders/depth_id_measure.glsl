@@ -1,6 +1,7 @@
 // Measuring variant of depth_id.glsl: instead of rasterizing, a geometry stage compares every
 // tessellated edge with the true curved image of that edge (the exact camera model at 8 points
-// along it) and keeps the largest deviation, in pixels. Used by tests/test_render.py.
+// along it) and keeps the largest deviation, in pixels; it also counts the tessellated triangles.
+// Used by tests/test_render.py.
 // stages: VERTEX_SHADER TESS_CONTROL_SHADER TESS_EVALUATION_SHADER GEOMETRY_SHADER
 #include "depth_id.glsl"
 
@@ -9,7 +10,7 @@ layout(triangles) in;
 layout(points, max_vertices = 1) out;
 in vec3 te_position[];
 flat in uint te_facade[];
-layout(std430, binding = 0) buffer Deviation { uint max_deviation_bits; uint n_triangles; };
+layout(std430, binding = 0) buffer Deviation { uint max_deviation_bits; uint n_triangles; uint n_tessellated; };
 
 float chord_deviation(vec3 a, vec3 b, vec2 pa, vec2 pb) {
     float worst = 0.0;
@@ -23,6 +24,7 @@ float chord_deviation(vec3 a, vec3 b, vec2 pa, vec2 pb) {
 }
 
 void main() {
+    atomicAdd(n_tessellated, 1u);       // every triangle out of the tessellator, on the frame or not
     vec2 px[3];
     for (int i = 0; i < 3; ++i) {
         vec4 c = gl_in[i].gl_Position;

@@ -38,12 +38,19 @@ def ground_quad(z=0.0):
 def max_chord_deviation(gl, mesh):
     """Largest deviation of a rasterized (tessellated) edge from the true curved image of the edge,
     measured on the GPU by shaders/depth_id_measure.glsl with the exact camera model."""
+    dev, n, _ = measure_tessellation(gl, mesh, CAMERA, LOCAL_ORIGIN)
+    return dev, n
+
+
+def measure_tessellation(gl, mesh, camera, origin):
+    """(largest chord deviation px, on-frame triangles, all tessellated triangles) of ``mesh``
+    through the depth pass's tessellation (shaders/depth_id_measure.glsl)."""
     prog = gl.program("depth_id_measure")
-    set_uniforms(prog, camera_uniforms(CAMERA, LOCAL_ORIGIN))
-    set_uniforms(prog, {"cam_r2_clamp": raster_r2_clamp(CAMERA), "depth_range_m": DEPTH_RANGE_M,
+    set_uniforms(prog, camera_uniforms(camera, origin))
+    set_uniforms(prog, {"cam_r2_clamp": raster_r2_clamp(camera), "depth_range_m": DEPTH_RANGE_M,
                         "edge_tolerance_px": EDGE_TOLERANCE_PX})
     vbo = gl.ctx.buffer(mesh.positions.tobytes())
-    out = gl.ctx.buffer(bytes(8))
+    out = gl.ctx.buffer(bytes(12))
     fbo = gl.ctx.simple_framebuffer((16, 16))
     vao = gl.ctx.vertex_array(prog, [(vbo, "3f", "in_position")])
     try:
@@ -52,7 +59,7 @@ def max_chord_deviation(gl, mesh):
         gl.ctx.patch_vertices = 3
         vao.render(gl.mgl.PATCHES, vertices=len(mesh.positions))
         res = np.frombuffer(out.read(), np.uint32)
-        return float(res[:1].view(np.float32)[0]), int(res[1])
+        return float(res[:1].view(np.float32)[0]), int(res[1]), int(res[2])
     finally:
         gl.home()
         for o in (vao, fbo, out, vbo):
@@ -222,3 +229,21 @@ def test_culling_bounds_a_building_far_off_the_frame_by_the_frozen_projection():
     rad = 1.0 + raster_r2_clamp(cam) * (c.k1 + raster_r2_clamp(cam) * (c.k2 + raster_r2_clamp(cam) * c.k3))
     u = 600 + cam.calibration.cx + rad * (cam.calibration.f + c.b1) * 1.7      # its frozen image's left edge
     assert reachable_groups(lo, hi, cam, np.zeros(3), (int(u), 300, 50, 100))[0]
+
+
+def test_a_triangle_wholly_off_the_frame_is_not_tessellated(gl_clean):
+    """Tessellation is bounded far outside the frame: the off-frame stripe of ``stripes`` (its
+    image 1900-1908 px on a 1200 px frame, every point beyond the clamp radius) is drawn as one
+    triangle (it was 64 pieces on its long edges, 6,081 triangles) and draws nothing; an on-frame
+    stripe is still tessellated and drawn."""
+    pos, ids = stripes(1)
+    counts = []
+    for k in range(2):
+        mesh = FacadeMesh(pos[3 * k:3 * k + 3], ids[3 * k:3 * k + 3])
+        counts.append(measure_tessellation(gl_clean, mesh, PLAIN, np.zeros(3))[2])
+        with DepthIdRenderer(gl_clean, mesh) as r:
+            r.render(PLAIN, np.zeros(3))
+            drawn = (r.read()[0] > 0).any()
+        assert drawn == (k == 1)
+    assert counts[0] == 1
+    assert counts[1] > 1000
