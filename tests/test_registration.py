@@ -17,12 +17,12 @@ from fxtex.scene.building import Building
 from fxtex.scene.facades import extract_facades
 from fxtex.scene.load import load_scene
 from fxtex.synth import SynthSpec, write_synthetic_scene
-from fxtex.synth.evaluate import error_median, pose_reprojection_errors
+from fxtex.synth.evaluate import error_median, error_p95, pose_reprojection_errors
 from fxtex.synth.truth import load_truth
 
 #: trees, cars and per-photo gains present, so the fit must be robust to them
 SPEC = SynthSpec(n_buildings=4, width=800, height=600, photos_per_direction=1, occluders=24, gain_jitter=0.1,
-                 truth_texel_m=0.05, supersample=1, seed=7)
+                 truth_texel_m=0.05, seed=7)
 
 
 @pytest.fixture(scope="module")
@@ -97,23 +97,36 @@ def test_model_edges_are_the_creases_not_the_triangulation_nor_the_ground_line()
 # --- the fit -----------------------------------------------------------------------------------
 def test_perturbed_orientations_come_back_to_the_true_ones(city, gl):
     """sigma 0.3 m / 0.02 deg (1-4 px), trees and exposure differences present: after
-    registration the median pose error over the photos is <= 0.6 px (the issue's 0.3 px is met on
-    the 2000 x 1500 cities of benchmarks/registration.py; on this small, aliased one a photo of
-    four settles 1 px off), every photo is better than before, and the kept ones report a lower
-    residual."""
+    registration the pose error is <= 0.3 px median and <= 0.6 px at the 95th percentile over the
+    photos (the issue's targets), every photo is better than before, and the kept ones report a
+    lower residual."""
     scene, truth = city
     sc = perturbed(scene, 0.3, 0.02, 1)
     before = pose_reprojection_errors(sc, truth)
     assert error_median(before) > 1.0
     res = fxtex.register(sc)
     after = pose_reprojection_errors(sc, truth, res.orientations)
-    assert error_median(after) <= 0.6, after
+    assert error_median(after) <= 0.3 and error_p95(after) <= 0.6, after
     assert all(after[p] < before[p] for p in after), (before, after)
     assert [p.photo for p in res.photos] == [p.id for p in sc.photos]
     for p in res.photos:
         if p.kept:
             assert p.residual_after_px < p.residual_before_px
             assert np.allclose(p.d_position_m, p.refined.position - p.published.position)
+
+
+def test_the_harder_case_too(city, gl):
+    """sigma 1.0 m / 0.1 deg (5-8 px): median <= 0.3 px after, every kept photo within 0.6 px, a
+    refused one named and left as published."""
+    scene, truth = city
+    sc = perturbed(scene, 1.0, 0.1, 1)
+    before = pose_reprojection_errors(sc, truth)
+    assert error_median(before) > 5.0
+    res = register(sc)
+    after = pose_reprojection_errors(sc, truth, res.orientations)
+    assert error_median(after) <= 0.3, after
+    for p in res.photos:
+        assert after[p.photo] <= 0.6 if p.kept else (p.reason and after[p.photo] == before[p.photo])
 
 
 def test_exact_orientations_stay_exact_and_the_result_is_deterministic(city, gl):
