@@ -127,17 +127,65 @@ def test_complete_beats_fill_and_colour_on_a_repeated_facade():
     assert err["complete"] < 0.3 * min(err["fill"], err["colour"]), err
 
 
-def test_complete_without_structure_falls_back_to_pull_push():
+def test_complete_without_structure_falls_back_to_a_membrane_fill():
     rng = np.random.default_rng(1)
     tex = np.zeros((64, 64, 4), np.uint8)
     tex[..., :3] = rng.integers(0, 255, (64, 64, 3))
     tex[..., 3] = 255
     tex[20:40, 20:40, 3] = 0
     mask = np.ones((64, 64), bool)
+    seen = tex[..., 3] > 0
+    assert holes.residual_period(tex[..., :3], seen, 0) is None and holes.residual_period(tex[..., :3], seen, 1) is None
     out = holes.apply_policy(tex, mask, "complete")
-    hole = tex[..., 3] == 0
+    hole = ~seen
     assert out.completed == 0 and (out.content[hole] == holes.CONTENT_FILL).all()
-    assert (out.rgba[hole, :3] == fill_chart(tex)[hole]).all()
+    want = holes.harmonic_fill(fill_chart(tex).astype(np.float64), seen, hole)
+    assert np.abs(out.rgba[hole, :3].astype(float) - want[hole]).max() <= 0.5 + 1e-9
+    # the smoothest surface through the seen texels: each hole texel is the mean of its 4 neighbours
+    rgb = out.rgba[..., :3].astype(float)
+    lap = 4 * rgb[20:40, 20:40] - rgb[19:39, 20:40] - rgb[21:41, 20:40] - rgb[20:40, 19:39] - rgb[20:40, 21:41]
+    assert np.abs(lap).max() < 4.0
+
+
+def rows_texture(h=90, w=140, period=2.5, seed=2):
+    """A roof-like texture: tile rows of a fractional period (texels) repeating vertically, weak
+    under a strong smooth stain, and a little noise; (h, w, 4) uint8."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:h, 0:w].astype(float)
+    stain = 45 * np.sin(2 * np.pi * x / 97 + 1.0) * np.cos(2 * np.pi * y / 71)
+    rows = 6 * np.cos(2 * np.pi * (y + 0.5) / period)
+    lum = 140 + stain + rows + rng.normal(0, 3, (h, w))
+    rgba = np.zeros((h, w, 4), np.uint8)
+    rgba[..., :3] = np.clip(np.rint(lum[..., None] * np.array([1.0, 0.8, 0.7])), 0, 255)
+    rgba[..., 3] = 255
+    return rgba
+
+
+def test_short_rows_are_found_at_a_whole_texel_step_where_the_lattice_sees_none():
+    tex = rows_texture()
+    seen = np.ones(tex.shape[:2], bool)
+    seen[25:70, 40:110] = False
+    assert holes.facade_periods(tex[..., :3], seen) == (None, None)     # below MIN_PERIOD, under the stain
+    step, r = holes.residual_period(tex[..., :3], seen, 0)
+    assert step == 5 and r > 0.5                                         # 2 periods of 2.5 texels
+
+
+def test_complete_adds_the_repeated_rows_to_the_membrane_fill():
+    truth = rows_texture()
+    tex = truth.copy()
+    tex[25:70, 40:110, 3] = 0                       # 25 % of the facade, one rectangle
+    mask = np.ones(tex.shape[:2], bool)
+    hole = tex[..., 3] == 0
+    err = {}
+    for policy in ("fill", "colour", "complete"):
+        out = holes.apply_policy(tex, mask, policy)
+        rgb = fill_chart(out.rgba) if policy == "fill" else out.rgba[..., :3]
+        err[policy] = np.sqrt(np.mean((rgb[hole].astype(float) - truth[hole, :3]) ** 2))
+    smooth = holes.harmonic_fill(fill_chart(tex).astype(np.float64), ~hole, hole)
+    err["membrane"] = np.sqrt(np.mean((smooth[hole] - truth[hole, :3]) ** 2))
+    done = holes.apply_policy(tex, mask, "complete")
+    assert done.completed == hole.sum() and (done.content[hole] == holes.CONTENT_COMPLETED).all()
+    assert err["complete"] < min(err["fill"], err["colour"]) and err["complete"] < err["membrane"] - 0.5, err
 
 
 def test_unseen_reasons_prefer_occluder_then_trim():

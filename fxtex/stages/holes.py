@@ -60,6 +60,8 @@ MIN_DIP = 0.2
 PEAK_SHARE = 0.9
 #: a shift counts only where at least this share of the seen texels overlap seen ones
 MIN_OVERLAP = 0.2
+#: a period must fit this many times into the texture's extent along its axis
+MIN_REPEATS = 3.0
 #: lattice steps tried per axis (copies come from at most this many periods away)
 MAX_STEPS = 8
 #: a vertical step costs this much more than a horizontal one of the same length: ground floors
@@ -72,6 +74,19 @@ OFFSET_GRID = 256
 #: (benchmarks/holes.py: at 0.6 it made roofs worse than the pull-push it replaces)
 MAX_OFFSETS = 8
 OFFSET_MIN_NCC = 0.8
+#: the membrane fill of what no copy reaches (``harmonic_fill``): screening towards the
+#: pull-push (per texel, against 4 for the neighbours), conjugate-gradient steps and tolerance
+#: fine detail with no lattice (``residual_period``, ``periodic_detail``): the detail is the
+#: texels minus their RESIDUAL_SIGMA (texels) Gaussian mean; a step from RESIDUAL_MIN_STEP
+#: texels with a correlation of at least RESIDUAL_MIN_NCC; copies averaged per side
+RESIDUAL_SIGMA = 2.0
+RESIDUAL_MIN_STEP = 2
+RESIDUAL_MIN_NCC = 0.35
+RESIDUAL_COPIES = 6
+USE_OFFSETS = True
+HARMONIC_SCREEN = 1e-3
+HARMONIC_ITERATIONS = 200
+HARMONIC_TOL = 1e-3
 
 
 @dataclass
@@ -244,6 +259,8 @@ def find_period(ncc: np.ndarray, pairs: np.ndarray) -> tuple[float, float] | Non
         return None
     best = c[idx].max()
     d0 = int(idx[c[idx] >= PEAK_SHARE * best][0])
+    if d0 * MIN_REPEATS > len(ncc):
+        return None
     y0, y1, y2 = c[d0 - 1], c[d0], c[d0 + 1]
     shift = 0.0
     if np.isfinite(y0) and np.isfinite(y2) and (y0 - 2 * y1 + y2) < 0:
@@ -351,7 +368,8 @@ def dominant_offsets(rgb: np.ndarray, valid: np.ndarray) -> list[tuple[int, int]
     dx = np.fft.fftfreq(shape[1], 1.0 / shape[1]).astype(int)[None, :]
     far = np.maximum(np.abs(dy), np.abs(dx)) * s >= 2 * MIN_PERIOD
     nb = np.stack([np.roll(ncc, (i, j), axis=(0, 1)) for i in (-1, 0, 1) for j in (-1, 0, 1) if (i, j) != (0, 0)])
-    peak = far & (ncc >= OFFSET_MIN_NCC) & (ncc >= nb.max(axis=0))
+    repeats = (np.abs(dy) * s * MIN_REPEATS <= h) & (np.abs(dx) * s * MIN_REPEATS <= w)
+    peak = far & repeats & (ncc >= OFFSET_MIN_NCC) & (ncc >= nb.max(axis=0))
     iy, ix = np.nonzero(peak)
     order = np.lexsort((ix, iy, -ncc[iy, ix]))[:MAX_OFFSETS]
     return [(int(dy[iy[k], 0]) * s, int(dx[0, ix[k]]) * s) for k in order]
@@ -384,13 +402,174 @@ def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tupl
         cells = (np.arange(h)[:, None] // cy) * (-(-w // cx)) + np.arange(w)[None, :] // cx
         copied |= _copy(out, seen, need, offsets, cells)
         copied |= _copy(out, seen, need & ~copied, offsets, None)
-    if (need & ~copied).any():
+    detail = []
+    if not (py or px):
+        detail = [(axis, *found) for axis in (0, 1) if (found := residual_period(rgb, seen, axis))]
+    if not (py or px or detail) and USE_OFFSETS:
         copied |= _copy(out, seen, need & ~copied, dominant_offsets(rgb, seen), None)
     rest = need & ~copied
     if rest.any():
         known = np.zeros(mask.shape + (4,), np.uint8)
         known[..., :3] = out
         known[..., 3] = np.where(seen | copied, 255, 0)
-        out[rest] = fill_chart(known)[rest]
+        prior = fill_chart(known).astype(np.float64)
+        smooth = harmonic_fill(prior, seen | copied, rest)
+        if detail:
+            resid = np.where(seen[..., None], rgb[..., :3] - _masked_blur(rgb[..., :3].astype(np.float64), seen), 0.0)
+            add, reached = periodic_detail(resid, seen, detail)
+            smooth[rest] += add[rest]
+            copied |= rest & reached
+        out[rest] = np.clip(np.rint(smooth[rest]), 0, 255).astype(np.uint8)
     return out, copied
+
+
+def _blur(x: np.ndarray, sigma: float) -> np.ndarray:
+    """(h, w[, c]) float64 Gaussian blur of standard deviation ``sigma`` texels, zero outside
+    (separable sums of shifted copies, radius 3 sigma)."""
+    rad = max(1, int(np.ceil(3 * sigma)))
+    k = np.exp(-0.5 * (np.arange(-rad, rad + 1) / sigma) ** 2)
+    k /= k.sum()
+    for axis in (0, 1):
+        n = x.shape[axis]
+        pad = [(0, 0)] * x.ndim
+        pad[axis] = (rad, rad)
+        xp = np.pad(x, pad)
+        acc = np.zeros_like(x)
+        for i, ki in enumerate(k):                  # 6 sigma + 1 shifted array sums, not per texel
+            acc += ki * np.take(xp, np.arange(i, i + n), axis=axis)
+        x = acc
+    return x
+
+
+def _masked_blur(x: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Normalised convolution: the RESIDUAL_SIGMA Gaussian mean of ``x`` over the ``valid`` texels."""
+    m = valid.astype(np.float64)
+    num = _blur(x * (m[..., None] if x.ndim == 3 else m), RESIDUAL_SIGMA)
+    den = np.maximum(_blur(m, RESIDUAL_SIGMA), 1e-9)
+    return num / (den[..., None] if x.ndim == 3 else den)
+
+
+def residual_period(rgb: np.ndarray, valid: np.ndarray, axis: int) -> tuple[int, float] | None:
+    """(step in texels, correlation) at which the fine detail of the ``valid`` texels repeats along
+    ``axis`` (0: vertical), or None.
+
+    The detail is the luminance minus its RESIDUAL_SIGMA masked Gaussian mean, so a stain or a
+    colour gradient (which makes every short shift look alike) does not count, and steps down to
+    RESIDUAL_MIN_STEP (2) texels can be told from smoothness. A step is the first local maximum of
+    the detail's masked normalised autocorrelation within PEAK_SHARE of the best, with at least
+    RESIDUAL_MIN_NCC and MIN_OVERLAP, fitting MIN_REPEATS times into the extent along ``axis``: an
+    integer shift, so a fractional period is taken at the multiple that lands on a whole texel.
+    Noise passes it only by chance: its correlation at a shift is ~ 1 / sqrt(pairs)."""
+    f = _luminance(rgb, valid)
+    det = np.where(valid, f - _masked_blur(f, valid), 0.0)
+    ncc, pairs = masked_autocorrelation(det, valid, axis)
+    n_len = len(ncc)
+    if not n_len or pairs[0] <= 0:
+        return None
+    ok = (pairs >= max(MIN_OVERLAP * pairs[0], 16)) & np.isfinite(ncc)
+    c = np.where(ok, ncc, -np.inf)
+    d = np.arange(RESIDUAL_MIN_STEP, min(n_len - 1, int(n_len / MIN_REPEATS) + 1))
+    if not len(d):
+        return None
+    peak = (c[d] >= c[d - 1]) & (c[d] >= c[d + 1]) & (c[d] >= RESIDUAL_MIN_NCC)
+    idx = d[peak]
+    if not len(idx):
+        return None
+    d0 = int(idx[c[idx] >= PEAK_SHARE * c[idx].max()][0])
+    return d0, float(c[d0])
+
+
+def periodic_detail(resid: np.ndarray, valid: np.ndarray, steps) -> tuple[np.ndarray, np.ndarray]:
+    """The detail that a texel's repeats predict for it: the mean of ``resid`` at the ``valid``
+    texels 1 .. RESIDUAL_COPIES whole steps away on either side along each (axis, step, r) of
+    ``steps`` (``residual_period``), shrunk by the Wiener factor n r / (1 + (n - 1) r) for n such
+    copies of mean correlation r (one copy of r counts r; many agreeing ones nearly 1). Both axes'
+    copies are pooled into one mean: a row pattern seen along the rows and across them is added
+    once. resid : (h, w, 3) float64 detail (0 where not valid). Returns ((h, w, 3) float64 detail
+    to add, (h, w) bool texels that had a copy)."""
+    acc = np.zeros(resid.shape)
+    cnt = np.zeros(valid.shape)
+    rsum = np.zeros(valid.shape)
+    for axis, step, r in steps:
+        length = valid.shape[axis]
+        for k in range(1, RESIDUAL_COPIES + 1):
+            for sh in (k * step, -k * step):
+                if abs(sh) >= length:
+                    continue
+                dst = [slice(None), slice(None)]
+                src = [slice(None), slice(None)]
+                dst[axis] = slice(0, length - sh) if sh > 0 else slice(-sh, length)
+                src[axis] = slice(sh, length) if sh > 0 else slice(0, length + sh)
+                dst, src = tuple(dst), tuple(src)
+                acc[dst] += resid[src] * valid[src][..., None]
+                cnt[dst] += valid[src]
+                rsum[dst] += r * valid[src]
+    n = np.maximum(cnt, 1.0)
+    r = rsum / n
+    beta = cnt * r / (1.0 + np.maximum(cnt - 1.0, 0.0) * r)
+    return acc * (beta / n)[..., None], cnt > 0
+
+
+def harmonic_fill(rgb: np.ndarray, known: np.ndarray, need: np.ndarray) -> np.ndarray:
+    """The ``need`` texels of ``rgb`` as the smoothest surface through the ``known`` ones.
+
+    rgb : (h, w, 3) float64, its values at ``need`` the start and prior (the pull-push); known,
+    need : (h, w) bool, disjoint. Solves the membrane (discrete Laplace) equation on ``need`` with
+    the ``known`` texels as boundary values and no flux across the other texels (outside the
+    polygon), screened by HARMONIC_SCREEN towards the prior (so that a part with no known texel
+    stays determined), by Jacobi-preconditioned conjugate gradients (at most HARMONIC_ITERATIONS,
+    to HARMONIC_TOL of the first residual). Why: the pull-push's 2 x 2 pyramid blends in blocks
+    and leans on the hole's corners; the membrane's is the mean of the boundary seen from each
+    texel (benchmarks/holes.py: lower error than the pull-push on most roofs, where no structure
+    is copied). Returns (h, w, 3) float64, ``rgb`` elsewhere."""
+    out = np.array(rgb, dtype=np.float64, copy=True)
+    ys, xs = np.nonzero(need)
+    n = len(ys)
+    if not n:
+        return out
+    h, w = need.shape
+    index = np.full((h + 2, w + 2), -1, np.int64)            # -1: not an unknown (1-texel frame)
+    index[ys + 1, xs + 1] = np.arange(n)
+    part = np.zeros((h + 2, w + 2), bool)
+    part[1:-1, 1:-1] = need | known
+    nbs = []                                                 # per side: unknown neighbour or n (a 0)
+    deg = np.full(n, HARMONIC_SCREEN)
+    b = HARMONIC_SCREEN * out[ys, xs]
+    for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        ny, nx = ys + 1 + dy, xs + 1 + dx
+        deg += part[ny, nx]
+        j = index[ny, nx]
+        nbs.append(np.where(j >= 0, j, n))
+        fixed = part[ny, nx] & (j < 0)                       # a known neighbour: boundary value
+        b[fixed] += out[ny[fixed] - 1, nx[fixed] - 1]
+    inv = (1.0 / deg)[:, None]
+    deg = deg[:, None]
+
+    def apply(p):                                            # p: (n + 1, 3), its row n is 0
+        q = deg * p[:n]
+        for j in nbs:
+            q -= np.take(p, j, axis=0)
+        return q
+
+    x = out[ys, xs]
+    p = np.zeros((n + 1, 3))
+    p[:n] = x
+    r = b - apply(p)
+    z = r * inv
+    p[:n] = z
+    rz = np.einsum("ij,ij->j", r, z)
+    stop = (HARMONIC_TOL ** 2) * np.einsum("ij,ij->j", r, r).max()
+    for _ in range(HARMONIC_ITERATIONS):
+        ap = apply(p)
+        alpha = rz / np.maximum(np.einsum("ij,ij->j", p[:n], ap), 1e-300)
+        x += alpha * p[:n]
+        r -= alpha * ap
+        if np.einsum("ij,ij->j", r, r).max() <= stop:
+            break
+        z = r * inv
+        rz_new = np.einsum("ij,ij->j", r, z)
+        p[:n] = z + (rz_new / np.maximum(rz, 1e-300)) * p[:n]
+        rz = rz_new
+    out[ys, xs] = x
+    return out
 
