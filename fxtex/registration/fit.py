@@ -101,7 +101,8 @@ def register(scene: Scene, settings: BakeSettings | None = None, *, progress: Pr
              gl: GLContext | None = None, load: Callable[[Photo], np.ndarray] | None = None) -> RegistrationResult:
     """Refined exterior orientations of every photo of ``scene`` (in scene order).
 
-    settings : the register_* knobs (default scene.settings). gl : the GL context (default the
+    settings : the register_* knobs (default scene.settings; ``register`` itself is for the callers
+    that decide whether to fit, e.g. the farm, and is not looked at here). gl : the GL context (default the
     process's). load : decodes a photo ((h, w, 3) uint8; default Photo.load). A photo that cannot
     be read keeps its published orientation (kept=False, reason says why). Deterministic."""
     settings = settings or scene.settings
@@ -339,7 +340,7 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     uv_seen = project_jacobian(pts_all.points, cal, C, M)[0]
     polarity = None
     # the finest level twice: the second pass ("polish") with the edge weights' constant fixed
-    # at EDGE_C_MIN, once the pose is near enough for the wrong edges to stand out
+    # at POLISH_C, once the pose is near enough for the wrong edges to stand out
     stages = [(L, False) for L in range(LEVELS - 1, -1, -1)] + ([(0, True)] if POLISH else [])
     for L, polish in stages:
         s = 2 ** L
