@@ -374,7 +374,9 @@ class _PageEncoder:
         self._pool.shutdown(wait=True)
 
     def __del__(self):
-        self._pool.shutdown(wait=False)
+        pool = getattr(self, "_pool", None)       # None: __init__ refused the format
+        if pool is not None:
+            pool.shutdown(wait=False)
 
 
 # --------------------------------------------------------------------------- geometry
