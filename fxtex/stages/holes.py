@@ -86,7 +86,9 @@ RESIDUAL_COPIES = 6
 USE_OFFSETS = True
 HARMONIC_SCREEN = 1e-3
 HARMONIC_ITERATIONS = 200
-HARMONIC_TOL = 1e-3
+HARMONIC_TOL = 0.02
+#: above this many unknowns, start from the solution on 2 x 2 blocks
+HARMONIC_COARSE = 1024
 
 
 @dataclass
@@ -510,6 +512,28 @@ def periodic_detail(resid: np.ndarray, valid: np.ndarray, steps) -> tuple[np.nda
     return acc * (beta / n)[..., None], cnt > 0
 
 
+def _coarse_start(rgb: np.ndarray, known: np.ndarray, need: np.ndarray) -> np.ndarray:
+    """A start for ``harmonic_fill``: its solution on 2 x 2 blocks (a block with a known texel
+    known as their mean, else its prior's mean), back at full size. The conjugate gradients then
+    only fix the fine scales, which they do fast (cascadic multigrid)."""
+    h, w = need.shape
+    hh, ww = -(-h // 2), -(-w // 2)
+
+    def blocks(x):
+        pad = np.zeros((2 * hh, 2 * ww) + x.shape[2:])
+        pad[:h, :w] = x
+        return pad.reshape(hh, 2, ww, 2, *x.shape[2:]).sum(axis=(1, 3))
+
+    nk = blocks(known.astype(np.float64))
+    nn = blocks(need.astype(np.float64))
+    vk = blocks(rgb * known[..., None])
+    vn = blocks(rgb * need[..., None])
+    known_c = nk > 0
+    rgb_c = np.where(known_c[..., None], vk / np.maximum(nk, 1)[..., None], vn / np.maximum(nn, 1)[..., None])
+    sol = harmonic_fill(rgb_c, known_c, (nn > 0) & ~known_c)
+    return np.repeat(np.repeat(sol, 2, axis=0), 2, axis=1)[:h, :w]
+
+
 def harmonic_fill(rgb: np.ndarray, known: np.ndarray, need: np.ndarray) -> np.ndarray:
     """The ``need`` texels of ``rgb`` as the smoothest surface through the ``known`` ones.
 
@@ -551,14 +575,14 @@ def harmonic_fill(rgb: np.ndarray, known: np.ndarray, need: np.ndarray) -> np.nd
             q -= np.take(p, j, axis=0)
         return q
 
-    x = out[ys, xs]
+    x = _coarse_start(out, known, need)[ys, xs] if n > HARMONIC_COARSE else out[ys, xs]
     p = np.zeros((n + 1, 3))
     p[:n] = x
     r = b - apply(p)
     z = r * inv
     p[:n] = z
     rz = np.einsum("ij,ij->j", r, z)
-    stop = (HARMONIC_TOL ** 2) * np.einsum("ij,ij->j", r, r).max()
+    stop = HARMONIC_TOL ** 2 * n                             # RMS residual, sRGB levels
     for _ in range(HARMONIC_ITERATIONS):
         ap = apply(p)
         alpha = rz / np.maximum(np.einsum("ij,ij->j", p[:n], ap), 1e-300)
