@@ -135,7 +135,7 @@ def test_complete_without_structure_falls_back_to_a_membrane_fill():
     tex[20:40, 20:40, 3] = 0
     mask = np.ones((64, 64), bool)
     seen = tex[..., 3] > 0
-    assert holes.residual_period(tex[..., :3], seen, 0) is None and holes.residual_period(tex[..., :3], seen, 1) is None
+    assert all(holes.residual_period(tex[..., :3], seen, axis) is None for axis in (0, 1))   # noise: no repeat
     out = holes.apply_policy(tex, mask, "complete")
     hole = ~seen
     assert out.completed == 0 and (out.content[hole] == holes.CONTENT_FILL).all()

@@ -12,9 +12,12 @@ applied to one facade's texture (its RGBA, which texels a photo supplied, its po
     complete  copied from the facade's own seen parts (``complete_facade``): storeys and window
               columns repeat, so the vertical and horizontal periods of the seen texels are found by
               masked, normalised autocorrelation and whole cells of that lattice are copied from
-              seen ones; where no period reaches, the dominant 2-D self-similarity offsets (an
-              exemplar method: He & Sun, "Statistics of patch offsets for image completion", 2012)
-              copy texels; what neither reaches is pull-push filled. Alpha 255.
+              seen ones; with no such lattice, fine detail that repeats along one axis or both at
+              short whole-texel steps (tile rows of 2-3 texels, found on the texels minus their
+              local mean) is added, as the shrunk mean of its whole-step copies, to a membrane
+              (Laplace) fill of the local colour; with neither, the dominant 2-D self-similarity
+              offsets (an exemplar method: He & Sun, "Statistics of patch offsets for image
+              completion", 2012) copy texels; what none reaches is membrane filled. Alpha 255.
 
 Per texel, the policy's content is a CONTENT_* code and the reason a polygon texel is unseen a
 REASON_* code (``unseen_reasons``); the quality layer (fxtex.output.quality) stores both."""
@@ -31,7 +34,7 @@ from .resample import STATUS_REJECTED, STATUS_TRIMMED
 
 #: how each texel's RGB came about (quality layer, high byte of A)
 CONTENT_PHOTO = 0       # a photo supplied it (or: outside the polygon, nothing to deliver)
-CONTENT_FILL = 1        # pull-push of the seen colours (fill, and what complete's copies do not reach)
+CONTENT_FILL = 1        # pull-push of the seen colours (fill; complete: the membrane fill its copies do not reach)
 CONTENT_COLOUR = 2      # the facade's flat colour (colour)
 CONTENT_COMPLETED = 3   # copied from a seen texel of the facade's repeated structure (complete)
 CONTENT_HOLE = 4        # transparent in a viewer (mask)
@@ -60,7 +63,8 @@ MIN_DIP = 0.2
 PEAK_SHARE = 0.9
 #: a shift counts only where at least this share of the seen texels overlap seen ones
 MIN_OVERLAP = 0.2
-#: a period must fit this many times into the texture's extent along its axis
+#: a period (or 2-D offset) must fit this many times into the texture's extent along its axis:
+#: fewer repeats are as often a stain or a dormer as structure (benchmarks/holes.py: roofs)
 MIN_REPEATS = 3.0
 #: lattice steps tried per axis (copies come from at most this many periods away)
 MAX_STEPS = 8
@@ -74,20 +78,21 @@ OFFSET_GRID = 256
 #: (benchmarks/holes.py: at 0.6 it made roofs worse than the pull-push it replaces)
 MAX_OFFSETS = 8
 OFFSET_MIN_NCC = 0.8
-#: the membrane fill of what no copy reaches (``harmonic_fill``): screening towards the
-#: pull-push (per texel, against 4 for the neighbours), conjugate-gradient steps and tolerance
 #: fine detail with no lattice (``residual_period``, ``periodic_detail``): the detail is the
 #: texels minus their RESIDUAL_SIGMA (texels) Gaussian mean; a step from RESIDUAL_MIN_STEP
-#: texels with a correlation of at least RESIDUAL_MIN_NCC; copies averaged per side
+#: texels with a correlation of at least RESIDUAL_MIN_NCC (benchmarks/holes.py: 0.45 and 0.55
+#: win fewer facades); copies from up to RESIDUAL_COPIES steps on each side
 RESIDUAL_SIGMA = 2.0
 RESIDUAL_MIN_STEP = 2
 RESIDUAL_MIN_NCC = 0.35
 RESIDUAL_COPIES = 6
-USE_OFFSETS = True
+#: the membrane fill of what no copy reaches (``harmonic_fill``): screening towards the
+#: pull-push (per texel, against 4 for the neighbours), conjugate-gradient steps at most, the
+#: RMS residual (sRGB levels) it stops at, and above how many unknowns it starts from its own
+#: solution on 2 x 2 blocks
 HARMONIC_SCREEN = 1e-3
 HARMONIC_ITERATIONS = 200
 HARMONIC_TOL = 0.02
-#: above this many unknowns, start from the solution on 2 x 2 blocks
 HARMONIC_COARSE = 1024
 
 
@@ -385,9 +390,13 @@ def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tupl
     1. the period lattice (``facade_periods``: vertical storeys, horizontal window columns): whole
        cells (one period by one period) copied from the nearest cell (VERTICAL_COST) whose texels
        at the same place are all seen, then single texels from the nearest seen lattice copy;
-    2. the dominant 2-D offsets (``dominant_offsets``) where no lattice copy is seen;
-    3. pull-push (atlas.fill_chart) of the seen and copied texels for the rest.
-    Copies come only from seen texels. Returns ((h, w, 3) uint8, (h, w) bool copied in 1 or 2)."""
+    2. with no lattice: the fine detail's repeats along either axis (``residual_period``, steps
+       from 2 texels) added to the membrane fill as the shrunk mean of their copies
+       (``periodic_detail``: mean colour from the fill, detail from the repeats);
+    3. with neither: the dominant 2-D offsets (``dominant_offsets``);
+    4. the membrane fill (``harmonic_fill``, started from the pull-push) of the seen and copied
+       texels for the rest.
+    Copies come only from seen texels. Returns ((h, w, 3) uint8, (h, w) bool copied in 1 to 3)."""
     out = np.array(rgb[..., :3], dtype=np.uint8, copy=True)
     need = mask & ~seen
     copied = np.zeros(mask.shape, bool)
@@ -407,7 +416,7 @@ def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tupl
     detail = []
     if not (py or px):
         detail = [(axis, *found) for axis in (0, 1) if (found := residual_period(rgb, seen, axis))]
-    if not (py or px or detail) and USE_OFFSETS:
+    if not (py or px or detail):
         copied |= _copy(out, seen, need & ~copied, dominant_offsets(rgb, seen), None)
     rest = need & ~copied
     if rest.any():
@@ -417,7 +426,8 @@ def complete_facade(rgb: np.ndarray, seen: np.ndarray, mask: np.ndarray) -> tupl
         prior = fill_chart(known).astype(np.float64)
         smooth = harmonic_fill(prior, seen | copied, rest)
         if detail:
-            resid = np.where(seen[..., None], rgb[..., :3] - _masked_blur(rgb[..., :3].astype(np.float64), seen), 0.0)
+            rgbf = rgb[..., :3].astype(np.float64)
+            resid = np.where(seen[..., None], rgbf - _masked_blur(rgbf, seen), 0.0)
             add, reached = periodic_detail(resid, seen, detail)
             smooth[rest] += add[rest]
             copied |= rest & reached
@@ -542,10 +552,10 @@ def harmonic_fill(rgb: np.ndarray, known: np.ndarray, need: np.ndarray) -> np.nd
     the ``known`` texels as boundary values and no flux across the other texels (outside the
     polygon), screened by HARMONIC_SCREEN towards the prior (so that a part with no known texel
     stays determined), by Jacobi-preconditioned conjugate gradients (at most HARMONIC_ITERATIONS,
-    to HARMONIC_TOL of the first residual). Why: the pull-push's 2 x 2 pyramid blends in blocks
-    and leans on the hole's corners; the membrane's is the mean of the boundary seen from each
-    texel (benchmarks/holes.py: lower error than the pull-push on most roofs, where no structure
-    is copied). Returns (h, w, 3) float64, ``rgb`` elsewhere."""
+    to an RMS residual of HARMONIC_TOL sRGB levels, from ``_coarse_start`` when large). Why:
+    the pull-push's 2 x 2 pyramid blends in blocks and leans on the hole's corners; the
+    membrane's value is the mean of the boundary as seen from each texel (benchmarks/holes.py:
+    lower error than the pull-push on most roofs, where no structure is copied). Returns (h, w, 3) float64, ``rgb`` elsewhere."""
     out = np.array(rgb, dtype=np.float64, copy=True)
     ys, xs = np.nonzero(need)
     n = len(ys)
