@@ -110,7 +110,7 @@ def test_perturbed_orientations_come_back_to_the_true_ones(city, gl):
     assert all(after[p] < before[p] for p in after), (before, after)
     assert [p.photo for p in res.photos] == [p.id for p in sc.photos]
     for p in res.photos:
-        if p.kept:
+        if p.kept and p.refined is not p.published:
             assert p.residual_after_px < p.residual_before_px
             assert np.allclose(p.d_position_m, p.refined.position - p.published.position)
 
@@ -136,6 +136,9 @@ def test_exact_orientations_stay_exact_and_the_result_is_deterministic(city, gl)
     res = register(scene)
     moved = pose_reprojection_errors(scene, truth, res.orientations)
     assert max(moved.values()) <= 0.1, moved
+    # confirmed, not refused: no warning for an orientation that needs no correction
+    assert all(p.kept and p.refined is p.published and p.d_position_m == (0.0, 0.0, 0.0)
+               for p in res.photos if "cost" not in p.reason), [p.reason for p in res.photos]
     again = register(scene)
     for a, b in zip(res.photos, again.photos):
         assert (a.refined.position == b.refined.position).all() and (a.refined.rotation == b.refined.rotation).all()

@@ -14,9 +14,10 @@ Model-to-image "moving edges", per photo, coarse to fine over a grey pyramid of 
    differences) and, on the finest level, per model edge (a whole edge matched to a parallel
    line), re-matching every iteration.
 Safety: a photo whose refinement does not converge, moves more than ``register_max_shift_m`` /
-``register_max_rotation_deg``, matches too few edges, does not lower the per-edge cost, or
-moves the model by less than MIN_MOVE_PX keeps its published orientation (kept=False, with the
-reason). docs/design.md "Registration" has the measurements behind the constants."""
+``register_max_rotation_deg``, matches too few edges or does not lower the per-edge cost keeps
+its published orientation (kept=False, with the reason); one the fit would move by less than
+MIN_MOVE_PX is confirmed: kept=True with refined == published and a zero correction. docs/design.md
+"Registration" has the measurements behind the constants."""
 from __future__ import annotations
 
 import logging
@@ -403,15 +404,17 @@ def _register_photo(photo: Photo, image: np.ndarray, edges: ModelEdges, settings
     if angle > settings.register_max_rotation_deg:
         return _refused(photo, f"correction {angle:.3f} deg over the cap {settings.register_max_rotation_deg:g} deg",
                         before, after, iterations, refined)
-    if not cost_after < (1.0 - MIN_GAIN) * cost_before:
-        return _refused(photo, f"no lower cost ({cost_before:.3f} -> {cost_after:.3f})", before, after, iterations, refined)
     move = float(np.nanmedian(np.linalg.norm(project_jacobian(pts.points, cal, C, M)[0]
                                              - project_jacobian(pts.points, cal, C0, M0)[0], axis=1)))
     if move < MIN_MOVE_PX:
-        # an exact orientation moves by the fit's own bias (measured <= 0.17 px on the synthetic
-        # cities): a correction that small is not told apart from it, and not needed
-        return _refused(photo, f"correction of {move:.2f} px, under {MIN_MOVE_PX:g} px: published kept",
-                        before, after, iterations, refined)
+        # confirmed: an exact orientation moves by the fit's own bias (measured <= 0.17 px on the
+        # synthetic cities), so a correction that small is not told apart from it, and not
+        # needed. Kept, with a zero correction: not a refusal (no warning); tried_* has the move.
+        tried = _corrections(ext0, refined)
+        return PhotoRegistration(photo.id, ext0, ext0, (0.0,) * 3, (0.0,) * 3, before, before, True, "", iterations,
+                                 *tried)
+    if not cost_after < (1.0 - MIN_GAIN) * cost_before:
+        return _refused(photo, f"no lower cost ({cost_before:.3f} -> {cost_after:.3f})", before, after, iterations, refined)
     d_pos, d_ang = _corrections(ext0, refined)
     return PhotoRegistration(photo.id, ext0, refined, d_pos, d_ang, before, after, True, "", iterations, d_pos, d_ang)
 

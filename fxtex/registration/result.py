@@ -20,7 +20,9 @@ class PhotoRegistration:
     d_angles_deg : (d omega, d phi, d kappa) refined - published, degrees.
     residual_before_px, residual_after_px : the fit's robust image-space residual (median distance of
         the model's projected edges to the photo's edges, pixels) at the published and refined pose.
-    kept : whether ``refined`` differs from ``published`` (False: refused, see ``reason``).
+    kept : whether the fit's answer is used (False: refused, see ``reason``). Kept with refined ==
+        published and a zero correction: the fit confirmed the published orientation (its
+        correction, in tried_*, was under fit.MIN_MOVE_PX).
     reason : why it was refused ("" when kept): no lower cost, no convergence, over the cap, too few edges."""
 
     photo: str
