@@ -86,6 +86,9 @@ RESIDUAL_SIGMA = 2.0
 RESIDUAL_MIN_STEP = 2
 RESIDUAL_MIN_NCC = 0.35
 RESIDUAL_COPIES = 6
+#: ... and the Wiener factor scaled by this: the correlation is the best of many shifts, so it
+#: overstates what a copy predicts (benchmarks/holes.py: 0.5 and 1 win fewer facades)
+RESIDUAL_TRUST = 0.75
 #: the membrane fill of what no copy reaches (``harmonic_fill``): screening towards the
 #: pull-push (per texel, against 4 for the neighbours), conjugate-gradient steps at most, the
 #: RMS residual (sRGB levels) it stops at, and above how many unknowns it starts from its own
@@ -494,8 +497,9 @@ def residual_period(rgb: np.ndarray, valid: np.ndarray, axis: int) -> tuple[int,
 def periodic_detail(resid: np.ndarray, valid: np.ndarray, steps) -> tuple[np.ndarray, np.ndarray]:
     """The detail that a texel's repeats predict for it: the mean of ``resid`` at the ``valid``
     texels 1 .. RESIDUAL_COPIES whole steps away on either side along each (axis, step, r) of
-    ``steps`` (``residual_period``), shrunk by the Wiener factor n r / (1 + (n - 1) r) for n such
-    copies of mean correlation r (one copy of r counts r; many agreeing ones nearly 1). Both axes'
+    ``steps`` (``residual_period``), shrunk by RESIDUAL_TRUST times the Wiener factor
+    n r / (1 + (n - 1) r) for n such copies of mean correlation r (one copy of r counts r; many
+    agreeing ones nearly 1). Both axes'
     copies are pooled into one mean: a row pattern seen along the rows and across them is added
     once. resid : (h, w, 3) float64 detail (0 where not valid). Returns ((h, w, 3) float64 detail
     to add, (h, w) bool texels that had a copy)."""
@@ -518,7 +522,7 @@ def periodic_detail(resid: np.ndarray, valid: np.ndarray, steps) -> tuple[np.nda
                 rsum[dst] += r * valid[src]
     n = np.maximum(cnt, 1.0)
     r = rsum / n
-    beta = cnt * r / (1.0 + np.maximum(cnt - 1.0, 0.0) * r)
+    beta = RESIDUAL_TRUST * cnt * r / (1.0 + np.maximum(cnt - 1.0, 0.0) * r)
     return acc * (beta / n)[..., None], cnt > 0
 
 
