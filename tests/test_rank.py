@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from fxtex import pipeline
+from fxtex.camera import incidence_angle
 from fxtex.errors import SceneError
 from fxtex.scene.facades import extract_facades, texel_masks
 from fxtex.scene.load import load_scene
@@ -16,7 +17,7 @@ from fxtex.scene.topology import orient_faces
 from fxtex.stages.atlas import pack_charts
 from fxtex.stages.render import DepthIdRenderer, facade_mesh
 from fxtex.stages.resample import STATUS_USABLE, RankProbe, Resampler, probe_texels
-from fxtex.stages.visibility import visible_facades
+from fxtex.stages.visibility import facade_corners, visible_facades
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
 PLAIN = dict(trim=False, balance=False, consensus=False, blend=False)
@@ -104,3 +105,37 @@ def test_a_ranked_in_photo_that_cannot_be_decoded_is_replaced_by_the_next(city, 
     ranked = bake(scene, settings, gl, True, monkeypatch, photo_cache=Loader())
     assert [s["photo"] for s in ranked.skipped_photos] == [victim] == [s["photo"] for s in every.skipped_photos]
     assert_same(every, ranked)
+
+
+def test_footprint_filter_is_trilinear_only_where_round_and_stays_within_tolerance(city, gl, monkeypatch):
+    """ISO_MAX_RATIO (opt-in): a chart seen about head-on takes one trilinear lookup, one seen
+    obliquely the anisotropic filter; the bake's texels stay within 3 levels on average of the
+    anisotropic bake and its PSNR against the synthetic truth does not drop by more than 0.1 dB."""
+    from pathlib import Path
+
+    from fxtex.stages import resample
+    from fxtex.synth.evaluate import evaluate_bake
+    from fxtex.synth.truth import load_truth
+
+    scene, settings = city
+    facades = [f for f in extract_facades(scene.buildings, settings.texel_size) if f.kind != "floor"]
+    local = [replace(f, id=i) for i, f in enumerate(facades)]
+    layout = pack_charts(np.array([f.size for f in local]))
+    cam = scene.photos[0].camera
+    vis = visible_facades(local, cam)
+    with Resampler(gl, local, layout, scene.origin) as rs:
+        assert not rs.isotropic(cam, vis).any()              # default: the anisotropic filter everywhere
+        monkeypatch.setattr(resample, "ISO_MAX_RATIO", 1.5)
+        iso = rs.isotropic(cam, vis)
+    inc = np.array([incidence_angle(facade_corners(local[i])[4], local[i].normal, cam.exterior.position)[0]
+                    for i in vis])
+    assert iso.any() and iso[inc < 20].all() and not iso[inc > 60].any()
+    monkeypatch.setattr(resample, "ISO_MAX_RATIO", 1.5)
+    footprint = bake(scene, settings, gl, True, monkeypatch)
+    monkeypatch.setattr(resample, "ISO_MAX_RATIO", 0.0)
+    anisotropic = bake(scene, settings, gl, True, monkeypatch)
+    diffs = [np.abs(footprint.textures[f].rgba[..., :3].astype(int) - anisotropic.textures[f].rgba[..., :3])[
+        footprint.textures[f].rgba[..., 3] == 255] for f in footprint.textures]
+    assert 0 < np.concatenate(diffs).mean() <= 3.0
+    truth = load_truth(Path(scene.root) / "truth")
+    assert evaluate_bake(footprint, truth).psnr_db >= evaluate_bake(anisotropic, truth).psnr_db - 0.1

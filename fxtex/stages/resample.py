@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..camera import Camera
+from ..camera import Camera, project
 from ..gl.context import GLContext
 from ..gl.uniforms import camera_uniforms, set_uniforms
 from ..scene.facades import Facade
@@ -31,6 +31,11 @@ STATUS_REJECTED = 5  # disagrees with the consensus of 3+ photos (consensus.py)
 DEPTH_BIAS_M = 0.05
 DEPTH_BIAS_PX = 1.5
 ANISOTROPY = 16.0
+#: a chart whose texel footprint in the photo has an axis ratio <= this everywhere is sampled with
+#: one trilinear lookup (anisotropy 1), the others with ANISOTROPY; 0: always anisotropic. Opt-in
+#: (issue 14.2): at 1.5 the M city's resample takes ~22 % less CPU and scores +0.8 dB PSNR against
+#: the truth, but its texels move by 2.1 levels on average (the demo goldens allow 2.0)
+ISO_MAX_RATIO = 0.0
 #: a page's charts are read back in one box when they fill at least this share of it, else one by one
 READ_BOX_SHARE = 0.5
 
@@ -78,6 +83,14 @@ class Resampler:
         q = chart_quads(facades, layout, origin)
         n = len(facades)
         self._page = q.page
+        # world corners + centre and one texel's step along u and v, for the footprint (isotropic)
+        self._corners = np.zeros((n, 5, 3))
+        self._steps = np.zeros((n, 2, 3))
+        for fa in facades:
+            w, h = fa.size
+            uv = np.array([(0, 0), (w, 0), (w, h), (0, h), (w / 2, h / 2)], float) * fa.texel_size
+            self._corners[fa.id] = fa.origin + uv[:, :1] * fa.u_axis + uv[:, 1:] * fa.v_axis
+            self._steps[fa.id] = [fa.texel_size * fa.u_axis, fa.texel_size * fa.v_axis]
         verts = np.zeros((n, 4), dtype=[("p", "f4", 2), ("w", "f4", 3), ("n", "f4", 3), ("id", "u4")])
         verts["p"], verts["w"] = q.page_xy, q.world
         verts["n"] = q.normal[:, None, :]
@@ -120,6 +133,28 @@ class Resampler:
         self._photo.anisotropy = ANISOTROPY
         self._photo.repeat_x = self._photo.repeat_y = False
 
+    def isotropic(self, camera: Camera, facade_ids: np.ndarray) -> np.ndarray:
+        """(n,) bool per listed chart: its texels' footprint in the photo is about round everywhere
+        (axis ratio <= ISO_MAX_RATIO at its corners and centre), so one trilinear lookup at the
+        mip level of the larger axis samples it; False: the anisotropic filter. All False when
+        ISO_MAX_RATIO is 0. The footprint: the pixel steps of one texel along u and v (finite
+        differences through the camera model, float64), its axes their Jacobian's singular values."""
+        facade_ids = np.asarray(facade_ids, np.int64)
+        if not ISO_MAX_RATIO or not len(facade_ids):
+            return np.zeros(len(facade_ids), bool)
+        c = self._corners[facade_ids]                                   # (n, 5, 3) world
+        du, dv = self._steps[facade_ids, None, 0], self._steps[facade_ids, None, 1]   # (n, 1, 3) one texel
+        pts = np.concatenate([c, c + du, c + dv], axis=1).reshape(-1, 3)
+        uv = project(pts, camera).reshape(len(facade_ids), 3, 5, 2)
+        fx, fy = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]     # pixels per texel step along u, v
+        # the footprint ellipse's axes: singular values of the Jacobian [fx fy] (a sheared
+        # footprint has equal steps along u and v and is still elongated)
+        a, b, c = (fx * fx).sum(-1), (fy * fy).sum(-1), (fx * fy).sum(-1)
+        root = np.sqrt(((a - b) / 2) ** 2 + c * c)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = np.sqrt(((a + b) / 2 + root) / ((a + b) / 2 - root))
+        return np.isfinite(ratio).all(axis=1) & (ratio <= ISO_MAX_RATIO).all(axis=1)
+
     def resample(self, camera: Camera, origin: np.ndarray, depth: DepthIdRenderer, facade_ids: np.ndarray,
                  max_incidence_deg: float) -> dict[int, np.ndarray]:
         """Resample the listed facades from the uploaded photo.
@@ -136,39 +171,48 @@ class Resampler:
         set_uniforms(prog, {"max_incidence_deg": float(max_incidence_deg), "depth_bias_m": DEPTH_BIAS_M,
                             "depth_bias_px": DEPTH_BIAS_PX, "photo": 0, "id_buffer": 1, "distance_buffer": 2})
         self._photo.use(0)
+        iso = self.isotropic(camera, facade_ids)
         depth.id_texture.use(1)
         depth.distance_texture.use(2)
         ctx.disable(self.gl.mgl.DEPTH_TEST)
+        lay = self.layout
+        quad = np.array([0, 1, 2, 0, 2, 3], np.uint32)
         for page in np.unique(self._page[facade_ids]):
-            ids = facade_ids[self._page[facade_ids] == page]
-            quad = np.array([0, 1, 2, 0, 2, 3], np.uint32)
-            index = (ids[:, None].astype(np.uint32) * 4 + quad[None, :]).ravel()
-            ibo = ctx.buffer(index.tobytes())
-            vao = ctx.vertex_array(prog, [(self._vbo, "2f 3f 3f u", "in_page", "in_world", "in_normal", "in_facade")], ibo)
-            try:
-                size = self.layout.page_sizes[page]
-                set_uniforms(prog, {"page_size": (float(size[0]), float(size[1]))})
-                # cleared and read back: only the box that holds these charts
-                lay = self.layout
-                y0, y1 = int(lay.y[ids].min()), int((lay.y[ids] + lay.h[ids]).max())
-                x0, x1 = int(lay.x[ids].min()), int((lay.x[ids] + lay.w[ids]).max())
-                self._bind_target(size, (x0, y0, x1 - x0, y1 - y0))
-                vao.render(self.gl.mgl.TRIANGLES)
-                if (lay.w[ids] * lay.h[ids]).sum() >= READ_BOX_SHARE * (x1 - x0) * (y1 - y0):
-                    data = self._fbo.read(viewport=(x0, y0, x1 - x0, y1 - y0), components=4)
-                    band = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)
-                    for i in ids:
-                        ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
-                        out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
-                else:
-                    # a few charts scattered over the page (the ranking leaves most out): each its own read
-                    for i in ids:
-                        w, h = int(lay.w[i]), int(lay.h[i])
-                        data = self._fbo.read(viewport=(int(lay.x[i]), int(lay.y[i]), w, h), components=4)
-                        out[int(i)] = np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
-            finally:
-                vao.release()
-                ibo.release()
+            on_page = self._page[facade_ids] == page
+            ids = facade_ids[on_page]
+            size = lay.page_sizes[page]
+            set_uniforms(prog, {"page_size": (float(size[0]), float(size[1]))})
+            # cleared and read back: only the box that holds these charts
+            y0, y1 = int(lay.y[ids].min()), int((lay.y[ids] + lay.h[ids]).max())
+            x0, x1 = int(lay.x[ids].min()), int((lay.x[ids] + lay.w[ids]).max())
+            self._bind_target(size, (x0, y0, x1 - x0, y1 - y0))
+            # one draw per filter: a per-fragment choice would run both (llvmpipe samples both sides
+            # of a branch), a per-draw one runs the anisotropic filter only on the charts that need it
+            for group, aniso in ((ids[iso[on_page]], 1.0), (ids[~iso[on_page]], ANISOTROPY)):
+                if not len(group):
+                    continue
+                index = (group[:, None].astype(np.uint32) * 4 + quad[None, :]).ravel()
+                ibo = ctx.buffer(index.tobytes())
+                vao = ctx.vertex_array(prog, [(self._vbo, "2f 3f 3f u", "in_page", "in_world", "in_normal", "in_facade")], ibo)
+                try:
+                    self._photo.anisotropy = aniso
+                    vao.render(self.gl.mgl.TRIANGLES)
+                finally:
+                    vao.release()
+                    ibo.release()
+            if (lay.w[ids] * lay.h[ids]).sum() >= READ_BOX_SHARE * (x1 - x0) * (y1 - y0):
+                data = self._fbo.read(viewport=(x0, y0, x1 - x0, y1 - y0), components=4)
+                band = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)
+                for i in ids:
+                    ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
+                    out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
+            else:
+                # a few charts scattered over the page (the ranking leaves most out): each its own read
+                for i in ids:
+                    w, h = int(lay.w[i]), int(lay.h[i])
+                    data = self._fbo.read(viewport=(int(lay.x[i]), int(lay.y[i]), w, h), components=4)
+                    out[int(i)] = np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
+        self._photo.anisotropy = ANISOTROPY
         return out
 
     def release(self) -> None:
