@@ -280,7 +280,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                 probes = [probe_texels(m) for m in masks]
                 probe = RankProbe(gl, [centres[i][probes[i]] for i in range(len(local))],
                                   np.array([f.normal for f in local]).reshape(-1, 3), depth_ids)
-                candidates = _rank(scene, settings, photos, charts, renderer, probe, probes)
+                candidates = _rank(scene, settings, photos, charts, renderer, probe, probes, progress)
                 plan = _plan(candidates, len(photos), settings.max_photos_per_facade)
 
         def one_round(plan, first: bool) -> set[int]:
@@ -365,7 +365,7 @@ class _Candidates:
 
 
 def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts, renderer: DepthIdRenderer,
-          probe: RankProbe, probes: list[np.ndarray]) -> _Candidates:
+          probe: RankProbe, probes: list[np.ndarray], progress: Progress) -> _Candidates:
     """Every photo's estimated score of every facade it sees, before any is resampled: the depth +
     ID pass as the resample would draw it, then the resample's usability test at the probed texel
     centres (RankProbe): coverage = usable share of the probes; mean incidence and GSD over (at
@@ -377,6 +377,7 @@ def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Ch
         cam = photo.camera
         vis = visible_facades(local, cam, charts.corners)
         seen.append(vis)
+        progress("rank", k + 1, len(photos), photo.id)
         if not len(vis):
             continue
         renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
