@@ -125,7 +125,7 @@ def main() -> None:
     for kind, sel in (("walls", walls), ("roofs", ~walls)):
         if sel.any():
             print(f"{kind}: median fill {np.median(e['fill'][sel]):.1f}, colour {np.median(e['colour'][sel]):.1f}, "
-                  f"complete {np.median(e['complete'][sel]):.1f}; complete = fill (no period or offset found) on "
+                  f"complete {np.median(e['complete'][sel]):.1f}; complete = fill (a tie, not a win) on "
                   f"{(e['complete'][sel] == e['fill'][sel]).sum()}, worse than fill on "
                   f"{(e['complete'][sel] > e['fill'][sel]).sum()} of {sel.sum()}")
     print(f"complete below fill: {(e['complete'] < e['fill']).mean():.0%}, below colour: "
