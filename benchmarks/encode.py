@@ -6,7 +6,7 @@ and after (today's defaults).
     .venv/bin/python benchmarks/encode.py [--scene M] [--cache DIR] [--repeat 3] [--no-farm]
 
 --scene: a size of benchmarks/bake.py (S, M, L, XL) or a cached scene folder. The farm rows run
-`fxtex bake SCENE -o OUT --chunks 2` in this process (two bakes of the scene)."""
+`fxtex bake SCENE -o OUT --chunks 2 --no-register` in this process (two bakes of the scene)."""
 from __future__ import annotations
 
 import argparse
@@ -116,7 +116,7 @@ def main() -> None:
             with mock.patch.object(export, "PNG_COMPRESS_LEVEL", level), \
                     mock.patch.object(export, "ENCODE_THREADS", threads), mock.patch.object(np, "savez", save):
                 t = time.perf_counter()
-                assert cli(["bake", str(root), "-o", str(out), "--chunks", "2"]) == 0
+                assert cli(["bake", str(root), "-o", str(out), "--chunks", "2", "--no-register"]) == 0
                 wall = time.perf_counter() - t
             merge_s = json.loads((out / "report.json").read_text())["timings"]["merge"]
             print(f"| {name} | {wall:.2f} | {merge_s:.2f} | {merge_s / wall:.0%} |")
