@@ -258,3 +258,24 @@ def test_webp_with_cityjson_output_is_refused():
     with pytest.raises(SceneError, match="CityJSON textures are PNG or JPG"):
         export.model_formats(BakeSettings(texture_format="webp"), scene)
     assert export.model_formats(BakeSettings(texture_format="webp", formats="obj,glb"), scene) == ["obj", "glb"]
+
+
+@pytest.mark.parametrize("model_format", ["cityjson", "citygml"])
+def test_city_models_name_the_jpeg_pages(gl, tmp_path, model_format):
+    """model.city.json's textures say JPG and model.gml's mimeType image/jpeg, for atlas_<k>.jpg."""
+    root = tmp_path / "s"
+    write_synthetic_scene(root, SynthSpec(n_buildings=2, width=320, height=240, gsd_m=0.25, truth_texel_m=0.05,
+                                          photos_per_direction=1, seed=5, supersample=1), model_format=model_format)
+    scene = load_scene(root)
+    out = tmp_path / "out"
+    bake(scene, BakeSettings(texel_size=scene.settings.texel_size, register=False, texture_format="jpeg"), gl=gl,
+         out=out)
+    assert list(out.glob("atlas_*.jpg")) and not list(out.glob("atlas_*[0-9].png"))
+    if model_format == "cityjson":
+        doc = json.loads(next(out.glob("model.city.json*")).read_text())
+        textures = doc["appearance"]["textures"]
+        assert textures and all(t["type"] == "JPG" and t["image"].endswith(".jpg") for t in textures)
+    else:
+        gml = (out / "model.gml").read_text()
+        assert "<app:mimeType>image/jpeg</app:mimeType>" in gml and "image/png" not in gml
+        assert "<app:imageURI>atlas_0.jpg</app:imageURI>" in gml
