@@ -162,9 +162,10 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
 
             # pasted here, encoded in threads (export.encode_pages) as the next page is pasted
             fmt = plan.settings.texture_format
-            write_model_files(result, tmp, encode_pages(pages(), fmt, encode=png_bytes if fmt == "png" else None))
-            # the quality layer (issue 15): each chart's block as its chunk computed it
+            encoded = encode_pages(pages(), fmt, encode=png_bytes if fmt == "png" else None)
+            # the quality layer (issue 15) while the first pages encode: each chart's block as its chunk computed it
             write_quality_pages(tmp, lay, lambda c: npz[where[plan.targets[c]]][f"quality_{plan.targets[c]}"])
+            write_model_files(result, tmp, encoded)
             if manifest.get("facade_pngs"):
                 (tmp / "facades").mkdir()
                 for fid in plan.targets:

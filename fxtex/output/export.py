@@ -153,8 +153,9 @@ def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> Non
     # encoded once: the page file and model.glb hold the same bytes)
     encoded = encode_pages(pages, texture_format(result.settings))
     del pages
-    write_model_files(result, folder, encoded)
+    # the quality layer meanwhile (its zlib releases the GIL too), then the model files
     write_quality_pages(folder, result.layout, lambda c: texture_quality(result.textures[result.atlas_facades[c]]))
+    write_model_files(result, folder, encoded)
     if write_facade_pngs:
         (folder / FACADE_FOLDER).mkdir()
         for fid in result.atlas_facades:
