@@ -33,8 +33,8 @@ DEPTH_BIAS_PX = 1.5
 ANISOTROPY = 16.0
 #: a chart whose texel footprint in the photo has an axis ratio <= this everywhere is sampled with
 #: one trilinear lookup (anisotropy 1), the others with ANISOTROPY; 0: always anisotropic. Opt-in
-#: (issue 14.2): at 1.5 the M city's resample takes ~22 % less CPU and scores +0.8 dB PSNR against
-#: the truth, but its texels move by 2.1 levels on average (the demo goldens allow 2.0)
+#: (issue 14.2): at 1.5 the M city's resample takes ~9 % less CPU and scores +0.6 dB PSNR against
+#: the truth, but 3 demo facades move by 2.1-2.2 levels mean (the goldens allow 2.0)
 ISO_MAX_RATIO = 0.0
 #: a page's charts are read back in one box when they fill at least this share of it, else one by one
 READ_BOX_SHARE = 0.5
