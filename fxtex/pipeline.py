@@ -357,10 +357,13 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
 
 @dataclass
 class _Candidates:
-    """The ranking's result: seen[k] = the charts photo k sees (visible_facades); per chart, the
-    (estimated score, scene photo index, k) of every photo that sees it."""
+    """The ranking's result: seen[k] = the charts photo k sees (visible_facades); contested[c]:
+    more than max_photos_per_facade photos see chart c (only those are ranked: the others resample
+    every photo that sees them, as without the ranking); per contested chart, the (estimated score,
+    scene photo index, k) of every photo whose probes found it usable."""
 
     seen: list[np.ndarray]
+    contested: np.ndarray
     per_chart: list[list[tuple[float, int, int]]]
 
 
@@ -372,11 +375,14 @@ def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Ch
     most STATS_TEXELS of) the usable probes, as ``_samples`` takes them over the usable texels."""
     local = charts.local
     photo_index = {p.id: i for i, p in enumerate(scene.photos)}
-    seen, per_chart = [], [[] for _ in local]
+    per_chart = [[] for _ in local]
+    seen = [visible_facades(local, p.camera, charts.corners) for p in photos]
+    # a chart's photos are all in this bake's list (a chunk opens every photo that sees its facades)
+    counts = np.bincount(np.concatenate(seen + [np.zeros(0, np.int64)]), minlength=len(local))
+    contested = counts > settings.max_photos_per_facade
     for k, photo in enumerate(photos):
         cam = photo.camera
-        vis = visible_facades(local, cam, charts.corners)
-        seen.append(vis)
+        vis = seen[k][contested[seen[k]]]
         progress("rank", k + 1, len(photos), photo.id)
         if not len(vis):
             continue
@@ -407,16 +413,22 @@ def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Ch
             score = photo_score(FacadeSample(pi, None, cov, float(mi), float(mg)), settings.texel_size)
             if score > 0:
                 per_chart[fid].append((score, pi, k))
-    return _Candidates(seen, per_chart)
+    return _Candidates(seen, contested, per_chart)
 
 
 def _plan(candidates: _Candidates, n_photos: int, keep: int, exclude: set[int] = frozenset()) -> list[np.ndarray]:
     """Per photo k, the charts it resamples: for each chart, its ``keep`` best photos by estimated
     score (ties by photo index, as _keep_best) and every other whose estimate is within RANK_MARGIN
     of the keep-th best (the estimate comes from probes, the kept samples from every texel).
-    A chart's plan depends on its own candidates only, so chunks plan as the whole city."""
+    Uncontested charts: every photo that sees them. A chart's plan depends on its own candidates
+    only, so chunks plan as the whole city."""
     plan = [[] for _ in range(n_photos)]
+    for k, vis in enumerate(candidates.seen):
+        if k not in exclude:
+            plan[k].extend(vis[~candidates.contested[vis]].tolist())
     for fid, cands in enumerate(candidates.per_chart):
+        if not candidates.contested[fid]:
+            continue
         cands = sorted((c for c in cands if c[2] not in exclude), key=lambda c: (-c[0], c[1]))
         if len(cands) > keep:
             floor = cands[keep - 1][0] * (1.0 - RANK_MARGIN)
