@@ -30,7 +30,7 @@ from PIL import Image  # noqa: E402
 from fxtex.cli.main import main as cli  # noqa: E402
 from fxtex.farm.chunks import chart_block  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
-from fxtex.output import export  # noqa: E402
+from fxtex.output import encode, export  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
 from fxtex.scene.load import load_scene  # noqa: E402
 from fxtex.stages.atlas import build_pages  # noqa: E402
@@ -51,7 +51,7 @@ def main() -> None:
     a = ap.parse_args()
     root = scene_for(a.scene, Path(a.cache)) if a.scene in SIZES else Path(a.scene)
     gl = GLContext.shared()
-    print(f"scene {root.name}; renderer: {gl.renderer}; {os.cpu_count()} CPUs; {export.ENCODE_THREADS} encode threads")
+    print(f"scene {root.name}; renderer: {gl.renderer}; {os.cpu_count()} CPUs; {encode.ENCODE_THREADS} encode threads")
     scene = load_scene(root)
     t = time.perf_counter()
     result = bake(scene, scene.settings, gl=gl)
@@ -63,8 +63,8 @@ def main() -> None:
     print("| pages encoded as | one thread (s) | threads (s) | bytes | bytes / PNG level 6 |")
     print("|---|---|---|---|---|")
     rows = [("PNG level 6 (before)", lambda p: png(p, 6)), ("PNG level 1 (default)", lambda p: png(p, 1)),
-            ("PNG level 3", lambda p: png(p, 3)), ("JPEG q90", lambda p: export.image_bytes(p, "jpeg")),
-            ("WebP q90 method 4", lambda p: export.image_bytes(p, "webp"))]
+            ("PNG level 3", lambda p: png(p, 3)), ("JPEG q90", lambda p: encode.image_bytes(p, "jpeg")),
+            ("WebP q90 method 4", lambda p: encode.image_bytes(p, "webp"))]
     # and a realistic scene's atlas (issue 14.1: 13.5 Mtexel): 4 pages of 4096 x 4096, the M pages tiled
     big = np.concatenate(pages, axis=0)
     big = np.tile(big, (-(-4096 // big.shape[0]), -(-4096 // big.shape[1]), 1))[:4096, :4096]
@@ -72,7 +72,7 @@ def main() -> None:
         ref = None
         for name, enc in rows:
             serial, out = best(lambda: [enc(p) for p in group], a.repeat)
-            threaded, _ = best(lambda: list(export.encode_pages(group, encode=enc)), a.repeat)
+            threaded, _ = best(lambda: list(encode.encode_pages(group, encode=enc)), a.repeat)
             size = sum(map(len, out))
             ref = ref or size
             print(f"| {label}: {name} | {serial:.3f} | {threaded:.3f} | {size:,} | {size / ref:.2f} |")
@@ -97,10 +97,10 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory() as d:
         def write(level, threads):
-            with mock.patch.object(export, "PNG_COMPRESS_LEVEL", level), mock.patch.object(export, "ENCODE_THREADS", threads):
+            with mock.patch.object(encode, "PNG_COMPRESS_LEVEL", level), mock.patch.object(encode, "ENCODE_THREADS", threads):
                 export.write_output(result, Path(d) / "out", overwrite=True)
         before, _ = best(lambda: write(6, 1), a.repeat)
-        after, _ = best(lambda: write(export.PNG_COMPRESS_LEVEL, export.ENCODE_THREADS), a.repeat)
+        after, _ = best(lambda: write(encode.PNG_COMPRESS_LEVEL, encode.ENCODE_THREADS), a.repeat)
     print(f"\nexport (write_output: pages, OBJ, GLB, quality layer, report, QA page): before {before:.2f} s "
           f"({before / (bake_s + before):.0%} of bake + export), now {after:.2f} s ({after / (bake_s + after):.0%})")
 
@@ -111,10 +111,10 @@ def main() -> None:
     import json
     with tempfile.TemporaryDirectory() as d:
         for name, level, threads, save in (("before: PNG 6, 1 thread, deflated chunks", 6, 1, np.savez_compressed),
-                                           ("now", export.PNG_COMPRESS_LEVEL, export.ENCODE_THREADS, np.savez)):
+                                           ("now", encode.PNG_COMPRESS_LEVEL, encode.ENCODE_THREADS, np.savez)):
             out = Path(d) / name.split(":")[0]
-            with mock.patch.object(export, "PNG_COMPRESS_LEVEL", level), \
-                    mock.patch.object(export, "ENCODE_THREADS", threads), mock.patch.object(np, "savez", save):
+            with mock.patch.object(encode, "PNG_COMPRESS_LEVEL", level), \
+                    mock.patch.object(encode, "ENCODE_THREADS", threads), mock.patch.object(np, "savez", save):
                 t = time.perf_counter()
                 assert cli(["bake", str(root), "-o", str(out), "--chunks", "2", "--no-register"]) == 0
                 wall = time.perf_counter() - t

@@ -14,7 +14,7 @@ from PIL import Image
 
 from fxtex.cli.main import main
 from fxtex.errors import SceneError
-from fxtex.output import export
+from fxtex.output import encode, export
 from fxtex.pipeline import bake
 from fxtex.scene.load import load_scene
 from fxtex.settings import BakeSettings
@@ -178,7 +178,7 @@ def test_jpeg_drops_alpha_and_webp_keeps_it_exactly(demo_bakes):
     clear = png[..., 3] == 0
     assert np.abs(webp[clear, :3].astype(int) - png[clear, :3]).mean() < 8.0
     # the fast PNG level changes the file, not a texel: it decodes to the bake's page
-    assert np.array_equal(png, np.asarray(Image.open(io.BytesIO(export.image_bytes(png, "png")))))
+    assert np.array_equal(png, np.asarray(Image.open(io.BytesIO(encode.image_bytes(png, "png")))))
 
 
 def test_jpeg_with_the_mask_hole_policy_is_refused(tmp_path, capsys):
@@ -196,15 +196,15 @@ def test_encode_pages_keeps_the_order_and_raises_a_failed_page():
     rng = np.random.default_rng(0)
     pages = [rng.integers(0, 256, (64 + 8 * k, 96, 4), dtype=np.uint8) for k in range(7)]
     for fmt in ("png", "jpeg", "webp"):
-        got = list(export.encode_pages(pages, fmt, threads=3))
-        assert got == [export.image_bytes(p, fmt) for p in pages]       # deterministic, in order
+        got = list(encode.encode_pages(pages, fmt, threads=3))
+        assert got == [encode.image_bytes(p, fmt) for p in pages]       # deterministic, in order
 
     def failing(rgba):
         if rgba.shape[0] == 64 + 8 * 4:
             raise RuntimeError("page 4 failed")
         return b"x"
 
-    it = export.encode_pages(pages, "png", threads=2, encode=failing)
+    it = encode.encode_pages(pages, "png", threads=2, encode=failing)
     assert [next(it) for _ in range(4)] == [b"x"] * 4
     with pytest.raises(RuntimeError, match="page 4 failed"):
         next(it)

@@ -15,7 +15,7 @@ from PIL import Image
 
 from fxtex.camera import Calibration, ExteriorOrientation
 from fxtex.errors import OutputError
-from fxtex.output import export
+from fxtex.output import encode, export
 from fxtex.output.export import write_output
 from fxtex.pipeline import BakeResult, PhotoReport, texel_mask
 from fxtex.scene.facades import extract_facades, orient_faces
@@ -397,7 +397,7 @@ def test_a_failure_midway_leaves_neither_output_nor_temporary_folder(tmp_path, m
         calls.append(1)
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(export, "png_bytes", failing_png)
+    monkeypatch.setattr(encode, "png_bytes", failing_png)
     with pytest.raises(RuntimeError, match="disk on fire"):
         write_output(result, tmp_path / "OUT")
     assert calls and os.listdir(tmp_path) == []
@@ -412,13 +412,13 @@ def test_a_failure_midway_leaves_neither_output_nor_temporary_folder(tmp_path, m
 def test_the_temporary_folder_sits_beside_out_with_the_pid_in_its_name(tmp_path, monkeypatch):
     result = make_result()
     seen = []
-    real = export.png_bytes
+    real = encode.png_bytes
 
     def spy(rgba):
         seen.append(sorted(os.listdir(tmp_path)))
         return real(rgba)
 
-    monkeypatch.setattr(export, "png_bytes", spy)
+    monkeypatch.setattr(encode, "png_bytes", spy)
     write_output(result, tmp_path / "OUT")
     assert seen[0] == [f".OUT.tmp-{socket.gethostname()}-{os.getpid()}"]
     assert sorted(os.listdir(tmp_path)) == ["OUT"]
@@ -430,7 +430,7 @@ def test_os_errors_become_output_errors(tmp_path, monkeypatch):
     def denied(rgba):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(export, "png_bytes", denied)
+    monkeypatch.setattr(encode, "png_bytes", denied)
     with pytest.raises(OutputError, match="Permission denied"):
         write_output(result, tmp_path / "OUT")
     assert os.listdir(tmp_path) == []

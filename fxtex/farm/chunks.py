@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OutputError, SceneError
-from ..output.export import facade_report, fxtex_version
 from ..output.outdir import remove_path
+from ..output.report import facade_report, fxtex_version
 from ..output.result import PhotoReport
 from ..pipeline import Resampled, bake
 from ..stages.atlas import AtlasLayout, build_pages

@@ -28,7 +28,7 @@ from typing import Callable, Iterator
 
 from ..errors import OutputError, create_error, write_error
 from ..output import outdir
-from ..output.export import fxtex_version
+from ..output.report import fxtex_version
 from .plan import MANIFEST_FORMAT, Plan
 
 log = logging.getLogger(__name__)

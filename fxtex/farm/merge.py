@@ -17,19 +17,18 @@ import numpy as np
 
 from ..errors import OutputError, write_error
 from ..output import outdir, qa
+from ..output.encode import encode_pages, png_bytes
 from ..output.export import (
     REPORT_FILE,
-    encode_pages,
-    facade_report,
     model_file_names,
     page_files,
-    png_bytes,
     report_from_entries,
     write_model_files,
     write_report,
 )
 from ..output.outdir import remove_path
 from ..output.quality import write_quality_pages
+from ..output.report import facade_report
 from ..output.result import BakeResult, PhotoReport
 from ..settings import BakeSettings
 from .chunks import (

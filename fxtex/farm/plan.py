@@ -20,7 +20,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..errors import FxtexError, SceneError
-from ..output.export import fxtex_version
+from ..output.report import fxtex_version
 from ..scene.facades import Facade, extract_facades
 from ..scene.load import SCENE_FILE, load_scene
 from ..scene.model import Scene

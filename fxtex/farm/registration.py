@@ -31,7 +31,7 @@ import numpy as np
 from ..camera import ExteriorOrientation
 from ..errors import write_error
 from ..output import outdir
-from ..output.export import fxtex_version
+from ..output.report import fxtex_version
 from ..registration import fit
 from ..registration.apply import apply_exterior_file, apply_registration, registration_record, with_orientations
 from ..registration.result import PhotoRegistration, RegistrationResult

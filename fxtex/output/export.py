@@ -19,34 +19,29 @@ OBJ: u = X / W, v = 1 - Y / H (v up). glTF: u = X / W, v = Y / H (v down). W, H:
 from __future__ import annotations
 
 import dataclasses
-import io
 import json
 import logging
 import math
 import os
 import struct
-import tomllib
-from collections import deque
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable, Iterator
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
-from PIL import Image
 
 from ..errors import OutputError, SceneError, create_error, write_error
 from ..scene.facades import Facade
 from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
-from ..stages.mosaic import NO_PHOTO, FacadeTexture
 from . import outdir, qa, texcoords
-from .cityjson import cityjson_file_name, write_cityjson
 from .alpha import ALPHA_CUTOFF, mask_file, write_alpha_masks
+from .cityjson import cityjson_file_name, write_cityjson
+from .encode import TEXTURE_EXTENSIONS, TEXTURE_MIME, encode_pages, png_bytes
 from .outdir import remove_path  # noqa: F401  (re-exported: the farm and others import it from here)
 from .quality import report_files as quality_report_files
 from .quality import texture_quality, write_quality_pages
+from .report import facade_report, fxtex_version, registration_report
 
 if TYPE_CHECKING:
     from .result import BakeResult
@@ -64,25 +59,6 @@ UNTEXTURED = "untextured"
 UNTEXTURED_RGB = (0.7, 0.7, 0.7)
 #: Decimal places of OBJ texture coordinates (1e-9 of a 16384-texel page is 2e-5 texel).
 UV_DECIMALS = 9
-#: zlib level of the PNG pages. 1 (issue 14.5): on the M scene's 4096 x 512 page 0.17 s instead of
-#: 0.78 s at Pillow's default 6, for 18 % more bytes (1.46 MB instead of 1.23 MB; BENCHMARKS.md).
-PNG_COMPRESS_LEVEL = 1
-#: JPEG quality of the pages under texture_format = jpeg (90: no visible blocking on facade photos),
-#: chroma subsampled 4:2:0 (stated, so another Pillow's default cannot change the bytes).
-JPEG_QUALITY = 90
-JPEG_SUBSAMPLING = "4:2:0"
-#: WebP (lossy) quality and effort of the pages under texture_format = webp; the alpha is lossless
-#: and ``exact`` keeps the RGB under alpha 0 (an opaque material shows the filled holes' colours).
-WEBP_QUALITY, WEBP_METHOD = 90, 4
-#: WebP's largest image edge, pixels (libwebp)
-WEBP_MAX_EDGE = 16383
-#: file extension and glTF / CityGML mime type of each texture_format (settings.TEXTURE_FORMATS)
-TEXTURE_EXTENSIONS = {"png": ".png", "jpeg": ".jpg", "webp": ".webp"}
-TEXTURE_MIME = {"png": "image/png", "jpeg": "image/jpeg", "webp": "image/webp"}
-#: threads encoding atlas pages (zlib, libjpeg and libwebp release the GIL: the pages encode side
-#: by side, and beside the OBJ / GLB / report work of the main thread)
-ENCODE_THREADS = max(1, min(4, os.cpu_count() or 1))
-
 # glTF 2.0 constants
 _FLOAT, _UINT32 = 5126, 5125
 _ARRAY_BUFFER, _ELEMENT_ARRAY_BUFFER = 34962, 34963
@@ -257,7 +233,7 @@ def write_model_files(result: BakeResult, folder: Path, page_pngs: Iterable[byte
         write_cityjson(result, folder, names)
     if "citygml" in formats:
         try:
-            from .citygml import write_citygml   # on use: expat and the CityGML writer for CityGML scenes only
+            from .citygml import write_citygml  # on use: expat and the CityGML writer for CityGML scenes only
         except ImportError as e:
             raise OutputError(f"CityGML output is not supported by this fxtex yet ({e})") from e
         write_citygml(result, folder, names)  # writes CITYGML_FILE
@@ -290,94 +266,6 @@ def _commit(tmp: Path, out: Path, replace: bool) -> None:
         outdir.remove_fxtex_entries(aside)
     except OSError as exc:
         log.warning("%s: could not delete the replaced output: %s", aside, exc)
-
-
-def png_bytes(rgba: np.ndarray) -> bytes:
-    """PNG file of an (h, w, 4) uint8 RGBA image (8 bits per channel, zlib level PNG_COMPRESS_LEVEL)."""
-
-    buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(rgba, dtype=np.uint8), "RGBA").save(
-        buf, format="PNG", compress_level=PNG_COMPRESS_LEVEL)
-    return buf.getvalue()
-
-
-def image_bytes(rgba: np.ndarray, fmt: str = "png") -> bytes:
-    """The file of an (h, w, 4) uint8 RGBA atlas page in texture format ``fmt``: PNG (``png_bytes``),
-    JPEG (RGB only: the alpha is dropped; JPEG_QUALITY) or lossy WebP with lossless alpha
-    (WEBP_QUALITY; OutputError for an edge over WEBP_MAX_EDGE). Deterministic: the same texels
-    give the same bytes (a chunked bake's merge writes what an unchunked bake writes)."""
-    if fmt == "png":
-        return png_bytes(rgba)
-    rgba = np.ascontiguousarray(rgba, dtype=np.uint8)
-    buf = io.BytesIO()
-    if fmt == "jpeg":
-        Image.fromarray(np.ascontiguousarray(rgba[..., :3]), "RGB").save(
-            buf, format="JPEG", quality=JPEG_QUALITY, subsampling=JPEG_SUBSAMPLING, optimize=False)
-    elif fmt == "webp":
-        if max(rgba.shape[:2]) > WEBP_MAX_EDGE:
-            raise OutputError(f"an atlas page of {rgba.shape[1]} x {rgba.shape[0]} texels is larger than WebP "
-                              f"allows ({WEBP_MAX_EDGE}); use texture_format png or jpeg")
-        Image.fromarray(rgba, "RGBA").save(buf, format="WEBP", quality=WEBP_QUALITY, method=WEBP_METHOD,
-                                           alpha_quality=100, exact=True)
-    else:
-        raise ValueError(f"unknown texture format {fmt!r}")
-    return buf.getvalue()
-
-
-def encode_pages(pages: Iterable[np.ndarray], fmt: str = "png", threads: int | None = None,
-                 encode=None) -> Iterator[bytes]:
-    """The encoded file (``image_bytes``; ``encode(rgba)`` when given) of each page of ``pages``, in
-    order, encoded in a pool of ``threads`` (ENCODE_THREADS) threads. The first pages are handed to the pool at once (before
-    the result is iterated), later ones as earlier ones are taken, so at most threads + 1 pages wait
-    encoded or raw beside the one being built; an encoding error is raised when its page is taken."""
-    return _PageEncoder(iter(pages), fmt, ENCODE_THREADS if threads is None else max(1, int(threads)), encode)
-
-
-class _PageEncoder:
-    def __init__(self, pages: Iterator[np.ndarray], fmt: str, threads: int, encode=None):
-        if fmt not in TEXTURE_EXTENSIONS:
-            raise ValueError(f"unknown texture format {fmt!r}")
-        self._pages, self._fmt, self._ahead, self._encode = pages, fmt, threads + 1, encode
-        self._pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="fxtex-encode")
-        self._queue: deque = deque()
-        self._fill()
-
-    def _fill(self) -> None:
-        while len(self._queue) < self._ahead:
-            page = next(self._pages, None)
-            if page is None:
-                return
-            # the module-level functions, looked up per page (tests replace png_bytes)
-            job = self._encode or ((lambda p: png_bytes(p)) if self._fmt == "png" else
-                                   (lambda p, f=self._fmt: image_bytes(p, f)))
-            self._queue.append(self._pool.submit(job, page))
-
-    def __iter__(self):
-        return self
-
-    def __next__(self) -> bytes:
-        try:
-            if not self._queue:
-                self._fill()
-            if not self._queue:
-                raise StopIteration
-            data = self._queue.popleft().result()
-            self._fill()
-            return data
-        except BaseException:
-            self.close()
-            raise
-
-    def close(self) -> None:
-        for f in self._queue:
-            f.cancel()
-        self._queue.clear()
-        self._pool.shutdown(wait=True)
-
-    def __del__(self):
-        pool = getattr(self, "_pool", None)       # None: __init__ refused the format
-        if pool is not None:
-            pool.shutdown(wait=False)
 
 
 # --------------------------------------------------------------------------- geometry
@@ -624,66 +512,6 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], 
 # --------------------------------------------------------------------------- report
 
 
-def _finite(x) -> float | None:
-    return float(x) if x is not None and math.isfinite(float(x)) else None
-
-
-def _photo_means(result: BakeResult, fid: int) -> dict[int, tuple[float, float]]:
-    """{photo index: (mean incidence deg, mean GSD m)} of one facade, from result.samples when
-    kept, else from result.photo_means (empty when neither has it)."""
-    if result.samples is not None and fid in result.samples:
-        return {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in result.samples[fid]}
-    return dict(result.photo_means.get(fid, {}))
-
-
-def _weighted_mean(counts: dict[int, int], means: dict[int, float]) -> float | None:
-    num = den = 0.0
-    for photo, n in counts.items():
-        m = means.get(photo)
-        if m is not None and math.isfinite(m):
-            num += n * m
-            den += n
-    return num / den if den > 0 else None
-
-
-def facade_report(result: BakeResult, facade: Facade, chart: int) -> dict:
-    """One facade's entry of report.json. Photo statistics count the texels inside the polygon
-    (FacadeTexture.mask) that each photo supplied; mean incidence / GSD are the per-photo means
-    (over the texels each photo could supply) weighted by those counts."""
-    photos = result.scene.photos
-    building = result.scene.buildings[facade.building]
-    entry = {"id": int(facade.id), "building": building.name, "building_index": int(facade.building),
-             "kind": facade.kind, "area_m2": float(facade.area), "texel_size_m": float(facade.texel_size),
-             "size_texels": [int(facade.size[0]), int(facade.size[1])], "baked": chart >= 0, "chart": None,
-             "polygon_texels": 0, "covered_texels": 0, "coverage": 0.0, "master_photo": None,
-             "photos_used": [], "texels_by_photo": {}, "mean_incidence_deg": None, "mean_gsd_m": None,
-             "hole_texels": 0, "filled_texels": 0, "completed_texels": 0}
-    tex: FacadeTexture | None = result.textures.get(facade.id)
-    if chart < 0 or tex is None:
-        return entry
-    lay = result.layout
-    entry["chart"] = {"page": int(lay.page[chart]), "x": int(lay.x[chart]), "y": int(lay.y[chart]),
-                      "w": int(lay.w[chart]), "h": int(lay.h[chart])}
-    src = tex.source[tex.mask]
-    ids, n = np.unique(src[src != NO_PHOTO], return_counts=True)
-    counts = dict(zip(ids.tolist(), n.tolist()))
-    used = [p for p in tex.ranking if counts.get(p, 0) > 0]
-    used += sorted(p for p in counts if p not in used)     # a source outside the ranking (not from mosaic_facade)
-    means = _photo_means(result, facade.id)
-    entry.update(
-        polygon_texels=int(tex.mask.sum()), covered_texels=int(n.sum()), coverage=float(tex.coverage),
-        master_photo=photos[tex.master].id if tex.master != NO_PHOTO else None,
-        photos_used=[photos[p].id for p in used],
-        texels_by_photo={photos[p].id: int(counts[p]) for p in used},
-        mean_incidence_deg=_finite(_weighted_mean(counts, {p: m[0] for p, m in means.items()})),
-        mean_gsd_m=_finite(_weighted_mean(counts, {p: m[1] for p, m in means.items()})),
-        # the hole policy (issue 15): polygon texels no photo saw, those given the policy's
-        # content, those copied from the facade's structure (complete)
-        hole_texels=int(tex.hole_texels), filled_texels=int(tex.filled_texels),
-        completed_texels=int(tex.completed_texels))
-    return entry
-
-
 def report(result: BakeResult) -> dict:
     """report.json's content (plain JSON types; None for values that are unknown or not finite)."""
     chart_of = {fid: i for i, fid in enumerate(result.atlas_facades)}
@@ -744,32 +572,3 @@ def report_from_entries(result: BakeResult, facades: list[dict], photo_reports: 
         "photos": photos,
         "skipped": [dict(s) for s in skipped],
     }
-
-
-#: report.json's "registration" of a scene whose orientations are the loaded ones
-NO_REGISTRATION = {"enabled": False, "source": "off", "exterior": None, "seconds": 0.0, "photos_refused": []}
-
-
-def registration_report(scene) -> tuple[dict, dict]:
-    """report.json's top-level "registration" ({"enabled", "source": "fit" | "file:<name>" | "off",
-    "exterior", "seconds", "photos_refused"}) and {PhotoID: the photo record's "registration"
-    (PhotoRegistration.as_dict() less the id)} from ``scene.registration`` (fxtex.registration.apply)."""
-    record = getattr(scene, "registration", None) or {}
-    top = {k: record.get(k, v) for k, v in NO_REGISTRATION.items()}
-    top["photos_refused"] = list(top["photos_refused"])
-    return top, dict(record.get("photos") or {})
-
-
-def fxtex_version() -> str:
-    """fxtex's version: the installed distribution's, else pyproject.toml's (source checkout)."""
-
-    try:
-        return metadata.version("fxtex")
-    except metadata.PackageNotFoundError:
-        pass
-    try:
-
-        pyproject = Path(__file__).resolve().parent.parent / "pyproject.toml"
-        return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])
-    except (OSError, KeyError, ValueError):
-        return "unknown"

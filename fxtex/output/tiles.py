@@ -37,7 +37,8 @@ import numpy as np
 
 from ..errors import OutputError, SceneError, write_error
 from . import outdir
-from .export import GLB_FILE, OBJ_FILE, REPORT_FILE, fxtex_version, remove_path
+from .export import GLB_FILE, OBJ_FILE, REPORT_FILE, remove_path
+from .report import fxtex_version
 from .tiles_content import (
     AtlasPages,
     chart_of_triangles,

@@ -19,7 +19,8 @@ from PIL import Image
 
 from ..errors import OutputError
 from ..stages.atlas import GUTTER_TEXELS, pack_charts
-from .export import UNTEXTURED_RGB, fxtex_version
+from .export import UNTEXTURED_RGB
+from .report import fxtex_version
 
 #: JPEG quality of opaque tile textures (90: no visible blocking on facade photos, ~1/5 of the PNG).
 JPEG_QUALITY = 90
