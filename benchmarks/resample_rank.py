@@ -22,14 +22,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from fxtex import pipeline  # noqa: E402
-from fxtex.gl import GLContext  # noqa: E402
-from fxtex.scene.load import load_scene  # noqa: E402
-from fxtex.stages import resample  # noqa: E402
-from fxtex.synth.evaluate import evaluate_bake  # noqa: E402
-from fxtex.synth.truth import load_truth  # noqa: E402
+from fxtex import pipeline
+from fxtex.gl import GLContext
+from fxtex.scene.load import load_scene
+from fxtex.stages import resample
+from fxtex.synth.evaluate import evaluate_bake
+from fxtex.synth.truth import load_truth
 
 #: name -> (RANK_PHOTOS, ISO_MAX_RATIO)
 CONFIGS = {"before (every pair)": (False, 0.0), "ranked (default)": (True, 0.0), "ranked + footprint 1.5": (True, 1.5)}

@@ -20,7 +20,7 @@ from fxtex.stages.resample import STATUS_USABLE, RankProbe, Resampler, probe_tex
 from fxtex.stages.visibility import facade_corners, visible_facades
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
-PLAIN = dict(trim=False, balance=False, consensus=False, blend=False)
+PLAIN = {"trim": False, "balance": False, "consensus": False, "blend": False}
 
 
 @pytest.fixture(scope="module")
