@@ -165,8 +165,12 @@ def gain_scene(tmp_path_factory):
 def test_balancing_and_blending_cut_the_seam_step_by_60_percent(gain_scene, gl):
     scene = load_scene(gain_scene)
     truth = load_truth(gain_scene / "truth")
-    plain = bake(scene, replace(scene.settings, balance=False, blend=False), gl=gl)
-    both = bake(scene, replace(scene.settings, balance=True, blend=True), gl=gl)
+    # the occluder marking (consensus, issue 15) learns its colours from the vote's rejections, which
+    # the exposure differences left by balance=False change: pinned off, so that only balance and
+    # blend differ between the two bakes and the coverage check below is about them
+    base = replace(scene.settings, consensus_occluder_holes=False)
+    plain = bake(scene, replace(base, balance=False, blend=False), gl=gl)
+    both = bake(scene, replace(base, balance=True, blend=True), gl=gl)
     s0, s1 = seam_step(plain, truth), seam_step(both, truth)
     e0, e1 = evaluate_bake(plain, truth, seed=1), evaluate_bake(both, truth, seed=1)
     assert s0.pairs > 500 and s1.pairs > 500
