@@ -311,13 +311,14 @@ def test_demo_property_table_has_the_buildings_figures(demo_out):
 
 def test_city_model_attributes_become_properties(tmp_path):
     """Building.attributes: numbers FLOAT64 (noData where one lacks it), booleans, strings, the rest JSON text."""
-    from fxtex.output.tiles_content import GlbBuffer, property_schema_and_table
+    from fxtex.output.export import GlbBuffer
+    from fxtex.output.tiles_content import property_schema_and_table
 
     rows = [{"id": "b1", "name": "one", "walls": 4, "roofs": 1, "facades_baked": 5, "coverage": 0.5,
              "attributes": {"yearOfConstruction": 1931, "roof type": "gable", "listed": True, "tags": ["a"]}},
             {"id": "b2", "name": "two", "walls": 5, "roofs": 2, "facades_baked": 7, "coverage": 1.0,
              "attributes": {"roof type": "flat", "listed": False}}]
-    buf = GlbBuffer()
+    buf = GlbBuffer(align=8)
     schema, table = property_schema_and_table(rows, buf)
     props = schema["classes"]["building"]["properties"]
     assert props["yearOfConstruction"]["componentType"] == "FLOAT64" and "noData" in props["yearOfConstruction"]

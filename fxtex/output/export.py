@@ -388,16 +388,18 @@ def mtl_text(n_pages: int, untextured: bool, masked: Iterable[int] = (), page_na
 # --------------------------------------------------------------------------- glTF binary
 
 
-class _Bin:
-    """The GLB binary buffer and its bufferViews, every view starting 4-byte aligned."""
+class GlbBuffer:
+    """A GLB binary chunk and its bufferViews, every view starting ``align``-byte aligned (4 for
+    glTF accessors; the 3D Tiles' EXT_structural_metadata wants 8 for FLOAT64 and 64-bit offsets)."""
 
-    def __init__(self):
+    def __init__(self, align: int = 4):
+        self.align = int(align)
         self.parts: list[bytes] = []
         self.length = 0
         self.views: list[dict] = []
 
     def add(self, data: bytes, target: int | None = None) -> int:
-        pad = (-self.length) % 4
+        pad = (-self.length) % self.align
         if pad:
             self.parts.append(b"\0" * pad)
             self.length += pad
@@ -411,7 +413,7 @@ class _Bin:
 
     def bytes(self) -> bytes:
         data = b"".join(self.parts)
-        return data + b"\0" * ((-len(data)) % 4)
+        return data + b"\0" * ((-len(data)) % self.align)
 
 
 def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], masked: Iterable[int] = (),
@@ -424,7 +426,7 @@ def glb_bytes(result: BakeResult, pieces: list[FacadePiece], pngs: list[bytes], 
     scene's extras as ``fxtex_local_origin``."""
     origin = np.asarray(result.scene.origin, np.float64)
     sizes = result.layout.page_sizes
-    buf = _Bin()
+    buf = GlbBuffer()
     accessors: list[dict] = []
 
     def accessor(array: np.ndarray, kind: str, target: int, bounds: bool = False) -> int:

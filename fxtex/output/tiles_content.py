@@ -19,7 +19,7 @@ from PIL import Image
 
 from ..errors import OutputError
 from ..stages.atlas import GUTTER_TEXELS, pack_charts
-from .export import UNTEXTURED_RGB
+from .export import UNTEXTURED_RGB, GlbBuffer
 from .report import fxtex_version
 
 #: JPEG quality of opaque tile textures (90: no visible blocking on facade photos, ~1/5 of the PNG).
@@ -130,33 +130,6 @@ def read_model_obj(path: Path) -> ObjModel:
 
 
 # --------------------------------------------------------------------------- glTF writing
-
-
-class GlbBuffer:
-    """A GLB binary chunk: bufferViews 8-byte aligned (EXT_structural_metadata wants that of
-    FLOAT64 and 64-bit offset arrays; the rest only needs 4)."""
-
-    def __init__(self):
-        self.parts: list[bytes] = []
-        self.length = 0
-        self.views: list[dict] = []
-
-    def add(self, data: bytes, target: int | None = None) -> int:
-        pad = (-self.length) % 8
-        if pad:
-            self.parts.append(b"\0" * pad)
-            self.length += pad
-        view = {"buffer": 0, "byteOffset": self.length, "byteLength": len(data)}
-        if target is not None:
-            view["target"] = target
-        self.parts.append(data)
-        self.length += len(data)
-        self.views.append(view)
-        return len(self.views) - 1
-
-    def bytes(self) -> bytes:
-        data = b"".join(self.parts)
-        return data + b"\0" * ((-len(data)) % 8)
 
 
 def _glb(doc: dict, binary: bytes) -> bytes:
@@ -389,7 +362,7 @@ def tile_glb(model: ObjModel, enu: np.ndarray, buildings: list[int], rows: list[
                       None)
     cutoff = next((m.get("alphaCutoff") for m in materials if m.get("alphaMode") == "MASK"), None)
 
-    buf = GlbBuffer()
+    buf = GlbBuffer(align=8)
     accessors: list[dict] = []
 
     def accessor(array: np.ndarray, kind: str, comp: int, target: int | None, bounds: bool = False) -> int:
