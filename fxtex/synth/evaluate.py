@@ -146,29 +146,27 @@ def _segment_point_distance(start: np.ndarray, ends: np.ndarray, point: np.ndarr
     return np.linalg.norm(start + t[:, None] * d - point, axis=1)
 
 
-def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, stride: int = 1) -> OccluderLeak:
-    """Leak rates of ``results`` (BakeResults of one synthetic scene) behind its occluders.
-
-    reference : the BakeResult whose master photos define "behind" (the plain bake); the set is the
-    same for every result. truth : fxtex.synth.load_truth of the scene. stride : every stride-th
-    polygon texel (row-major) of every baked facade is sampled. True colours: the truth low-passed as
-    in evaluate_bake (sigma = 0.5 x max(texel size, the facade's mean GSD))."""
-
+def _behind_occluders(reference, truth, stride: int):
+    """The texels behind the scene's occluders, facade by facade: for each baked facade of
+    ``reference`` (a BakeResult), the sampled polygon texels (every stride-th, row-major) whose ray
+    to the facade's master photo crosses an occluder's bounding sphere and is blocked by an occluder
+    and nothing else. Yields (facade id, rows, cols, P (n, 3) world points, n_seen, n_model, ref):
+    the photos that see each point with the occluders and without them (incidence below
+    max_incidence_deg), and the true colour low-passed as in evaluate_bake (sigma = 0.5 x max(texel
+    size, the facade's mean GSD)). ``truth`` : fxtex.synth.load_truth of the scene."""
     model_only = Truth(truth.folder, dict(truth.data, occluders=[]))
     spheres = []
     for oc in truth.data.get("occluders", []):
         v = np.asarray(oc["vertices"], np.float64)
         c = v.mean(axis=0)
         spheres.append((c, float(np.linalg.norm(v - c, axis=1).max())))
+    if not spheres:
+        return
     max_inc = reference.settings.max_incidence_deg
     facades = {f.id: f for f in reference.facades}
-    n_res = len(results)
-    counts = {k: [0, np.zeros(n_res, np.int64), np.zeros(n_res, np.int64)]
-              for k in ("seen", "seen_model", "model_unseen")}
-    behind_total = 0
     for fid in sorted(reference.textures):
         tex = reference.textures[fid]
-        if tex.master < 0 or not spheres:
+        if tex.master < 0:
             continue
         fa = facades[fid]
         photo = reference.scene.photos[tex.master]
@@ -189,7 +187,6 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
         idx = idx[behind]
         if idx.size == 0:
             continue
-        behind_total += int(idx.size)
         P = pts[idx]
         normals = np.broadcast_to(fa.normal, P.shape)
         n_seen = np.zeros(len(P), np.int64)
@@ -200,18 +197,40 @@ def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, s
             n_model += model_only.visible(P, cam.label, normals) & ok
         gsds = [g for (_, g) in reference.photo_means.get(fid, {}).values() if np.isfinite(g)]
         sigma = 0.5 * max(fa.texel_size, float(np.mean(gsds)) if gsds else fa.texel_size)
-        ref = truth.sample_lowpass(P, normals, sigma)
+        yield fid, rows[idx], cols[idx], P, n_seen, n_model, truth.sample_lowpass(P, normals, sigma)
+
+
+def _count_leaks(count: list, results: Sequence, fid: int, rows, cols, sel, ref) -> None:
+    """Adds the texels ``sel`` of one facade to ``count`` = [texels, (covered per result), (leaks
+    per result)]: a covered texel leaks where its luminance differs from the truth's ``ref`` by more
+    than LEAK_LUMINANCE."""
+    count[0] += int(sel.sum())
+    r, c = rows[sel], cols[sel]
+    for i, res in enumerate(results):
+        t = res.textures[fid]
+        cov = t.source[r, c] != NO_PHOTO
+        err = t.rgba[r, c, :3][cov].astype(np.float64) - ref[sel][cov]
+        count[1][i] += int(cov.sum())
+        count[2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
+
+
+def occluder_leak(reference, results: Sequence, truth, *, min_photos: int = 3, stride: int = 1) -> OccluderLeak:
+    """Leak rates of ``results`` (BakeResults of one synthetic scene) behind its occluders.
+
+    reference : the BakeResult whose master photos define "behind" (the plain bake); the set is the
+    same for every result. truth : fxtex.synth.load_truth of the scene. stride : every stride-th
+    polygon texel (row-major) of every baked facade is sampled. True colours: the truth low-passed as
+    in evaluate_bake (sigma = 0.5 x max(texel size, the facade's mean GSD))."""
+
+    counts = {k: [0, np.zeros(len(results), np.int64), np.zeros(len(results), np.int64)]
+              for k in ("seen", "seen_model", "model_unseen")}
+    behind_total = 0
+    for fid, rows, cols, P, n_seen, n_model, ref in _behind_occluders(reference, truth, stride):
+        behind_total += len(P)
+        finite = np.isfinite(ref).all(axis=1)
         for key, sel in (("seen", n_seen >= min_photos), ("seen_model", n_model >= min_photos),
                          ("model_unseen", (n_model >= min_photos) & (n_seen == 0))):
-            sel &= np.isfinite(ref).all(axis=1)
-            counts[key][0] += int(sel.sum())
-            r, c = rows[idx[sel]], cols[idx[sel]]
-            for i, res in enumerate(results):
-                t = res.textures[fid]
-                cov = t.source[r, c] != NO_PHOTO
-                err = t.rgba[r, c, :3][cov].astype(np.float64) - ref[sel][cov]
-                counts[key][1][i] += int(cov.sum())
-                counts[key][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
+            _count_leaks(counts[key], results, fid, rows, cols, sel & finite, ref)
     lc = {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
     return OccluderLeak(behind_total, lc["seen"], lc["seen_model"], lc["model_unseen"])
 
@@ -234,59 +253,12 @@ def few_view_leak(reference, results: Sequence, truth, *, stride: int = 1) -> di
     low-passed as in evaluate_bake) instead of the wall that one or two photos do show; "seen by
     none" is where no choice of photo can show the wall (a hole is the honest answer). The sets are
     those of the reference, the same for every result."""
-    model_only = Truth(truth.folder, dict(truth.data, occluders=[]))
-    spheres = []
-    for oc in truth.data.get("occluders", []):
-        v = np.asarray(oc["vertices"], np.float64)
-        c = v.mean(axis=0)
-        spheres.append((c, float(np.linalg.norm(v - c, axis=1).max())))
-    max_inc = reference.settings.max_incidence_deg
-    facades = {f.id: f for f in reference.facades}
     counts = {name: [0, np.zeros(len(results), np.int64), np.zeros(len(results), np.int64)]
               for name, _, _ in FEW_VIEW_SETS}
-    for fid in sorted(reference.textures):
-        tex = reference.textures[fid]
-        if tex.master < 0 or not spheres:
-            continue
-        fa = facades[fid]
-        photo = reference.scene.photos[tex.master]
-        centre = photo.camera.exterior.position
-        rows, cols = np.nonzero(tex.mask)
-        rows, cols = rows[::stride], cols[::stride]
-        pts = fa.texel_centres()[rows, cols]
-        near = np.zeros(len(pts), bool)
-        for c, r in spheres:
-            near |= _segment_point_distance(centre, pts, c) <= r
-        idx = np.flatnonzero(near)
-        if idx.size == 0:
-            continue
-        normals = np.broadcast_to(fa.normal, (idx.size, 3))
-        behind = (model_only.visible(pts[idx], photo.id, normals) & ~truth.visible(pts[idx], photo.id, normals)
-                  & (truth.face_at(pts[idx], normals) >= 0))
-        idx = idx[behind]
-        if idx.size == 0:
-            continue
-        P = pts[idx]
-        normals = np.broadcast_to(fa.normal, P.shape)
-        n_seen = np.zeros(len(P), np.int64)
-        n_model = np.zeros(len(P), np.int64)
-        for cam in truth.cameras:
-            ok = incidence_angle(P, fa.normal, cam.position) < max_inc
-            n_seen += truth.visible(P, cam.label, normals) & ok
-            n_model += model_only.visible(P, cam.label, normals) & ok
-        gsds = [g for (_, g) in reference.photo_means.get(fid, {}).values() if np.isfinite(g)]
-        sigma = 0.5 * max(fa.texel_size, float(np.mean(gsds)) if gsds else fa.texel_size)
-        ref = truth.sample_lowpass(P, normals, sigma)
+    for fid, rows, cols, P, n_seen, n_model, ref in _behind_occluders(reference, truth, stride):
         for name, lo, hi in FEW_VIEW_SETS:
             sel = (n_seen >= lo) & (n_seen <= hi) & (n_model >= 1) & np.isfinite(ref).all(axis=1)
-            counts[name][0] += int(sel.sum())
-            r, c = rows[idx[sel]], cols[idx[sel]]
-            for i, res in enumerate(results):
-                t = res.textures[fid]
-                cov = t.source[r, c] != NO_PHOTO
-                err = t.rgba[r, c, :3][cov].astype(np.float64) - ref[sel][cov]
-                counts[name][1][i] += int(cov.sum())
-                counts[name][2][i] += int((np.abs(err @ _LUMA) / 255.0 > LEAK_LUMINANCE).sum())
+            _count_leaks(counts[name], results, fid, rows, cols, sel, ref)
     return {k: LeakCount(v[0], tuple(int(x) for x in v[1]), tuple(int(x) for x in v[2])) for k, v in counts.items()}
 
 
