@@ -14,7 +14,6 @@ orientations and prints PSNR and leak against the truth (fxtex.synth.evaluate.ev
 from __future__ import annotations
 
 import argparse
-import copy
 import os
 import sys
 import tempfile
@@ -29,9 +28,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from bake import PHOTO, SIZES  # noqa: E402
 from common import cached_scene  # noqa: E402
 
-from fxtex.camera import ExteriorOrientation, opk_from_rotation, rotation_from_opk  # noqa: E402
 from fxtex.gl import GLContext  # noqa: E402
 from fxtex.pipeline import bake  # noqa: E402
+from fxtex.registration.apply import perturbed_orientations, with_orientations  # noqa: E402
 from fxtex.registration.fit import register  # noqa: E402
 from fxtex.scene.load import load_scene  # noqa: E402
 from fxtex.synth import SynthSpec  # noqa: E402
@@ -39,24 +38,6 @@ from fxtex.synth.evaluate import error_median, error_p95, evaluate_bake, pose_re
 from fxtex.synth.truth import load_truth  # noqa: E402
 
 TREES = dict(occluders=60, gain_jitter=0.1)
-
-
-def perturbed(scene, sigma_m: float, sigma_deg: float, seed: int, only: int | None = None):
-    """A copy of ``scene`` whose photos' orientations are off by N(0, sigma) per axis (metres;
-    degrees on omega, phi, kappa); ``only``: just that photo, by exactly sigma on every axis."""
-    rng = np.random.default_rng(seed)
-    photos = []
-    for i, p in enumerate(scene.photos):
-        if only is not None and i != only:
-            photos.append(p)
-            continue
-        dm = np.full(3, sigma_m) if only is not None else rng.normal(0, sigma_m, 3)
-        da = np.full(3, sigma_deg) if only is not None else rng.normal(0, sigma_deg, 3)
-        o, ph, k = np.array(opk_from_rotation(p.exterior.rotation)) + da
-        photos.append(replace(p, exterior=ExteriorOrientation(p.exterior.position + dm, rotation_from_opk(o, ph, k))))
-    out = copy.copy(scene)
-    out.photos = photos
-    return out
 
 
 def main() -> None:
@@ -79,14 +60,14 @@ def main() -> None:
         scene = load_scene(root)
         truth = load_truth(root / "truth")
         settings = replace(scene.settings, register=False)   # the bake alone
-        register(perturbed(scene, 0.3, 0.02, 1), gl=gl)                        # warm-up
+        register(perturbed_orientations(scene, 0.3, 0.02, 1), gl=gl)                        # warm-up
         t_bake = float("nan")
         if not args.no_bake:
             bake(scene, gl=gl, photo_ids=[p.id for p in scene.photos[:2]])  # warm-up
             t_bake = min(_timed(lambda: bake(scene, settings, gl=gl)) for _ in range(args.repeat))
-        cases = [("exact", scene), ("0.3 m / 0.02 deg", perturbed(scene, 0.3, 0.02, 1)),
-                 ("1.0 m / 0.1 deg", perturbed(scene, 1.0, 0.1, 2)),
-                 ("gross 5 m / 1 deg, photo 0", perturbed(scene, 5.0, 1.0, 3, only=0))]
+        cases = [("exact", scene), ("0.3 m / 0.02 deg", perturbed_orientations(scene, 0.3, 0.02, 1)),
+                 ("1.0 m / 0.1 deg", perturbed_orientations(scene, 1.0, 0.1, 2)),
+                 ("gross 5 m / 1 deg, photo 0", perturbed_orientations(scene, 5.0, 1.0, 3, only=0))]
         for case, sc in cases:
             before = pose_reprojection_errors(sc, truth)
             t_reg, res = min((_timed_result(lambda: register(sc, gl=gl)) for _ in range(args.repeat)), key=lambda x: x[0])
@@ -102,8 +83,8 @@ def main() -> None:
                     quality.append((name, "true orientations", evaluate_bake(bake(scene, settings, gl=gl), truth)))
                     continue
                 quality.append((name, f"{case}, published", evaluate_bake(bake(sc, settings, gl=gl), truth)))
-                quality.append((name, f"{case}, registered",
-                                evaluate_bake(bake(with_orientations(sc, res.orientations), settings, gl=gl), truth)))
+                registered = with_orientations(sc, res.orientations, None)
+                quality.append((name, f"{case}, registered", evaluate_bake(bake(registered, settings, gl=gl), truth)))
     head = ["scene", "photos", "case", "median before (px)", "p95 before (px)", "median after (px)", "p95 after (px)",
             "refused", "register (s)", "ms / photo", "bake (s)", "register / bake", "note"]
     print("| " + " | ".join(head) + " |")
@@ -119,13 +100,6 @@ def main() -> None:
         print("|---|---|---|---|---|")
         for name, what, ev in quality:
             print(f"| {name} | {what} | {ev.psnr_db:.2f} | {100 * ev.leak_rate:.3f} | {100 * ev.coverage:.2f} |")
-
-
-def with_orientations(scene, orientations):
-    """A copy of ``scene`` whose photos carry ``orientations`` ({PhotoID: ExteriorOrientation})."""
-    out = copy.copy(scene)
-    out.photos = [replace(p, exterior=orientations[p.id]) for p in scene.photos]
-    return out
 
 
 def _timed(fn) -> float:

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import copy
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import fxtex
-from fxtex.camera import Calibration, Camera, ExteriorOrientation, opk_from_rotation, project, rotation_from_opk
+from fxtex.camera import Calibration, Camera, ExteriorOrientation, project
+from fxtex.registration.apply import perturbed_orientations
 from fxtex.registration.edges import model_edges
 from fxtex.registration.fit import project_jacobian, reduced_calibration, register, rotation_vector_matrix
 from fxtex.scene.building import Building
@@ -30,24 +30,6 @@ def city(tmp_path_factory):
     root = tmp_path_factory.mktemp("registration") / "scene"
     write_synthetic_scene(root, SPEC)
     return load_scene(root), load_truth(root / "truth")
-
-
-def perturbed(scene, sigma_m: float, sigma_deg: float, seed: int, only: int | None = None):
-    """A copy of ``scene`` with its orientations off by N(0, sigma) per axis (metres; degrees on
-    omega, phi, kappa); ``only``: just that photo, by exactly sigma on each axis."""
-    rng = np.random.default_rng(seed)
-    photos = []
-    for i, p in enumerate(scene.photos):
-        if only is not None and i != only:
-            photos.append(p)
-            continue
-        dm = np.full(3, sigma_m) if only is not None else rng.normal(0, sigma_m, 3)
-        da = np.full(3, sigma_deg) if only is not None else rng.normal(0, sigma_deg, 3)
-        o, ph, k = np.array(opk_from_rotation(p.exterior.rotation)) + da
-        photos.append(replace(p, exterior=ExteriorOrientation(p.exterior.position + dm, rotation_from_opk(o, ph, k))))
-    out = copy.copy(scene)
-    out.photos = photos
-    return out
 
 
 # --- the pieces --------------------------------------------------------------------------------
@@ -101,7 +83,7 @@ def test_perturbed_orientations_come_back_to_the_true_ones(city, gl):
     photos (the issue's targets), every photo is better than before, and the kept ones report a
     lower residual."""
     scene, truth = city
-    sc = perturbed(scene, 0.3, 0.02, 1)
+    sc = perturbed_orientations(scene, 0.3, 0.02, 1)
     before = pose_reprojection_errors(sc, truth)
     assert error_median(before) > 1.0
     res = fxtex.register(sc)
@@ -119,7 +101,7 @@ def test_the_harder_case_too(city, gl):
     """sigma 1.0 m / 0.1 deg (5-8 px): median <= 0.3 px after, every kept photo within 0.6 px, a
     refused one named and left as published."""
     scene, truth = city
-    sc = perturbed(scene, 1.0, 0.1, 1)
+    sc = perturbed_orientations(scene, 1.0, 0.1, 1)
     before = pose_reprojection_errors(sc, truth)
     assert error_median(before) > 5.0
     res = register(sc)
@@ -150,7 +132,7 @@ def test_a_gross_error_is_refused_and_named_or_converges(city, gl):
     or converges to within 0.6 px; it never ends up worse than published; the others are untouched
     by it."""
     scene, truth = city
-    sc = perturbed(scene, 5.0, 1.0, 3, only=0)
+    sc = perturbed_orientations(scene, 5.0, 1.0, 3, only=0)
     res = register(sc)
     before = pose_reprojection_errors(sc, truth)
     after = pose_reprojection_errors(sc, truth, res.orientations)
@@ -167,7 +149,7 @@ def test_a_gross_error_is_refused_and_named_or_converges(city, gl):
 def test_the_caps_refuse_a_correction_they_do_not_allow(city, gl):
     """With caps below the perturbation every photo keeps its published orientation, named."""
     scene, _ = city
-    sc = perturbed(scene, 0.3, 0.02, 1)
+    sc = perturbed_orientations(scene, 0.3, 0.02, 1)
     res = register(sc, replace(sc.settings, register_max_shift_m=0.01, register_max_rotation_deg=0.001))
     assert all(not p.kept and "cap" in p.reason for p in res.photos), [p.reason for p in res.photos]
     assert all(p.refined is p.published and p.d_position_m == (0.0, 0.0, 0.0) for p in res.photos)

@@ -21,7 +21,9 @@ import math
 from pathlib import Path
 from typing import Mapping
 
-from ..camera import ExteriorOrientation
+import numpy as np
+
+from ..camera import ExteriorOrientation, opk_from_rotation, rotation_from_opk
 from ..errors import SceneError
 from ..scene.formats.opk import read_opk
 from ..scene.model import Scene
@@ -70,6 +72,24 @@ def with_orientations(scene: Scene, orientations: Mapping[str, ExteriorOrientati
     if "facades" in scene.__dict__:     # functools.cached_property's slot: same buildings, same facades
         new.__dict__["facades"] = scene.__dict__["facades"]
     return new
+
+
+def perturbed_orientations(scene: Scene, sigma_m: float, sigma_deg: float, seed: int,
+                           only: int | None = None) -> Scene:
+    """A new Scene whose photos' orientations are off by N(0, sigma) per axis, seeded: sigma_m
+    metres on X, Y, Z (world), sigma_deg degrees on omega, phi, kappa. ``only``: just that photo
+    (index into scene.photos), moved by exactly sigma on every axis (a gross error). For tests and
+    benchmarks of registration against a scene's true orientations."""
+    rng = np.random.default_rng(seed)
+    moved = {}
+    for i, p in enumerate(scene.photos):
+        if only is not None and i != only:
+            continue
+        dm = np.full(3, sigma_m) if only is not None else rng.normal(0, sigma_m, 3)
+        da = np.full(3, sigma_deg) if only is not None else rng.normal(0, sigma_deg, 3)
+        o, ph, k = np.array(opk_from_rotation(p.exterior.rotation)) + da
+        moved[p.id] = ExteriorOrientation(p.exterior.position + dm, rotation_from_opk(o, ph, k))
+    return with_orientations(scene, moved, scene.registration)
 
 
 def apply_registration(scene: Scene, result: RegistrationResult, *, exterior: str | None = None) -> Scene:
