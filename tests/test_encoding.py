@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from gltf_rays import ray_hits, texels_hit
 from PIL import Image
 
 from fxtex.cli.main import main
@@ -92,25 +93,6 @@ def test_jpeg_and_webp_glbs_pass_the_gltf_validator(demo_bakes):
     assert "extensionsUsed" not in glb_json(demo_bakes["jpeg"][1] / "model.glb")
 
 
-def _ray_hits(origins, directions, triangles):
-    """Every (ray, triangle) hit, Moller-Trumbore over all pairs: (ray, triangle, distance, (k, 3)
-    barycentric weights)."""
-    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
-    e1, e2 = b - a, c - a
-    p = np.cross(directions[:, None], e2[None])
-    det = np.einsum("rtk,tk->rt", p, e1)
-    ok = np.abs(det) > 1e-12
-    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-    s = origins[:, None] - a[None]
-    u = np.einsum("rtk,rtk->rt", s, p) * inv
-    q = np.cross(s, e1[None])
-    v = np.einsum("rtk,rk->rt", q, directions) * inv
-    t = np.einsum("rtk,tk->rt", q, e2) * inv
-    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-6)
-    r, k = np.nonzero(hit)
-    return r, k, t[r, k], np.column_stack([1 - u[r, k] - v[r, k], u[r, k], v[r, k]])
-
-
 def _rendered_colours(glb: Path, origins, directions):
     """(n, 3) colour a glTF viewer shows for each ray (trimesh's load of model.glb, nearest front
     face, nearest texel of its base colour texture; NaN: nothing textured hit) and the RGB images of
@@ -126,16 +108,13 @@ def _rendered_colours(glb: Path, origins, directions):
             continue
         img = np.asarray(tex.convert("RGB"))
         images.append(img)
-        ray, tri, dist, bary = _ray_hits(origins, directions, mesh.triangles)
+        ray, tri, dist, bary = ray_hits(origins, directions, mesh.triangles)
         front = np.einsum("ij,ij->i", mesh.face_normals[tri], directions[ray]) < 0
         ray, tri, dist, bary = ray[front], tri[front], dist[front], bary[front]
-        uv = np.einsum("ij,ijk->ik", bary, mesh.visual.uv[mesh.faces[tri]])
-        h, w = img.shape[:2]
-        col = np.clip((uv[:, 0] * w).astype(int), 0, w - 1)
-        row = np.clip(((1.0 - uv[:, 1]) * h).astype(int), 0, h - 1)     # trimesh flips v on load
+        seen = texels_hit(mesh, tri, bary, img)
         nearer = dist < best[ray]
         best[ray[nearer]] = dist[nearer]
-        colour[ray[nearer]] = img[row[nearer], col[nearer]]
+        colour[ray[nearer]] = seen[nearer]
     return colour, images
 
 

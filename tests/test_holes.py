@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from gltf_rays import ray_hits, texels_hit
 from PIL import Image
 
 import fxtex
@@ -328,25 +329,6 @@ def test_quality_layer_gives_back_photo_incidence_and_status(bakes, demo):
 # --------------------------------------------------------------------------- what a viewer shows
 
 
-def ray_hits(origins, directions, triangles):
-    """Every (ray, triangle) hit, Moller-Trumbore over all pairs: (ray index, triangle index,
-    distance, (k, 3) barycentric weights)."""
-    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
-    e1, e2 = b - a, c - a
-    p = np.cross(directions[:, None], e2[None])                           # (rays, tris, 3)
-    det = np.einsum("rtk,tk->rt", p, e1)
-    ok = np.abs(det) > 1e-12
-    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-    s = origins[:, None] - a[None]
-    u = np.einsum("rtk,rtk->rt", s, p) * inv
-    q = np.cross(s, e1[None])
-    v = np.einsum("rtk,rk->rt", q, directions) * inv
-    t = np.einsum("rtk,tk->rt", q, e2) * inv
-    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-6)
-    r, k = np.nonzero(hit)
-    return r, k, t[r, k], np.column_stack([1 - u[r, k] - v[r, k], u[r, k], v[r, k]])
-
-
 def render_rays(glb: Path, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
     """A glTF viewer's answer for each ray, by ray casting model.glb as trimesh loads it: the
     distance to the first surface the viewer draws (inf: background).
@@ -365,12 +347,7 @@ def render_rays(glb: Path, origins: np.ndarray, directions: np.ndarray) -> np.nd
         front = np.einsum("ij,ij->i", mesh.face_normals[tri], directions[ray]) < 0
         alpha = np.full(len(ray), 255.0)
         if tex is not None:
-            uv = np.einsum("ij,ijk->ik", bary, mesh.visual.uv[mesh.faces[tri]])
-            img = np.asarray(tex.convert("RGBA"))
-            h, w = img.shape[:2]
-            col = np.clip((uv[:, 0] * w).astype(int), 0, w - 1)
-            row = np.clip(((1.0 - uv[:, 1]) * h).astype(int), 0, h - 1)     # trimesh flips v on load
-            alpha = img[row, col, 3].astype(float)
+            alpha = texels_hit(mesh, tri, bary, np.asarray(tex.convert("RGBA")))[:, 3].astype(float)
         drawn = front.copy()
         if getattr(mat, "alphaMode", None) == "MASK":
             drawn &= alpha >= 255 * float(mat.alphaCutoff if mat.alphaCutoff is not None else 0.5)
