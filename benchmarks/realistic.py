@@ -177,7 +177,12 @@ def main() -> None:
         for p in scene.photos:
             decode_image(p.image)
         decode = min(decode, time.perf_counter() - t)
-    runs = [run_bake(root, cache / "realistic-out", args.bake_args) for _ in range(args.repeat)]
+    # the scene's scene.toml says 0.15 m (synth's default): the texels counted above are at TEXEL_M,
+    # so the bake must run at TEXEL_M too (until 2026-12-17 it ran at 0.15 m: 5.3 M texels, not 11.95 M)
+    bake_args = list(args.bake_args)
+    if not any(a.startswith("--texel-size") for a in bake_args):
+        bake_args = ["--texel-size", str(TEXEL_M), *bake_args]
+    runs = [run_bake(root, cache / "realistic-out", bake_args) for _ in range(args.repeat)]
     best = min(runs, key=lambda r: r["wall"])
     n = len(scene.photos)
     w, h = scene.photos[0].camera.calibration.width, scene.photos[0].camera.calibration.height
@@ -185,7 +190,7 @@ def main() -> None:
     print(f"{os.cpu_count()} CPUs, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min)")
     print(f"scene {root.name}: {len(scene.buildings)} buildings, {n} photos of {w} x {h}, "
           f"{len(facades)} facades, {texels / 1e6:.2f} M polygon texels ({chart_texels / 1e6:.2f} M chart texels) at "
-          f"{TEXEL_M} m; extra bake options: {args.bake_args or 'none'}")
+          f"{TEXEL_M} m; bake options: {' '.join(bake_args)}")
     print(f"bake (best of {args.repeat}): wall {best['wall']:.1f} s, CPU {best['cpu']:.1f} s, "
           f"peak RSS {best['rss']:.0f} MiB, exit {best['rc']}")
     print(f"decode only (best of {args.decode_repeat}): {decode:.2f} s; bake / decode {best['wall'] / decode:.1f}; "
