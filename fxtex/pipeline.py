@@ -138,7 +138,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
          photo_ids: Sequence[str] | None = None, out: str | Path | None = None, overwrite: bool = False,
          write_facade_pngs: bool = False, keep_samples: bool = False, progress: Progress | None = None,
          gl: GLContext | None = None, layout: AtlasLayout | None = None, photo_cache=None, gains=None,
-         prune_samples: bool = False, resampled: Resampled | None = None) -> BakeResult:
+         prune_samples: bool = False, resampled: Resampled | None = None, trace: dict | None = None) -> BakeResult:
     """Bake facade textures of ``scene`` from its photos.
 
     settings : overrides scene.settings. facade_ids / photo_ids : bake only these (facade ids as in
@@ -157,7 +157,10 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     (``Resampled``, e.g. ``BakeResult.samples`` of a bake with balance, consensus and blend off):
     no photo is opened, the passes from balance on run on them, and the result is that bake's bit
     for bit; its photo reports, skipped photos and stage timings are carried over. A photo that
-    cannot be decoded is skipped and named in ``warnings`` / ``skipped_photos``."""
+    cannot be decoded is skipped and named in ``warnings`` / ``skipped_photos``. trace : filled with
+    {photo id: {"seen": charts it sees, "served": charts it gave a sample, "tried": charts it was
+    decoded for when that failed (None: all)}}, charts as indices into facade_ids (the farm's
+    grouped phase 1 splits one bake's photo reports per chunk with it)."""
     settings = settings or scene.settings
     check_size(scene, settings, facade_ids)     # a unit slip in texel_size: refused as by the CLI
     progress = progress or (lambda *a: None)
@@ -191,7 +194,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     if resampled is None:
         samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
                                                     load=photo_cache.get if photo_cache is not None else Photo.load,
-                                                    prune=prune)
+                                                    prune=prune, trace=trace)
         samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer,
                               pools={f.id: f.building for f in local})
     else:
@@ -250,7 +253,7 @@ class _Charts:
 
 
 def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts,
-                    timer: "_Timer", progress: Progress, *, load, prune: bool):
+                    timer: "_Timer", progress: Progress, *, load, prune: bool, trace: dict | None = None):
     """Per photo (paper 2.2-2.4): visibility, depth + facade-ID z-buffer, texture-space resampling,
     imaging geometry; decoding one photo ahead in a thread. Returns ({chart: [FacadeSample]},
     [PhotoReport], [skipped photo]).
@@ -308,6 +311,8 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                 pending = pool.submit(load, photos[todo[j + 1]]) if j + 1 < len(todo) else None
                 if image is None:
                     failed.add(k)
+                    if trace is not None:
+                        trace.setdefault(photo.id, {"served": []})["tried"] = None if plan is None else plan[k]
                     reports.pop(k, None)
                     progress("photos", j + 1, len(todo), photo.id)
                     continue
@@ -316,6 +321,8 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                     with timer.stage("visibility"):
                         vis = visible_facades(local, cam, charts.corners)
                     rep.facades_visible = int(len(vis))
+                    if trace is not None:
+                        trace.setdefault(photo.id, {"served": []})["seen"] = vis
                 else:
                     vis = plan[k]
                     rep.facades_visible = int(charts_seen[k])
@@ -334,12 +341,17 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                             else:
                                 _keep_best(samples[fid], s, settings)
                             rep.facades_served += 1
+                            if trace is not None:
+                                trace.setdefault(photo.id, {"served": []})["served"].append(fid)
                 rep.seconds += time.perf_counter() - t_photo
                 reports[k] = rep
                 progress("photos", j + 1, len(todo), photo.id)
             return failed
 
         charts_seen = [len(c) for c in candidates.seen] if ranked else None
+        if trace is not None and ranked:
+            for k, seen in enumerate(candidates.seen):
+                trace.setdefault(photos[k].id, {"served": []})["seen"] = seen
         failed = one_round(plan, True)
         if ranked and failed and any(len(plan[k]) for k in failed):
             # the facades those photos would have served take their next-ranked photos instead
