@@ -262,18 +262,28 @@ def incidence_angle(points: np.ndarray, normals: np.ndarray, position: np.ndarra
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     to_cam = np.asarray(position, dtype=np.float64) - points
     to_cam /= np.linalg.norm(to_cam, axis=1, keepdims=True)
-    n = np.broadcast_to(np.asarray(normals, dtype=np.float64), points.shape)
-    cos = np.einsum("ij,ij->i", to_cam, n) / np.linalg.norm(n, axis=1)
+    normals = np.asarray(normals, dtype=np.float64)
+    if normals.ndim == 1:
+        # one normal for every point (a facade's): its length once, not once per point; the same
+        # row-wise norm, so the figures are those of the per-point form bit for bit
+        n = np.broadcast_to(normals, points.shape)
+        cos = np.einsum("ij,ij->i", to_cam, n) / np.linalg.norm(normals.reshape(1, 3), axis=1)
+    else:
+        n = np.broadcast_to(normals, points.shape)
+        cos = np.einsum("ij,ij->i", to_cam, n) / np.linalg.norm(n, axis=1)
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
-def ground_sampling_distance(points: np.ndarray, camera: Camera, normals: np.ndarray | None = None) -> np.ndarray:
+def ground_sampling_distance(points: np.ndarray, camera: Camera, normals: np.ndarray | None = None, *,
+                             incidence_deg: np.ndarray | None = None) -> np.ndarray:
     """Footprint of one pixel at each point, metres per pixel.
 
     Without normals: on a plane parallel to the image plane (Z_cv / f, the photogrammetric GSD).
     With outward normals (n, 3) or (3,): along the surface's most stretched direction, i.e. the
     range / f divided by cos(incidence angle). Lens distortion's local scale is ignored
-    (it changes the figure by a few per cent at most at the frame corners). NaN behind the camera."""
+    (it changes the figure by a few per cent at most at the frame corners). NaN behind the camera.
+    incidence_deg : ``incidence_angle(points, normals, position)`` when the caller has it already
+    (it is not computed twice)."""
     xc = world_to_camera_cv(points, camera.exterior)
     z = xc[:, 2]
     rng = np.linalg.norm(xc, axis=1)
@@ -282,7 +292,7 @@ def ground_sampling_distance(points: np.ndarray, camera: Camera, normals: np.nda
             return np.where(z > 0, z / camera.calibration.f, np.nan)
         # Perpendicular to the ray a pixel covers about range / f; on the surface it stretches by
         # 1 / cos(incidence) along the direction of steepest view.
-        inc = incidence_angle(points, normals, camera.exterior.position)
+        inc = incidence_angle(points, normals, camera.exterior.position) if incidence_deg is None else incidence_deg
         gsd = rng / camera.calibration.f / np.cos(np.radians(inc))
         return np.where((z > 0) & (inc < 90.0), gsd, np.nan)
 
