@@ -113,9 +113,10 @@ def test_one_two_four_chunks_and_two_dask_workers_give_the_same_bytes(city, sing
 
 
 def test_a_chunked_balanced_run_resamples_every_photo_once(city, single, tmp_path, monkeypatch):
-    """Phase 1 (colour statistics) keeps what it resampled, phase 2 bakes from it: the photos are
-    resampled as often as the chunks' photo lists say (once per chunk that a photo sees), not
-    twice as often, and the output is the single run's."""
+    """Phase 1 (colour statistics) keeps what it resampled, phase 2 bakes from it, and phase 1
+    measures the four chunks in one bake (test_farm_grouped): every photo is resampled once,
+    not once per chunk that it sees (nor twice that, as before phase 2 used phase 1's samples),
+    and the output is the single run's."""
     from fxtex import pipeline
 
     resampled = []
@@ -129,7 +130,7 @@ def test_a_chunked_balanced_run_resamples_every_photo_once(city, single, tmp_pat
     four = tmp_path / "four"
     assert main(["bake", str(city), "-o", str(four), "--chunks", "4"]) == 0
     plan = farm.plan_bake(city, None, 4)
-    assert len(resampled) == sum(len(p) for p in plan.chunk_photos)      # phase 1 only (was twice that)
+    assert sorted(resampled) == sorted({p for photos in plan.chunk_photos for p in photos})   # once each
     assert not list((four / "balance").glob("*.samples"))        # removed once each chunk was written
     assert_same_output(single, four)
 

@@ -5,7 +5,9 @@ OUT/chunks/K-of-N/{chunk.json, textures.npz} (written under a temporary name, re
 when complete) and the chunk's summary dict; for a balanced city (N > 1) phase 1 gives
 OUT/balance/K-of-N.npz (overlap statistics) and solve_city_gains the city's colour gains; it also
 keeps what it resampled (OUT/balance/K-of-N.samples/, when within the photo cache budget), so that
-phase 2 runs only the passes from balance on and no photo is resampled twice.
+phase 2 runs only the passes from balance on and no photo is resampled twice. Several chunks in one
+process measure their statistics in one bake of their union (chunk_stats_group): each photo is
+resampled once for all of them, not once per chunk that it sees.
 """
 from __future__ import annotations
 
@@ -319,14 +321,130 @@ def chunk_stats(plan: Plan, k: int, work: str | Path, *, photo_cache=None, progr
         del result
     else:
         stats = OverlapStats.empty()
-    path = _stats_path(Path(work), chunk)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.parent / f".{path.stem}.tmp-{socket.gethostname()}-{os.getpid()}.npz"
-    np.savez(tmp, pairs=stats.pairs, log_ratio=stats.log_ratio, weight=stats.weight, facade=stats.facade,
-             hash=np.array(plan.hashes[k - 1]))
-    os.replace(tmp, path)
+    _write_stats(plan, k, Path(work), stats)
     return {"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)), "skipped_photos": skipped,
             "kept_bytes": kept_bytes, "seconds": time.perf_counter() - t0}
+
+
+def _write_stats(plan: Plan, k: int, work: Path, stats: OverlapStats) -> None:
+    """OUT/balance/K-of-N.npz: chunk ``k``'s overlap statistics and input hash, written under a
+    temporary name and renamed (a file there is complete)."""
+    path = _stats_path(work, plan.chunks[k - 1])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.stem}.tmp-{socket.gethostname()}-{os.getpid()}.npz"
+    try:
+        np.savez(tmp, pairs=stats.pairs, log_ratio=stats.log_ratio, weight=stats.weight, facade=stats.facade,
+                 hash=np.array(plan.hashes[k - 1]))
+        os.replace(tmp, path)
+    except BaseException:
+        remove_path(tmp, missing_ok=True)
+        raise
+
+
+def samples_estimate(plan: Plan, k: int) -> int:
+    """Bytes that chunk ``k``'s kept samples take at most: chart texels x 4 (RGBA uint8) x
+    max_photos_per_facade (the samples a facade keeps)."""
+    return int(plan.chunks[k - 1].texels) * 4 * int(plan.settings.max_photos_per_facade)
+
+
+def group_photos(plan: Plan, ks) -> list[str]:
+    """The PhotoIDs (scene order) that see a facade of one of the chunks ``ks``."""
+    wanted = set().union(*(plan.chunk_photos[k - 1] for k in ks))
+    return [p.id for p in plan.scene.photos if p.id in wanted]
+
+
+def stats_groups(plan: Plan, ks, budget: int) -> list[list[int]]:
+    """Phase 1's chunks ``ks`` in the groups that chunk_stats_group measures in one bake each:
+    consecutive chunks while the estimate of their kept samples (``samples_estimate``, held in
+    memory together) stays within ``budget`` bytes (the photo cache's). A chunk over the budget
+    alone, or without facades, is a group of its own (chunk_stats)."""
+    groups: list[list[int]] = []
+    group, size = [], 0
+    for k in ks:
+        est = samples_estimate(plan, k)
+        alone = not plan.chunks[k - 1].facades or est > budget
+        if group and (alone or size + est > budget):
+            groups.append(group)
+            group, size = [], 0
+        if alone:
+            groups.append([k])
+        else:
+            group.append(k)
+            size += est
+    if group:
+        groups.append(group)
+    return groups
+
+
+def chunk_stats_group(plan: Plan, ks, work: str | Path, *, photo_cache=None, progress: Progress | None = None,
+                      gl=None, keep_bytes: int | None = None) -> list[dict]:
+    """Phase 1 of the chunks ``ks`` in one bake: chunk_stats of each, as it writes them (the same
+    statistics, samples, photo reports, skipped photos and stamps, hashes), from one bake of their
+    union of facades at their places in the city's atlas, over the union of their photos: each
+    photo is decoded, uploaded, depth-rendered and read back once, not once per chunk. A facade's
+    samples do not depend on the other facades baked with it (resampling, ranking and trim are per
+    chart), so they are those of its chunk's own bake. Per chunk, the photo reports count that
+    chunk's charts (pipeline.bake's ``trace``), a photo that could not be decoded is skipped where
+    it was to serve one of its charts, and the seconds are the bake's shares (a photo's by the
+    charts it served there, the stages' by chart texels). Each chunk's files are written as
+    chunk_stats writes them (temporary names, renamed): a failure leaves the chunks written before
+    it complete and the others without current statistics. Returns chunk_stats's summaries."""
+
+    t0 = time.perf_counter()
+    work = Path(work)
+    chunks = [plan.chunks[k - 1] for k in ks]
+    for chunk in chunks:
+        remove_path(_samples_path(work, chunk), missing_ok=True)
+    if keep_bytes is None:
+        keep_bytes = photo_cache.budget if photo_cache is not None else parse_bytes(DEFAULT_BUDGET)
+    facades = sorted(fid for chunk in chunks for fid in chunk.facades)
+    union = Chunk(0, chunks[0].n, (), tuple(facades), 0)
+    before = dataclasses.replace(plan.settings, balance=False, consensus=False, blend=False)
+    loader = StampingLoader(photo_cache)
+    trace: dict[str, dict] = {}
+    result = bake(plan.scene, before, facade_ids=facades, photo_ids=group_photos(plan, ks),
+                  layout=plan.chunk_layout(union), photo_cache=loader, progress=progress, gl=gl,
+                  keep_samples=True, trace=trace)
+    seconds = time.perf_counter() - t0
+    chart_of = {fid: i for i, fid in enumerate(facades)}
+    failed = {s["photo"]: s for s in result.skipped_photos}
+    reports = {p.id: p for p in result.photos}
+    texels = sum(c.texels for c in chunks) or 1
+    out = []
+    for k, chunk in zip(ks, chunks):
+        t1 = time.perf_counter()
+        share = chunk.texels / texels
+        mine = np.zeros(len(facades), bool)
+        mine[[chart_of[fid] for fid in chunk.facades]] = True
+
+        def count(charts) -> int:
+            return int(mine[np.asarray(charts, np.int64)].sum()) if charts is not None and len(charts) else 0
+
+        photos, skipped = [], []
+        for pid in plan.chunk_photos[k - 1]:
+            t = trace.get(pid, {})
+            if pid in failed and (t.get("tried") is None or count(t["tried"])):
+                skipped.append(failed[pid])     # its own bake would have decoded it for one of its charts
+                continue
+            served, rep = count(t.get("served")), reports.get(pid)
+            photos.append(PhotoReport(pid, facades_served=served, facades_visible=count(t.get("seen")),
+                                      seconds=rep.seconds * served / len(t["served"]) if rep and served else 0.0))
+        samples = {fid: result.samples[fid] for fid in chunk.facades}
+        stats = overlap_statistics(samples, {fid: result.textures[fid].mask for fid in chunk.facades})
+        kept_bytes = 0
+        if samples_nbytes(samples) <= keep_bytes:
+            stamps = {s["photo"]: loader.skipped[s["photo"]] for s in skipped if s["photo"] in loader.skipped}
+            save_samples(_samples_path(work, chunk), plan.hashes[k - 1],
+                         Resampled(samples, photos, skipped, {n: v * share for n, v in result.timings.items()}),
+                         stamps)
+            kept_bytes = samples_nbytes(samples)
+        _write_stats(plan, k, work, stats)
+        for fid in chunk.facades:       # written: free them
+            result.samples[fid] = []
+        out.append({"chunk": chunk.name, "k": k, "phase": "stats", "rows": int(len(stats.pairs)),
+                    "skipped_photos": skipped, "kept_bytes": kept_bytes,
+                    "seconds": seconds * share + time.perf_counter() - t1})
+    return out
 
 
 #: default of ``--stats-wait``: how long a ``--chunk K/N`` task of a balanced city waits for the

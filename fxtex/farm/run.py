@@ -30,8 +30,11 @@ from .chunks import (
     bake_chunk,
     chunk_is_current,
     chunk_stats,
+    chunk_stats_group,
+    group_photos,
     solve_city_gains,
     stats_are_current,
+    stats_groups,
     wait_for_stats,
 )
 from .dask_runner import _bake_on_dask, _close_client, _dask_client
@@ -502,43 +505,75 @@ def _replace(work: Path, out: Path) -> None:
 
 def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: FarmSummary,
                progress: Progress | None, say: Say, phase: str = "bake") -> None:
-    """The stale chunks one after the other in this process (its one GL context, one photo cache)."""
+    """The stale chunks in this process (its one GL context, one photo cache): phase 2 ("bake")
+    one after the other; phase 1 ("stats") in groups whose kept samples fit the photo cache's
+    budget (chunks.stats_groups), each group measured in one bake (chunk_stats_group: a photo is
+    resampled once for the group, not once per chunk that it sees; issue 10.8). A group whose bake
+    fails (not for good: a full disk, bad input) is measured again chunk by chunk, with the retries."""
 
     cache = PhotoCache(cache_bytes)
     progress = progress or (lambda *a: None)
-    total = sum(len(plan.chunk_photos[k - 1]) for k in stale)
-    done = 0
-    for i, k in enumerate(stale):
-        chunk = plan.chunks[k - 1]
+    groups = stats_groups(plan, stale, cache.budget) if phase == "stats" else [[k] for k in stale]
+    sizes = [len(group_photos(plan, g)) if len(g) > 1 else len(plan.chunk_photos[g[0] - 1]) for g in groups]
+    total = sum(sizes)
+    done = finished = 0
+    for group, size in zip(groups, sizes):
         base = done
 
         def photos_progress(stage, d, t, detail, base=base):
             progress("photos", base + d, total, detail)
 
-        for attempt in range(CHUNK_RETRIES + 1):
+        results = None
+        if len(group) > 1:
             try:
-                if phase == "stats":
-                    s = chunk_stats(plan, k, work, photo_cache=cache, progress=photos_progress)
-                else:
-                    s = bake_chunk(plan, k, work, photo_cache=cache, progress=photos_progress, force=True)
-                break
+                results = dict(zip(group, chunk_stats_group(plan, group, work, photo_cache=cache,
+                                                             progress=photos_progress)))
             except (KeyboardInterrupt, SystemExit):
                 raise
-            except Exception as exc:        # noqa: BLE001 - reported, and the other chunks go on
-                if is_permanent(exc):       # a full disk, no permission, bad input: trying again cannot help
-                    raise permanent_error(exc, work / (BALANCE_DIR if phase == "stats" else CHUNK_DIR)) from exc
-                log.warning("chunk %s failed (try %d of %d): %s", chunk.label, attempt + 1, CHUNK_RETRIES + 1, exc,
+            except Exception as exc:        # noqa: BLE001 - each chunk alone next, with its retries
+                if is_permanent(exc):
+                    raise permanent_error(exc, work / BALANCE_DIR) from exc
+                log.warning("chunks %s measured in one bake failed: %s; chunk by chunk instead",
+                            ", ".join(plan.chunks[k - 1].label for k in group), exc,
                             exc_info=log.isEnabledFor(logging.DEBUG))
-                if attempt == CHUNK_RETRIES:
-                    summary.failed.append((chunk.name, f"{type(exc).__name__}: {exc}"))
-                    say(f"chunk {chunk.label}: failed after {CHUNK_RETRIES + 1} tries: {type(exc).__name__}: {exc}")
-                    s = None
-        done = base + len(plan.chunk_photos[k - 1])
-        if s is not None and phase == "stats":
-            _add_skipped(summary, s)
-        elif s is not None:
-            update_manifest(work, _record_chunk(s))
-            summary.baked.append(s["chunk"])
-            _add(summary, s)
-            say(f"chunk {chunk.label}: baked {s['facades']} facades from {s['photos']} photos in {s['seconds']:.1f} s")
-        progress("chunks" if phase == "bake" else "colour statistics", i + 1, len(stale), chunk.label)
+        for k in group:
+            if results is not None:
+                s = results[k]
+            elif len(group) > 1 and stats_are_current(plan, k, work):
+                s = None        # written by the group's bake before it failed
+            else:
+                s = _one_chunk(plan, k, work, cache, photos_progress, summary, say, phase)
+            chunk = plan.chunks[k - 1]
+            if s is not None and phase == "stats":
+                _add_skipped(summary, s)
+            elif s is not None:
+                update_manifest(work, _record_chunk(s))
+                summary.baked.append(s["chunk"])
+                _add(summary, s)
+                say(f"chunk {chunk.label}: baked {s['facades']} facades from {s['photos']} photos in {s['seconds']:.1f} s")
+            finished += 1
+            progress("chunks" if phase == "bake" else "colour statistics", finished, len(stale), chunk.label)
+        done = base + size
+
+
+def _one_chunk(plan: Plan, k: int, work: Path, cache: PhotoCache, photos_progress, summary: FarmSummary, say: Say,
+               phase: str) -> dict | None:
+    """One chunk's phase here, tried CHUNK_RETRIES more times when it fails (not for good): its
+    summary, or None once it failed every try (then in summary.failed)."""
+    chunk = plan.chunks[k - 1]
+    for attempt in range(CHUNK_RETRIES + 1):
+        try:
+            if phase == "stats":
+                return chunk_stats(plan, k, work, photo_cache=cache, progress=photos_progress)
+            return bake_chunk(plan, k, work, photo_cache=cache, progress=photos_progress, force=True)
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except Exception as exc:        # noqa: BLE001 - reported, and the other chunks go on
+            if is_permanent(exc):       # a full disk, no permission, bad input: trying again cannot help
+                raise permanent_error(exc, work / (BALANCE_DIR if phase == "stats" else CHUNK_DIR)) from exc
+            log.warning("chunk %s failed (try %d of %d): %s", chunk.label, attempt + 1, CHUNK_RETRIES + 1, exc,
+                        exc_info=log.isEnabledFor(logging.DEBUG))
+            if attempt == CHUNK_RETRIES:
+                summary.failed.append((chunk.name, f"{type(exc).__name__}: {exc}"))
+                say(f"chunk {chunk.label}: failed after {CHUNK_RETRIES + 1} tries: {type(exc).__name__}: {exc}")
+    return None
