@@ -44,9 +44,11 @@ CITY = SynthSpec(n_buildings=16, photos_per_direction=12, seed=1)
 
 
 def chunk_cost(cache: Path, counts: list[int], repeat: int) -> None:
-    """Wall time of the single run against --chunks N in one process (best of ``repeat``, runs
-    interleaved so that a busy machine's drift hits both), outputs compared byte for byte."""
+    """Wall and CPU time of the single run against --chunks N in one process (best of ``repeat``,
+    runs interleaved so that a busy machine's drift hits both), outputs compared byte for byte;
+    the 1-minute load average before and after (other processes on a shared machine)."""
     scene = cached_scene(cache / "city-16-48-seed1", CITY)
+    load0 = os.getloadavg()[0]
     runs = ["1"] + [str(n) for n in counts]
     best = {n: float("inf") for n in runs}
     cpu = {n: float("inf") for n in runs}
@@ -59,7 +61,8 @@ def chunk_cost(cache: Path, counts: list[int], repeat: int) -> None:
             cpu[n] = min(cpu[n], LAST_CPU[0])
     ref = sorted(p.name for p in (cache / "out-1").glob("atlas_*.png")) + ["model.obj", "model.glb"]
     print(f"{os.cpu_count()} CPUs; {CITY.n_buildings} buildings, {len(CITY.directions) * CITY.photos_per_direction} "
-          f"photos {CITY.width} x {CITY.height}; every pass on (colour balance solved over the city); best of {repeat}")
+          f"photos {CITY.width} x {CITY.height}; every pass on (colour balance solved over the city); best of {repeat}; "
+          f"load average {load0:.1f} before, {os.getloadavg()[0]:.1f} after")
     print("| chunks | wall (s) | x single | CPU (s) | x single | output |")
     print("|---|---|---|---|---|---|")
     for n in runs:

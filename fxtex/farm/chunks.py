@@ -417,7 +417,7 @@ def chunk_stats_group(plan: Plan, ks, work: str | Path, *, photo_cache=None, pro
         mine = np.zeros(len(facades), bool)
         mine[[chart_of[fid] for fid in chunk.facades]] = True
 
-        def count(charts) -> int:
+        def count(charts, mine=mine) -> int:      # how many of ``charts`` are this chunk's
             return int(mine[np.asarray(charts, np.int64)].sum()) if charts is not None and len(charts) else 0
 
         photos, skipped = [], []
