@@ -1,5 +1,5 @@
-// sRGB <-> linear RGB (IEC 61966-2-1), componentwise on [0, 1]: included by balance_apply.glsl and
-// blend_step.glsl (not a program of its own). Twin of fxtex/balance.py srgb_to_linear / linear_to_srgb.
+// sRGB <-> linear RGB (IEC 61966-2-1), componentwise on [0, 1]: included by blend_step.glsl (not a
+// program of its own). Twin of fxtex/balance.py srgb_to_linear / linear_to_srgb.
 vec3 srgb_to_linear(vec3 c) {
     return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
 }

@@ -9,13 +9,14 @@
 //              -1 = not usable.
 //      vote  : per piece ceil(n_samples / 32) x (h x w) uint, bit k % 32 of word k / 32 = sample k
 //              rejected by the vote.
-// Out: reject: same layout, the final rejections.
+// Out: vote  : overwritten in place with the final rejections (an invocation reads its texel's
+//              words before it writes them and touches no other texel's), so a tile the dispatch
+//              leaves out (consensus.py: no share near the limit within its reach) keeps the vote.
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(std430, binding = 0) readonly buffer Score { float score[]; };
-layout(std430, binding = 1) readonly buffer Vote { uint vote[]; };
-layout(std430, binding = 2) writeonly buffer Reject { uint reject[]; };
+layout(std430, binding = 1) buffer Vote { uint vote[]; };
 layout(std430, binding = 3) readonly buffer Pieces { ivec4 pieces[]; };
 layout(std430, binding = 4) readonly buffer Tiles { ivec4 tiles[]; };
 uniform int n_tiles;
@@ -64,7 +65,7 @@ void main() {
     bool elected = any_kept && !clean_kept;
     for (int j = 0; j < (n_samples + 31) / 32; ++j) {
         uint voted = vote[pb.y + j * texels + t];
-        reject[pb.y + j * texels + t] = fbits[j] | (elected ? 0u : voted);
+        vote[pb.y + j * texels + t] = fbits[j] | (elected ? 0u : voted);
     }
 }
 #endif

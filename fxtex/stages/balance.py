@@ -20,10 +20,12 @@ texels, re-weighted by Huber IRLS on the residuals (a facade where one photo's o
 occluder gets a bounded say); anchor: the sum of x over each connected group of photos is 0, so the
 scene keeps its overall exposure (a photo that overlaps nothing keeps gain 1).
 
-Apply (``apply_gains``; GPU pass shaders/balance_apply.glsl, numpy twin ``apply_gains_reference``):
-c' = srgb(g_i * linear(c)) per channel, rounded to 8 bits, clipped to 255; alpha unchanged. An
-8-bit input has 256 levels, so the GPU pass looks the result up in three 256-entry tables per
-photo (``transfer_tables``, float64) instead of evaluating the curves per texel.
+Apply (``apply_gains``, numpy twin ``apply_gains_reference``): c' = srgb(g_i * linear(c)) per
+channel, rounded to 8 bits, clipped to 255; alpha unchanged. An 8-bit input has 256 levels, so a
+photo's transfer is three 256-entry tables (``transfer_tables``, float64), applied as two
+65536-entry tables on the texel's 16-bit halves (``pair_tables``): two lookups per texel, in
+numpy (it was a GPU pass, shaders/balance_apply.glsl: on llvmpipe its upload, dispatch and
+read-back per sample cost 5x the lookups, for the same bytes).
 
 Chunked scenes. Statistics of several chunks concatenate (``OverlapStats.concatenate``); a render
 farm solves the gains once and passes them to every chunk's ``balance_samples(..., gains=gains)``."""
@@ -71,10 +73,6 @@ HUBER_K = 1.345
 HUBER_MIN_SIGMA = 0.01
 #: conjugate gradients stop at this residual relative to the right-hand side
 CG_TOLERANCE = 1e-12
-#: texels per compute dispatch of the apply pass (4 bytes each, processed in place)
-MAX_DISPATCH_TEXELS = 1 << 22
-#: texels per work group of the apply pass (shaders/balance_apply.glsl: 64 invocations x 4)
-_GROUP = 256
 
 
 @dataclass(frozen=True)
@@ -451,67 +449,44 @@ def apply_gains_reference(samples: Mapping[int, Sequence[FacadeSample]], gains: 
     return out
 
 
-def apply_gains(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]], gains: np.ndarray
-                ) -> dict[int, list[FacadeSample]]:
-    """Each sample's colours times its photo's gain in linear RGB, on the GPU (balance_apply.glsl,
-    driven by the photos' ``transfer_tables``).
+def pair_tables(tables: np.ndarray) -> np.ndarray:
+    """tables : (n, 3, 256) uint8 ``transfer_tables`` -> (n, 2, 65536) uint16: a photo's transfer on
+    the two 16-bit halves of an RGBA8 texel read as little-endian uint16, (r, g) -> (r', g') and
+    (b, alpha) -> (b', alpha): two lookups per texel instead of three, alpha carried through."""
+    t = np.asarray(tables, np.uint8).astype(np.uint16)
+    lo = np.arange(1 << 16, dtype=np.uint16) & np.uint16(255)
+    hi = np.arange(1 << 16, dtype=np.uint16) >> np.uint16(8)
+    out = np.empty((len(t), 2, 1 << 16), np.uint16)
+    out[:, 0] = t[:, 0][:, lo] | (t[:, 1][:, hi] << np.uint16(8))
+    out[:, 1] = t[:, 2][:, lo] | (hi << np.uint16(8))[None]
+    return out
 
-    samples : {facade id: [FacadeSample]}; gains : (n_photos, 3) float64, linear RGB.
-    Returns new samples (new rgba arrays; alpha, the STATUS_* codes, unchanged; other fields copied).
-    The samples of all photos go through in batches of at most MAX_DISPATCH_TEXELS texels (a larger
-    sample in slices), one dispatch each: every piece starts on a work group, which looks its
-    photo's tables up (all photos' tables are in one buffer)."""
+
+def apply_gains(gl: GLContext | None, samples: Mapping[int, Sequence[FacadeSample]], gains: np.ndarray
+                ) -> dict[int, list[FacadeSample]]:
+    """Each sample's colours times its photo's gain in linear RGB, by its photo's ``transfer_tables``.
+
+    samples : {facade id: [FacadeSample]}; gains : (n_photos, 3) float64, linear RGB; gl : unused
+    (the apply was a GPU pass; two table lookups per texel in numpy cost less than its upload,
+    dispatch and read-back on llvmpipe, with the same bytes). Returns new samples (new rgba arrays;
+    alpha, the STATUS_* codes, unchanged; other fields copied)."""
     g = _check_gains(gains, samples)
     out = {fid: list(group) for fid, group in samples.items()}
-    members = [(fid, k) for fid, group in samples.items() for k in range(len(group))]
-    if not members:
+    photos = sorted({s.photo for group in samples.values() for s in group})
+    if not photos:
         return out
-    tables = transfer_tables(g).astype(np.uint32)
-    flat = [np.ascontiguousarray(samples[fid][k].rgba).view(np.uint32).reshape(-1) for fid, k in members]
-    results = [np.empty_like(f) for f in flat]
-    # pieces (sample, first texel, end), each padded to whole work groups in the buffer
-    jobs = [(m, a, min(a + MAX_DISPATCH_TEXELS, len(f))) for m, f in enumerate(flat)
-            for a in range(0, len(f), MAX_DISPATCH_TEXELS)]
-    padded = [-(-(b - a) // _GROUP) * _GROUP for _, a, b in jobs]
-    batches, batch, total = [], [], 0  # [[(piece, offset in the buffer)]], whole pieces
-    for job, n in zip(jobs, padded):
-        if batch and total + n > MAX_DISPATCH_TEXELS:
-            batches.append((batch, total))
-            batch, total = [], 0
-        batch.append((job, total))
-        total += n
-    if batch:
-        batches.append((batch, total))
-    largest = max((t for _, t in batches), default=0)
-    if largest == 0:  # no texels at all
-        batches = []
-    prog = gl.program("balance_apply")
-    ctx = gl.ctx
-    with gl.buffers() as bufs:
-        # one buffer, processed in place and reused by every batch: a fresh large buffer costs
-        # its page faults
-        texels = bufs.new(reserve=4 * max(largest, _GROUP))
-        lut = bufs.new(tables.tobytes())
-        groups = bufs.new(reserve=4 * max(largest // _GROUP, 1))
-        texels.bind_to_storage_buffer(0)
-        lut.bind_to_storage_buffer(2)
-        groups.bind_to_storage_buffer(3)
-        for batch, total in batches:
-            # the photo of every work group (its pieces start on work groups)
-            photo_of_group = np.empty(total // _GROUP, np.uint32)
-            for (m, a, b), off in batch:
-                texels.write(flat[m][a:b], offset=4 * off)
-                photo_of_group[off // _GROUP:-(-(off + b - a) // _GROUP)] = samples[members[m][0]][members[m][1]].photo
-            groups.write(photo_of_group)
-            prog["count"].value = total
-            prog.run(total // _GROUP)  # 4 texels an invocation, 64 a group
-            ctx.memory_barrier()
-            for (m, a, b), off in batch:
-                texels.read_into(results[m][a:b], size=4 * (b - a), offset=4 * off)
-        gl.check("balance_apply")
-    for (fid, k), f in zip(members, results):
-        s = samples[fid][k]
-        out[fid][k] = replace(s, rgba=f.view(np.uint8).reshape(s.rgba.shape))
+    # the pair tables of the photos that have samples only (256 KiB each)
+    pairs = dict(zip(photos, pair_tables(transfer_tables(g[photos]))))
+    u16 = np.dtype("<u2")
+    for fid, group in samples.items():
+        for k, s in enumerate(group):
+            src = np.ascontiguousarray(s.rgba)
+            rgba = np.empty_like(src)
+            v, o = src.view(u16).reshape(-1, 2), rgba.view(u16).reshape(-1, 2)
+            table = pairs[s.photo]
+            o[:, 0] = table[0][v[:, 0]]
+            o[:, 1] = table[1][v[:, 1]]
+            out[fid][k] = replace(s, rgba=rgba)
     return out
 
 

@@ -31,7 +31,14 @@ SRGB_TO_XYZ = np.array([[0.4124564, 0.3575761, 0.1804375],
 
 def srgb_to_lab(rgb: np.ndarray) -> np.ndarray:
     """rgb : (..., 3) uint8 sRGB -> (..., 3) float64 CIELAB (L* 0..100), D65 white."""
-    lin = srgb_to_linear64(np.asarray(rgb, np.float64) / 255.0)
+    return _linear_to_lab(srgb_to_linear64(np.asarray(rgb, np.float64) / 255.0))
+
+
+#: srgb_to_lab's linear value of each 8-bit level (the same elementwise float64 decoding, looked up)
+_LINEAR8 = srgb_to_linear64(np.arange(256) / 255.0)
+
+
+def _linear_to_lab(lin: np.ndarray) -> np.ndarray:
     t = (lin @ SRGB_TO_XYZ.T) / LAB_WHITE_D65
     d = 6.0 / 29.0
     f = np.where(t > d ** 3, np.cbrt(t), t / (3 * d * d) + 4.0 / 29.0)
@@ -39,33 +46,40 @@ def srgb_to_lab(rgb: np.ndarray) -> np.ndarray:
 
 
 def _lab_bins_exact(rgb: np.ndarray) -> np.ndarray:
-    q = np.floor(srgb_to_lab(rgb) / OCCLUDER_BIN_DELTA_E).astype(np.int64)
+    q = np.floor(_linear_to_lab(_LINEAR8[np.asarray(rgb, np.uint8)]) / OCCLUDER_BIN_DELTA_E).astype(np.int64)
     li = np.clip(q[:, 0], 0, _L_BINS - 1)
     ai = np.clip(q[:, 1] + _AB_BINS // 2, 0, _AB_BINS - 1)
     bi = np.clip(q[:, 2] + _AB_BINS // 2, 0, _AB_BINS - 1)
     return (li * _AB_BINS + ai) * _AB_BINS + bi
 
 
-#: bin of every 24-bit sRGB colour met so far (-1: not yet), filled as colours come: a lookup
-#: instead of a CIELAB conversion per sample (32 MiB; concurrent fills write the same values)
+#: bin of every 24-bit sRGB colour met so far (-1: not yet), at the colour's packed key r + 256 g +
+#: 65536 b (an RGBA8 texel read as a little-endian uint32, alpha masked off), filled as colours
+#: come: a lookup instead of a CIELAB conversion per sample (32 MiB; concurrent fills write the same values)
 _BIN_LUT: np.ndarray | None = None
+
+
+def packed_bins(key: np.ndarray) -> np.ndarray:
+    """key : uint32 array of packed colours (r + 256 g + 65536 b; bits 24-31, an RGBA8 texel's
+    alpha, are ignored) -> same shape int16, each colour's ``lab_bins`` index."""
+    global _BIN_LUT
+    if _BIN_LUT is None:
+        _BIN_LUT = np.full(1 << 24, -1, np.int16)
+    key = np.bitwise_and(key, np.uint32(0xFFFFFF), dtype=np.uint32)
+    got = _BIN_LUT[key]
+    if got.size and got.min() < 0:
+        new = np.unique(key[got < 0])
+        _BIN_LUT[new] = _lab_bins_exact(np.stack([new & 255, (new >> 8) & 255, new >> 16], axis=1).astype(np.uint8))
+        got = _BIN_LUT[key]
+    return got
 
 
 def lab_bins(rgb: np.ndarray) -> np.ndarray:
     """rgb : (n, 3) uint8 sRGB -> (n,) int64 index of each colour's CIELAB bin (OCCLUDER_BIN_DELTA_E
     on a side; L* outer index, then a*, then b*; values beyond the range in the last bins)."""
-    global _BIN_LUT
     rgb = np.asarray(rgb, np.uint8).reshape(-1, 3)
-    if _BIN_LUT is None:
-        _BIN_LUT = np.full(1 << 24, -1, np.int16)
-    key = (rgb[:, 0].astype(np.int32) << 16) | (rgb[:, 1].astype(np.int32) << 8) | rgb[:, 2]
-    got = _BIN_LUT[key]
-    miss = got < 0
-    if miss.any():
-        new = np.unique(key[miss])
-        _BIN_LUT[new] = _lab_bins_exact(np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1).astype(np.uint8))
-        got = _BIN_LUT[key]
-    return got.astype(np.int64)
+    key = rgb[:, 0].astype(np.uint32) | (rgb[:, 1].astype(np.uint32) << 8) | (rgb[:, 2].astype(np.uint32) << 16)
+    return packed_bins(key).astype(np.int64)
 
 
 def _bin_neighbourhood_sum(hist: np.ndarray) -> np.ndarray:
@@ -97,6 +111,13 @@ def sample_bins(rgba: np.ndarray, usable: np.ndarray) -> np.ndarray:
     bins = np.full(usable.shape, -1, np.int64)
     bins[usable] = lab_bins(rgba[..., :3][usable])
     return bins
+
+
+def texel_bins(rgba: np.ndarray) -> np.ndarray:
+    """rgba : (..., 4) uint8 -> (...) int16 ``lab_bins`` of every texel's colour, usable or not (no
+    mask to gather by: the RGBA8 texels read as uint32 keys of ``packed_bins``)."""
+    rgba = np.ascontiguousarray(rgba, np.uint8)
+    return packed_bins(rgba.view("<u4")[..., 0])
 
 
 def vote_histograms(bins: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray,

@@ -67,7 +67,7 @@ import numpy as np
 
 from ..gl.context import GLContext
 from .balance import srgb_to_linear64
-from .cielab import N_LAB_BINS, OCCLUDER_BASE_FACTOR, occluder_share_table, sample_bins, srgb_to_lab, vote_histograms
+from .cielab import N_LAB_BINS, OCCLUDER_BASE_FACTOR, occluder_share_table, sample_bins, srgb_to_lab, texel_bins
 from .mosaic import FacadeSample
 from .resample import STATUS_REJECTED, STATUS_USABLE
 
@@ -212,25 +212,52 @@ def _pack_bits(flags: np.ndarray) -> np.ndarray:
     return out
 
 
-def occluder_gpu(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float]],
-                 radius: int = NEIGHBOURHOOD_RADIUS) -> dict[int, np.ndarray]:
-    """Steps 7-8 (``occluder_reference``) for many facades in a few dispatches
-    (shaders/consensus_occluder.glsl; pieces and bands as the vote's).
+def _unpack_bits(words: np.ndarray, k: int) -> np.ndarray:
+    """(ceil(k / 32), h, w) uint32 -> (k, h, w) bool, the inverse of ``_pack_bits``."""
+    nw, h, w = words.shape
+    b = np.ascontiguousarray(words, "<u4").view(np.uint8).reshape(nw, h, w, 4)
+    out = np.empty((k, h, w), np.uint8)
+    for j in range(k):  # sample j: bit j % 8 of byte (j % 32) / 8 of word j / 32
+        np.bitwise_and(b[j >> 5, :, :, (j & 31) >> 3] >> np.uint8(j & 7), np.uint8(1), out=out[j])
+    return out.view(bool)
 
-    inputs : {key: (score, vote, limit)}: score (k, h, w) float, the occluder share of each usable
-    sample's colour (``occluder_share_table`` at its bin), negative where not usable; vote (k, h, w)
-    bool, the vote's rejections; limit: the share above which a sample is foreign. Returns {key:
-    (k, h, w) bool final rejections} (see OCCLUDER_GPU_TOLERANCE)."""
+
+def _dilate(flags: np.ndarray, radius: int) -> np.ndarray:
+    """(h, w) bool: True within ``radius`` texels (Chebyshev) of a True texel."""
+    out = flags.copy()
+    for _ in range(radius):
+        rows = out.copy()
+        rows[1:] |= out[:-1]
+        rows[:-1] |= out[1:]
+        out = rows.copy()
+        out[:, 1:] |= rows[:, :-1]
+        out[:, :-1] |= rows[:, 1:]
+    return out
+
+
+def _tiles(i: int, h: int, w: int, active: np.ndarray | None = None) -> np.ndarray:
+    """(n, 4) the _GROUP x _GROUP tiles (piece i, x0, y0, 0) of an h x w piece, row-major; only those
+    holding an ``active`` texel ((h, w) bool) when given."""
+    ty, tx = np.mgrid[0:-(-h // _GROUP), 0:-(-w // _GROUP)]
+    if active is not None:
+        pad = np.zeros((ty.shape[0] * _GROUP, tx.shape[1] * _GROUP), bool)
+        pad[:h, :w] = active
+        keep = pad.reshape(ty.shape[0], _GROUP, tx.shape[1], _GROUP).any(axis=(1, 3))
+        ty, tx = ty[keep], tx[keep]
+    return np.stack([np.full(tx.size, i), tx.ravel() * _GROUP, ty.ravel() * _GROUP, np.zeros(tx.size, int)], 1)
+
+
+def _occluder_words(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float, np.ndarray | None]],
+                    radius: int) -> dict[int, np.ndarray]:
+    """Steps 7-8 on the GPU. inputs : {key: (score, vote, limit, active)}: score (k, h, w) float32
+    as ``occluder_gpu``'s, vote (ceil(k / 32), h, w) uint32 the vote's rejections as bits
+    (``_pack_bits``), active (h, w) bool or None: the texels the pass may change (elsewhere the
+    vote stands: the shader runs only on the tiles holding one). Returns {key: the final rejections
+    as bits}, in the vote's layout."""
     pieces: list[_Piece] = []
-    out: dict = {}
-    for key, (score, vote, limit) in inputs.items():
-        k, h, w = score.shape
-        # no share above the limit: no mean above it, nothing foreign, the vote stands (exact)
-        if not (score > limit).any():
-            out[key] = np.array(vote, bool, copy=True)
-            continue
-        out[key] = np.zeros(score.shape, bool)
-        pieces += _facade_pieces(key, k, h, w, radius)
+    for key, (score, vote, limit, active) in inputs.items():
+        pieces += _facade_pieces(key, score.shape[0], score.shape[1], score.shape[2], radius)
+    out = {key: np.array(vote, np.uint32, copy=True) for key, (_, vote, _, _) in inputs.items()}
     if not pieces:
         return out
     buffers = _Buffers(gl)
@@ -240,40 +267,63 @@ def occluder_gpu(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarra
             s_off = np.concatenate([[0], np.cumsum([p.k * n for p, n in zip(batch, texels)])]).astype(np.int64)
             r_off = np.concatenate([[0], np.cumsum([-(-p.k // 32) * n for p, n in zip(batch, texels)])]).astype(np.int64)
             scores = np.empty(int(s_off[-1]), np.float32)
-            votes = np.empty(int(r_off[-1]), np.uint32)
+            votes = np.empty(max(int(r_off[-1]), 1), np.uint32)
             table = np.zeros((len(batch), 2, 4), np.int32)
             tiles = []
             for i, p in enumerate(batch):
-                score, vote, limit = inputs[p.key]
+                score, vote, limit, active = inputs[p.key]
                 h = p.a1 - p.a0
                 scores[s_off[i]:s_off[i + 1]] = score[:, p.a0:p.a1].ravel()
-                votes[r_off[i]:r_off[i + 1]] = _pack_bits(vote[:, p.a0:p.a1]).ravel()
+                votes[r_off[i]:r_off[i + 1]] = vote[:, p.a0:p.a1].ravel()
                 table[i] = [[s_off[i], 0, p.w, h], [p.k, r_off[i], np.float32(limit).view(np.int32), 0]]
-                ty, tx = np.mgrid[0:-(-h // _GROUP), 0:-(-p.w // _GROUP)]
-                tiles.append(np.stack([np.full(tx.size, i), tx.ravel() * _GROUP, ty.ravel() * _GROUP,
-                                       np.zeros(tx.size, int)], 1))
+                tiles.append(_tiles(i, h, p.w, None if active is None else active[p.a0:p.a1]))
             tiles = np.concatenate(tiles).astype(np.int32)
-            gx = min(len(tiles), 1 << 15)
-            for binding, (role, data) in enumerate((("score", scores), ("vote", votes), ("reject", None),
-                                                    ("pieces", table), ("tiles", tiles))):
-                b = buffers.get(role, 4 * len(votes) if data is None else data.nbytes)
-                if data is not None:
+            if len(tiles):
+                gx = min(len(tiles), 1 << 15)
+                # the vote's bits go in and come out changed where the pass ran (in place: an
+                # invocation reads its texel's words before it writes them); the tiles it skips keep them
+                for binding, role, data in ((0, "score", scores), (1, "vote", votes), (3, "pieces", table),
+                                            (4, "tiles", tiles)):
+                    b = buffers.get(role, data.nbytes)
                     b.write(data)
-                b.bind_to_storage_buffer(binding)
-            prog = gl.program("consensus_occluder", MAX_WORDS=-(-batch[0].variant // 32))
-            prog["n_tiles"].value = len(tiles)
-            prog["radius"].value = int(radius)
-            prog.run(gx, -(-len(tiles) // gx))
-            gl.ctx.memory_barrier()
-            bits = np.frombuffer(buffers.bufs["reject"].read(size=4 * len(votes)), np.uint32)
+                    b.bind_to_storage_buffer(binding)
+                prog = gl.program("consensus_occluder", MAX_WORDS=-(-batch[0].variant // 32))
+                prog["n_tiles"].value = len(tiles)
+                prog["radius"].value = int(radius)
+                prog.run(gx, -(-len(tiles) // gx))
+                gl.ctx.memory_barrier()
+                bits = np.frombuffer(buffers.bufs["vote"].read(size=int(r_off[-1]) * 4), np.uint32)
+            else:
+                bits = votes
             for i, p in enumerate(batch):
-                h, kk = p.a1 - p.a0, np.arange(p.k)
-                wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, h, p.w)
-                rej = ((wd[kk // 32] >> (kk % 32).astype(np.uint32)[:, None, None]) & 1) != 0
-                out[p.key][:, p.y0:p.y1] = rej[:, p.y0 - p.a0:p.y1 - p.a0]
+                wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, p.a1 - p.a0, p.w)
+                out[p.key][:, p.y0:p.y1] = wd[:, p.y0 - p.a0:p.y1 - p.a0]
         gl.check("consensus occluders")
     finally:
         buffers.release()
+    return out
+
+
+def occluder_gpu(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float]],
+                 radius: int = NEIGHBOURHOOD_RADIUS) -> dict[int, np.ndarray]:
+    """Steps 7-8 (``occluder_reference``) for many facades in a few dispatches
+    (shaders/consensus_occluder.glsl; pieces and bands as the vote's).
+
+    inputs : {key: (score, vote, limit)}: score (k, h, w) float, the occluder share of each usable
+    sample's colour (``occluder_share_table`` at its bin), negative where not usable; vote (k, h, w)
+    bool, the vote's rejections; limit: the share above which a sample is foreign. Returns {key:
+    (k, h, w) bool final rejections} (see OCCLUDER_GPU_TOLERANCE)."""
+    out: dict = {}
+    todo = {}
+    for key, (score, vote, limit) in inputs.items():
+        # no share above the limit: no mean above it, nothing foreign, the vote stands (exact)
+        if not (score > limit).any():
+            out[key] = np.array(vote, bool, copy=True)
+            continue
+        score = np.asarray(score, np.float32)
+        todo[key] = (score, _pack_bits(np.asarray(vote, bool)), limit, None)
+    for key, words in _occluder_words(gl, todo, radius).items():
+        out[key] = _unpack_bits(words, inputs[key][0].shape[0]).copy()
     return out
 
 
@@ -389,8 +439,8 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
                masks: Mapping[int, np.ndarray], min_photos: int, max_delta_e: float, radius: int,
                diagnostics: bool) -> list[Consensus | np.ndarray]:
     """Both passes over a batch of pieces of one shader variant, two dispatches in all; per piece
-    the whole Consensus if ``diagnostics``, else only the (k, h, w) bool rejections (the one result
-    the bake needs, read back as bits). The samples are stacked straight into the upload array."""
+    the whole Consensus if ``diagnostics``, else only the rejections (the one result the bake
+    needs) as the (ceil(k / 32), h, w) uint32 bits the GPU wrote (``_pack_bits``' layout). The samples are stacked straight into the upload array."""
     ks = [p.k for p in pieces]
     texels = [p.texels for p in pieces]
     s_off = np.concatenate([[0], np.cumsum([k * n for k, n in zip(ks, texels)])]).astype(np.int64)
@@ -458,10 +508,10 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
         k, h, w = p.k, p.a1 - p.a0, p.w
         kk = np.arange(k)
         wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, h, w)
-        rej = ((wd[kk // 32] >> (kk % 32).astype(np.uint32)[:, None, None]) & 1) != 0
         if not diagnostics:
-            out.append(rej)
+            out.append(wd)
             continue
+        rej = ((wd[kk // 32] >> (kk % 32).astype(np.uint32)[:, None, None]) & 1) != 0
         med = med_all[t_off[i]:t_off[i + 1]].reshape(h, w, 4)
         de = de_all[s_off[i]:s_off[i + 1]].reshape(k, h, w).astype(np.float64)
         sm = sm_all[s_off[i]:s_off[i + 1]].reshape(k, h, w).astype(np.float64)
@@ -515,6 +565,32 @@ def consensus_gpu(gl: GLContext, rgba: np.ndarray, mask: np.ndarray, min_photos:
         return out
     finally:
         buffers.release()
+
+
+#: classes of a sample in step 6's histograms (``_vote_counts``)
+_NOT_USABLE, _UNDECIDED, _KEPT, _REJECTED = range(4)
+#: the tiles the occluder pass runs on: those within reach of a usable sample whose share exceeds
+#: the limit less this relative margin (a float32 mean of shares at or below that cannot exceed it)
+_NEAR_LIMIT = 1e-4
+
+
+def _vote_counts(bins: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray, min_photos: int) -> np.ndarray:
+    """(4, N_LAB_BINS) int64 counts of one facade's samples per class and colour bin (step 6; the
+    twin of ``cielab.vote_histograms``, whose (rejected, kept) are rows _REJECTED and _KEPT): a
+    sample is _REJECTED where usable and rejected by the vote, else _KEPT where usable at a texel
+    of >= min_photos usable samples, else _UNDECIDED where usable, else _NOT_USABLE.
+
+    bins : (k, h, w) int16 ``texel_bins``; usable, vote_reject : (k, h, w) bool."""
+    k = len(usable)
+    decided = usable.sum(axis=0, dtype=np.uint8 if k < 256 else np.int64) >= min_photos
+    rej = usable & vote_reject
+    mid = decided[None] | rej
+    mid &= usable
+    cls = usable.view(np.uint8) + mid.view(np.uint8)
+    cls += rej.view(np.uint8)
+    code = cls * np.uint16(N_LAB_BINS)          # < 4 N_LAB_BINS = 35152: uint16
+    code += bins.view(np.uint16)                # bins >= 0
+    return np.bincount(code.ravel(), minlength=4 * N_LAB_BINS).reshape(4, N_LAB_BINS)
 
 
 def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
@@ -580,38 +656,48 @@ def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
             mask = fmasks.setdefault(fid, _check_group(group, masks[fid]))
             if mask.size:
                 stacks[fid] = np.stack([s.rgba for s in group])
-                rejects[fid] = np.zeros(stacks[fid].shape[:3], bool)
+                rejects[fid] = np.zeros((-(-len(group) // 32),) + mask.shape, np.uint32)
         pool_of = (lambda f: f) if pools is None else (lambda f: pools[f])
+        # step 6: per facade one bincount of (class, bin) codes; the pools' histograms are sums
         hists: dict = {}
-        bins = {}
+        seen = {}
         for fid, stack in stacks.items():
             usable = (stack[..., 3] == STATUS_USABLE) & fmasks[fid][None]
-            bins[fid] = sample_bins(stack, usable)
-            o, w = vote_histograms(bins[fid], usable, rejects[fid], min_photos)
-            acc = hists.setdefault(pool_of(fid), [np.zeros(N_LAB_BINS, np.int64), np.zeros(N_LAB_BINS, np.int64)])
-            acc[0] += o
-            acc[1] += w
+            counts = _vote_counts(texel_bins(stack), usable, _unpack_bits(rejects[fid], len(stack)), min_photos)
+            acc = hists.setdefault(pool_of(fid), np.zeros((2, N_LAB_BINS), np.int64))
+            acc[0] += counts[_REJECTED]
+            acc[1] += counts[_KEPT]
+            seen[fid] = counts[_UNDECIDED:].any(axis=0)     # the colours of its usable samples
         shares = {key: occluder_share_table(o, w) for key, (o, w) in hists.items()}
         limits = {key: max(share_max, OCCLUDER_BASE_FACTOR * o.sum() / max(o.sum() + w.sum(), 1))
                   for key, (o, w) in hists.items()}
-        # steps 7-8 on the GPU; the final rejections replace the vote's (those the occluder won
-        # are not applied)
+        # steps 7-8 on the GPU for the facades where a usable sample's colour has a share above the
+        # limit (elsewhere no 3 x 3 mean exceeds it: nothing is foreign and the vote stands, exact),
+        # and there only on the tiles within reach of a share near the limit (the others keep the
+        # vote: their means cannot exceed it); the final rejections replace the vote's
         inputs = {}
         for fid, stack in stacks.items():
-            b = bins.pop(fid)
-            score = np.where(b >= 0, shares[pool_of(fid)][np.maximum(b, 0)], -1.0).astype(np.float32)
-            inputs[fid] = (score, rejects[fid] & (b >= 0), limits[pool_of(fid)])
-        rejects = occluder_gpu(gl, inputs)
+            share = shares[pool_of(fid)].astype(np.float32)   # the score the shader compares, float32
+            limit = limits[pool_of(fid)]
+            if not (share[seen[fid]] > limit).any():
+                continue
+            usable = (stack[..., 3] == STATUS_USABLE) & fmasks[fid][None]
+            idx = np.where(usable, texel_bins(stack), np.int16(N_LAB_BINS))   # N_LAB_BINS: not usable
+            score = np.append(share, np.float32(-1.0))[idx]
+            near = np.append(share > np.float32(limit) * np.float32(1 - _NEAR_LIMIT), False)[idx].any(axis=0)
+            inputs[fid] = (score, rejects[fid], limit, _dilate(near, NEIGHBOURHOOD_RADIUS))
+        rejects.update(_occluder_words(gl, inputs, NEIGHBOURHOOD_RADIUS))
     rejected = considered = 0
     for fid, stack in stacks.items():
-        reject, mask = rejects[fid], fmasks[fid]
+        mask = fmasks[fid]
+        reject = _unpack_bits(rejects[fid], len(stack))
         alpha = stack[..., 3]
-        alpha[reject] = STATUS_REJECTED
-        n_mask = int(mask.sum())
-        usable = ((alpha == STATUS_USABLE) & mask).sum(axis=(1, 2))
-        out[fid] = [replace(s, rgba=rgba, coverage=int(u) / n_mask if n_mask else 0.0)
+        np.copyto(alpha, STATUS_REJECTED, where=reject)
+        n_mask = int(np.count_nonzero(mask))
+        usable = ((alpha == STATUS_USABLE) & mask).reshape(len(stack), -1)
+        out[fid] = [replace(s, rgba=rgba, coverage=np.count_nonzero(u) / n_mask if n_mask else 0.0)
                     for s, rgba, u in zip(samples[fid], stack, usable)]
-        rejected += int(reject.sum())
+        rejected += int(np.count_nonzero(reject))
         considered += int(reject.size)
     log.info("consensus: %d of %d sample texels rejected", rejected, considered)
     return {fid: out[fid] for fid in sorted(out)}
