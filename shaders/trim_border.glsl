@@ -5,9 +5,11 @@
 // vec4 loads) and removed are per list entry t (compact: a canvas is mostly not examined), index
 // maps a texel to its t.
 //   PASS 0  row, outward direction and profiles v_0 .. v_S       -> prof, state, index
-//   PASS 1  window statistics of the row pairs -> stable or not  -> removed (2 = stable, 0 = not)
-//   PASS 2  (once per row k = 1 .. B-1, over that row's texels) unstable texels next to the
-//           occluded area (k = 1) or to a removed texel of row k - 1 are removed -> removed (1)
+//   PASS 1  (once per row k = 1 .. B-1, over that row's texels) the texels that can be removed:
+//           all of row 1 (next to the occluded area), in a row k > 1 those with an 8-neighbour
+//           of row k - 1 that was removed; only for them the window statistics of the row pairs
+//           -> stable or not -> removed (2 = stable, 1 = removed, 0 = cannot be removed): the
+//           costly windows follow the removal front outward, not the whole band
 // STABLE_ROWS (S, 1 .. 6) is a compile-time define. state is 0 (not examined: trim.py clears it)
 // unless PASS 0 set it to row | DEFINED | label << 9 (row >= 1, label < 2^22): one load and one
 // compare tell a neighbour's tile, row and definedness at once; index is read only where state
@@ -46,7 +48,6 @@ uniform float max_step;    // trim_max_step, luminance
 uniform float flat_var;    // trim_flat_std^2
 uniform float noise_var;   // NOISE_FLOOR^2
 uniform int min_pairs;     // MIN_PAIRS
-#elif PASS == 2
 uniform int row;           // k, 1 .. B-1
 #endif
 
@@ -112,6 +113,20 @@ void main() {
     int s = state[i];
     removed[t] = 0;
     if (s == 0) return;
+    if (row > 1) {
+        // an 8-neighbour of the same tile in row k - 1 that was removed (the previous dispatch)
+        int prev = (s & ~(DEFINED | 255)) | (row - 1);
+        bool next_to_removed = false;
+        for (int dy = -1; dy <= 1 && !next_to_removed; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+                ivec2 q = p + ivec2(dx, dy);
+                if ((dx == 0 && dy == 0) || !in_canvas(q)) continue;
+                int j = q.y * size.x + q.x;
+                if ((state[j] & ~DEFINED) == prev && removed[index[j]] == 1) { next_to_removed = true; break; }
+            }
+        }
+        if (!next_to_removed) return;
+    }
     // the window: texels of row k with defined profiles, |q - p|_inf <= radius, i.e. those whose
     // state is exactly `want` (same tile, row, DEFINED), tested 4 texels a load; two passes (means,
     // then centred sums) keep float32 variances accurate. The hits of each window row are noted
@@ -144,7 +159,7 @@ void main() {
             if (NV > 4) mean_b += prof4[tq + 1];
         }
     }
-    if (n < min_pairs) return;
+    if (n < min_pairs) { removed[t] = 1; return; }   // cannot be judged: not stable
     mean_a /= float(n);
     mean_b /= float(n);
     vec4 var_a = vec4(0.0), var_b = vec4(0.0), cov_a = vec4(0.0), cov_b = vec4(0.0);   // cov_j: of v_j and v_j+1
@@ -171,22 +186,7 @@ void main() {
         bool flat_pair = va < flat_var && vb < flat_var;
         stable = stable && abs(mean[j] - mean[j + 1]) < max_step && (flat_pair || r >= min_ncc);
     }
-    removed[t] = stable ? 2 : 0;
-#else
-    int s = state[i];
-    if (s == 0 || (s & 255) != row || removed[t] == 2) return;
-    // an 8-neighbour of the same tile in row k - 1 that was removed (row 1: the occluded area)
-    int prev = (s & ~(DEFINED | 255)) | (row - 1);
-    bool next_to_removed = row == 1;
-    for (int dy = -1; dy <= 1 && !next_to_removed; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-            ivec2 q = p + ivec2(dx, dy);
-            if ((dx == 0 && dy == 0) || !in_canvas(q)) continue;
-            int j = q.y * size.x + q.x;
-            if ((state[j] & ~DEFINED) == prev && removed[index[j]] == 1) { next_to_removed = true; break; }
-        }
-    }
-    if (next_to_removed) removed[t] = 1;
+    removed[t] = stable ? 2 : 1;
 #endif
 }
 #endif

@@ -77,14 +77,8 @@ def encode(photo: np.ndarray, incidence_deg: np.ndarray, gsd_m: np.ndarray, reas
         raise ValueError(f"photo index {int(photo.max())}: the quality layer holds at most 65534 photos")
     out = np.zeros(photo.shape + (4,), np.uint16)
     out[..., 0] = np.where(photo >= 0, photo + 1, 0)
-    inc = np.asarray(incidence_deg, np.float64)
-    ok = np.isfinite(inc)
-    out[..., 1] = np.where(ok, np.clip(np.rint(np.where(ok, inc, 0) / INCIDENCE_UNIT_DEG), 0, 65534), NO_INCIDENCE)
-    g = np.asarray(gsd_m, np.float64)
-    ok = np.isfinite(g) & (g > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        code = np.rint(GSD_STEPS_PER_OCTAVE * np.log2(np.where(ok, g, 1.0) / GSD_REFERENCE_M)) + GSD_ZERO
-    out[..., 2] = np.where(ok, np.clip(code, 1, 65535), NO_GSD)
+    out[..., 1] = _incidence_code(np.asarray(incidence_deg, np.float64))
+    out[..., 2] = _gsd_code(np.asarray(gsd_m, np.float64))
     out[..., 3] = np.asarray(reason, np.uint16) + 256 * np.asarray(content, np.uint16)
     return out
 
@@ -105,23 +99,128 @@ def facade_quality(facade: Facade, tex: FacadeTexture, photos: Sequence) -> np.n
     """(h, w, 4) uint16 quality texels of one baked facade: per texel its source photo (tex.source),
     that photo's incidence and GSD at the texel centre, tex.reason and tex.content (from
     holes.deliver; without them: seen / outside and photo content). photos : the scene's photos."""
-    seen = tex.source != NO_PHOTO
-    inc = np.full(tex.source.shape, np.nan)
-    gsd = np.full(tex.source.shape, np.nan)
-    if seen.any():
-        pts = facade.texel_centres()[seen]
-        src = tex.source[seen]
-        inc_s, gsd_s = np.full(len(src), np.nan), np.full(len(src), np.nan)
-        for p in np.unique(src).tolist():       # per photo (a handful per facade), vectorised over its texels
-            sel = src == p
-            cam = photos[p].camera
-            inc_s[sel] = incidence_angle(pts[sel], facade.normal, cam.exterior.position)
-            gsd_s[sel] = ground_sampling_distance(pts[sel], cam, normals=facade.normal)
-        inc[seen], gsd[seen] = inc_s, gsd_s
-    reason = tex.reason if tex.reason is not None else np.where(
-        seen, REASON_SEEN, REASON_OUTSIDE).astype(np.uint8)
-    content = tex.content if tex.content is not None else np.full(seen.shape, CONTENT_PHOTO, np.uint8)
-    return encode(tex.source, inc, gsd, reason, content)
+    return facades_quality([facade], [tex], photos)[0]
+
+
+#: seen texels per batch of facades in ``facades_quality`` (bounds its temporaries: about 150
+#: bytes a texel; a larger facade is a batch of its own)
+BATCH_TEXELS = 1 << 19
+
+
+def facades_quality(facades: Sequence[Facade], textures: Sequence[FacadeTexture], photos: Sequence) -> list[np.ndarray]:
+    """``facade_quality`` of many facades at once: the seen texels of a batch of facades (about
+    BATCH_TEXELS) go through the camera geometry together, a few array operations per batch
+    rather than a handful of calls per facade and photo. Every operation is elementwise per texel
+    (no matrix product, whose rounding can depend on the batch), so a facade's layer does not
+    depend on the facades batched with it. Incidence and GSD as fxtex.camera.incidence_angle /
+    ground_sampling_distance (with the facade normal) give them, up to the last bits of a float64
+    (the range is taken from the world vector, which the camera rotation keeps, the depth along
+    the camera's viewing axis): far below the layer's 0.01 degree and 0.034 % steps."""
+    cams = _CameraTable(photos)
+    out: list[np.ndarray | None] = [None] * len(textures)
+    batch, size = [], 0
+    for k, tex in enumerate(textures):
+        seen = np.flatnonzero(tex.source.reshape(-1) != NO_PHOTO)
+        batch.append((k, seen))
+        size += seen.size
+        if size >= BATCH_TEXELS:
+            _quality_batch(facades, textures, batch, cams, out)
+            batch, size = [], 0
+    if batch:
+        _quality_batch(facades, textures, batch, cams, out)
+    return out  # type: ignore[return-value]
+
+
+class _CameraTable:
+    """Per photo index: perspective centre, viewing axis (the CV frame's +z, world) and focal
+    length, filled as photos are first used."""
+
+    def __init__(self, photos: Sequence):
+        self.photos = photos
+        n = len(photos)
+        self.known = np.zeros(n, bool)
+        self.position = np.zeros((3, n))
+        self.axis = np.zeros((3, n))
+        self.focal = np.ones(n)
+
+    def use(self, src: np.ndarray) -> None:
+        if src.size and src.max() >= 65535:
+            raise ValueError(f"photo index {int(src.max())}: the quality layer holds at most 65534 photos")
+        used = np.bincount(src, minlength=len(self.photos)) > 0
+        for p in np.flatnonzero(used & ~self.known).tolist():
+            cam = self.photos[p].camera
+            self.position[:, p] = cam.exterior.position
+            self.axis[:, p] = cam.exterior.rotation_cv[2]
+            self.focal[p] = cam.calibration.f
+            self.known[p] = True
+
+
+def _quality_batch(facades, textures, batch, cams: _CameraTable, out: list) -> None:
+    """The quality layers of the facades ``batch`` ((index, seen texels (flat)) pairs) into out."""
+    n = sum(seen.size for _, seen in batch)
+    pts = np.empty((3, n))           # component-major: every operation below runs on contiguous rows
+    normal = np.empty((3, n))
+    src = np.empty(n, np.int64)
+    at = 0
+    for k, seen in batch:
+        f, tex = facades[k], textures[k]
+        # the centres of the seen texels, as Facade.texel_centres computes them (the same float
+        # operations: origin + column term, then + row term), from per-column and per-row terms
+        w, h = f.size
+        rows = seen // w
+        cols = seen - rows * w
+        cterm = (np.arange(w, dtype=np.float64) + 0.5) * f.texel_size
+        rterm = (h - np.arange(h, dtype=np.float64) - 0.5) * f.texel_size
+        unit = np.asarray(f.normal, np.float64) / np.linalg.norm(f.normal)
+        sl = slice(at, at + seen.size)
+        for j in range(3):
+            pts[j, sl] = (f.origin[j] + cterm * f.u_axis[j])[cols] + (rterm * f.v_axis[j])[rows]
+            normal[j, sl] = unit[j]
+        src[sl] = tex.source.reshape(-1)[seen]
+        at += seen.size
+    cams.use(src)
+    to_cam = np.empty((3, n))       # metres, texel to perspective centre
+    axis = np.empty((3, n))
+    for j in range(3):
+        np.subtract(np.take(cams.position[j], src), pts[j], out=to_cam[j])
+        np.take(cams.axis[j], src, out=axis[j])
+    rng = np.sqrt(np.einsum("ij,ij->j", to_cam, to_cam))
+    cos = np.einsum("ij,ij->j", to_cam, normal) / rng
+    inc = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    z = -np.einsum("ij,ij->j", to_cam, axis)                 # depth along the viewing axis
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        gsd = np.where((z > 0) & (inc < 90.0), rng / np.take(cams.focal, src) / np.cos(np.radians(inc)), np.nan)
+    g_code, b_code = _incidence_code(inc), _gsd_code(gsd)
+    at = 0
+    for k, seen in batch:
+        tex = textures[k]
+        source = tex.source
+        q = np.zeros(source.shape + (4,), np.uint16)
+        q[..., 0] = np.where(source >= 0, source + 1, 0)
+        q[..., 1] = NO_INCIDENCE
+        flat = q.reshape(-1, 4)         # a view: q is contiguous
+        flat[seen, 1] = g_code[at:at + seen.size]
+        flat[seen, 2] = b_code[at:at + seen.size]
+        has = source != NO_PHOTO
+        reason = tex.reason if tex.reason is not None else np.where(has, REASON_SEEN, REASON_OUTSIDE).astype(np.uint8)
+        content = tex.content if tex.content is not None else np.full(has.shape, CONTENT_PHOTO, np.uint8)
+        q[..., 3] = np.asarray(reason, np.uint16) + 256 * np.asarray(content, np.uint16)
+        out[k] = q
+        at += seen.size
+
+
+def _incidence_code(inc: np.ndarray) -> np.ndarray:
+    """G of ``encode``: 0.01 degree units, NO_INCIDENCE where NaN."""
+    ok = np.isfinite(inc)
+    return np.where(ok, np.clip(np.rint(np.where(ok, inc, 0) / INCIDENCE_UNIT_DEG), 0, 65534), NO_INCIDENCE)
+
+
+def _gsd_code(g: np.ndarray) -> np.ndarray:
+    """B of ``encode``: the log-scale GSD code, NO_GSD where NaN or not positive."""
+    ok = np.isfinite(g) & (g > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        code = np.rint(GSD_STEPS_PER_OCTAVE * np.log2(np.where(ok, g, 1.0) / GSD_REFERENCE_M)) + GSD_ZERO
+    return np.where(ok, np.clip(code, 1, 65535), NO_GSD)
 
 
 def quality_pages(layout: AtlasLayout, block: Callable[[int], np.ndarray]) -> Iterator[np.ndarray]:

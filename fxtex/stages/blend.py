@@ -73,23 +73,32 @@ DistancesFn = Callable[[list, float], list]
 
 @dataclass
 class _Step:
-    """One photo's step on one facade. usable : (h, w) bool, slave usable in the polygon.
-    Where the step blends: d_fill, d_keep : float32 texels (capped at cap = B + 1) on the windows
-    win_fill, win_keep (row slice, column slice) of the facade in which they were computed; None
-    when the step blends nothing. Outside its window each is cap (``distances``)."""
+    """One photo's step on one facade. fill : int64 flat indices (row-major, ascending) of F, the
+    polygon texels it fills directly. Where the step blends: d_fill, d_keep : float32 texels
+    (capped at cap = B + 1) on the windows win_fill, win_keep (row slice, column slice) of the
+    facade in which they were computed, and zone : int64 flat indices of Z, the texels it blends
+    (already supplied, slave usable, d_fill <= B); all None when the step blends nothing. Outside
+    its window each distance is cap (``distances``)."""
 
     photo: int
     rgba: np.ndarray
-    usable: np.ndarray
+    mask: np.ndarray
+    fill: np.ndarray
     cap: float = 0.0
     win_fill: tuple | None = None
     d_fill: np.ndarray | None = None
     win_keep: tuple | None = None
     d_keep: np.ndarray | None = None
+    zone: np.ndarray | None = None
+
+    @property
+    def usable(self) -> np.ndarray:
+        """(h, w) bool: the slave is usable there, in the polygon (the whole facade: the twin's)."""
+        return (self.rgba[..., 3] == STATUS_USABLE) & self.mask
 
     def distances(self) -> tuple[np.ndarray, np.ndarray]:
         """(d_fill, d_keep) over the whole facade, (h, w) float32."""
-        full = [np.full(self.usable.shape, self.cap, np.float32) for _ in range(2)]
+        full = [np.full(self.mask.shape, self.cap, np.float32) for _ in range(2)]
         full[0][self.win_fill] = self.d_fill
         full[1][self.win_keep] = self.d_keep
         return full[0], full[1]
@@ -137,48 +146,68 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
         h, w = mask.shape
         ranked = _rank(samples, settings.texel_size)
         plan = _Plan(mask, ranked, [])
-        filled = np.zeros((h, w), bool)
         for s in ranked:
             if s.rgba.shape != (h, w, 4) or s.rgba.dtype != np.uint8:
                 raise ValueError(f"photo {s.photo}: rgba must be ({h}, {w}, 4) uint8, got {s.rgba.shape} {s.rgba.dtype}")
-            usable = (s.rgba[..., 3] == STATUS_USABLE) & mask
-            fill = usable & ~filled
-            rows = np.flatnonzero(fill.any(axis=1))
-            if not rows.size:
+        # Each step reads its photo's alpha only at the polygon texels still open (not filled by an
+        # earlier photo) and on its windows: the cost follows what is left to fill, not the stack.
+        # Once every polygon texel is filled a later photo fills nothing, so it blends nothing.
+        open_ = np.flatnonzero(mask)
+        filled = np.zeros((h, w), bool)
+        for s in ranked:
+            if not open_.size:
+                break
+            got = s.rgba.reshape(-1, 4)[open_, 3] == STATUS_USABLE
+            fill = open_[got]
+            if not fill.size:
                 continue  # fills nothing: no buffer zone either
-            step = _Step(s.photo, s.rgba, usable, cap)
+            step = _Step(s.photo, s.rgba, mask, fill, cap)
             plan.steps.append(step)
-            if band > 0 and filled.any():
-                overlap = usable & filled
+            if band > 0 and open_.size < np.count_nonzero(mask):   # something was filled before
+                rows, cols = fill // w, fill % w
+                r0, r1, c0, c1 = int(rows[0]), int(rows[-1]), int(cols.min()), int(cols.max())
+                win = _grown(r0, r1, c0, c1, band, h, w)
+                # what was filled before, on the window that holds any d_K window (Z's box + B + 1)
+                outer = _grown(r0, r1, c0, c1, 2 * band + 1, h, w)
+                rel = _relative(win, outer)
+                before = filled[outer].copy()
+                overlap = ((s.rgba[win][..., 3] == STATUS_USABLE) & mask[win]) & before[rel]
                 if overlap.any():
-                    cols = np.flatnonzero(fill.any(axis=0))
-                    win = _grown(rows[0], rows[-1], cols[0], cols[-1], band, h, w)
-                    # what was filled before, on the window that holds any d_K window (Z's box + B + 1)
-                    outer = _grown(rows[0], rows[-1], cols[0], cols[-1], 2 * band + 1, h, w)
-                    jobs.append((step, win, fill[win], overlap[win], outer, filled[outer].copy()))
-            filled |= fill
+                    f = np.zeros(overlap.shape, bool)
+                    f[rows - win[0].start, cols - win[1].start] = True
+                    jobs.append((step, win, f, overlap, outer, before))
+            filled.ravel()[fill] = True
+            open_ = open_[~got]
         plans.append(plan)
     if jobs:
         d_fill = distances([j[2] for j in jobs], cap)
-        keep = []  # (job, window of d_K, K on it)
+        keep = []  # (job, window of d_K, K on it, Z's flat indices)
         for k, ((step, win, _, overlap, outer, before), df) in enumerate(zip(jobs, d_fill)):
             z = overlap & (df <= band)
             zr, zc = np.flatnonzero(z.any(axis=1)), np.flatnonzero(z.any(axis=0))
             if not zr.size:
                 continue
+            h, w = step.mask.shape
             r0, c0 = win[0].start, win[1].start
-            wk = _grown(r0 + zr[0], r0 + zr[-1], c0 + zc[0], c0 + zc[-1], band + 1, *step.usable.shape)
+            wk = _grown(r0 + zr[0], r0 + zr[-1], c0 + zc[0], c0 + zc[-1], band + 1, h, w)
             # Z and K on the outer window (coordinates relative to it)
-            o0, p0 = outer[0].start, outer[1].start
             zone = np.zeros(before.shape, bool)
-            zone[r0 - o0:win[0].stop - o0, c0 - p0:win[1].stop - p0] = z
-            rk = np.s_[wk[0].start - o0:wk[0].stop - o0, wk[1].start - p0:wk[1].stop - p0]
-            keep.append((k, wk, before[rk] & ~zone[rk]))
-        d_keep = distances([area for *_, area in keep], cap)
-        for (k, wk, _), dk in zip(keep, d_keep):
+            zone[_relative(win, outer)] = z
+            rk = _relative(wk, outer)
+            zy, zx = np.nonzero(z)
+            keep.append((k, wk, before[rk] & ~zone[rk], (zy + r0) * w + zx + c0))
+        d_keep = distances([area for _, _, area, _ in keep], cap)
+        for (k, wk, _, zone), dk in zip(keep, d_keep):
             step = jobs[k][0]
             step.win_fill, step.d_fill, step.win_keep, step.d_keep = jobs[k][1], d_fill[k], wk, dk
+            step.zone = zone.astype(np.int64)
     return plans
+
+
+def _relative(inner: tuple, outer: tuple) -> tuple:
+    """The window ``inner`` (row slice, column slice) in the coordinates of ``outer``, which holds it."""
+    return np.s_[inner[0].start - outer[0].start:inner[0].stop - outer[0].start,
+                 inner[1].start - outer[1].start:inner[1].stop - outer[1].start]
 
 
 def srgb8_linear_table() -> np.ndarray:
@@ -219,52 +248,75 @@ def blend_facades(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]],
     """``blend_facade`` of every facade of ``samples`` ({facade id: [FacadeSample]}; masks[facade id]
     (h, w) bool), batched: two distance passes for the whole set and one dispatch per group of
     facades (MAX_BATCH_TEXEL_STEPS). A facade's texture does not depend on the facades batched
-    with it. Returns {facade id: FacadeTexture}."""
+    with it. Returns {facade id: FacadeTexture}.
+
+    Cost in proportion to the buffer zones: master + fill is copied in numpy (each step's F), and
+    only the texels of the zones (the union of the steps' Z) go to the GPU, with each step's colour
+    at those texels; everywhere else the GPU pass would give the direct fill's colour unchanged."""
     ids = sorted(samples)
     plans = _plan([(samples[f], masks[f]) for f in ids], settings, _gpu_distances(gl))
     out: dict[int, FacadeTexture] = {}
-    group: list[tuple[int, _Plan]] = []
+    group: list[tuple[int, _Plan, np.ndarray]] = []
     size = 0
     for fid, plan in zip(ids, plans):
-        n = plan.mask.size * max(1, len(plan.steps))
+        out[fid] = _direct_fill(plan)
+        zones = [st.zone for st in plan.steps if st.zone is not None]
+        if not zones:
+            continue
+        zone = np.unique(np.concatenate(zones))
+        n = zone.size * len(plan.steps)
         if group and size + n > MAX_BATCH_TEXEL_STEPS:
-            out.update(_run_gpu(gl, group, _band(settings)))
+            _run_gpu(gl, group, _band(settings), out)
             group, size = [], 0
-        group.append((fid, plan))
+        group.append((fid, plan, zone))
         size += n
     if group:
-        out.update(_run_gpu(gl, group, _band(settings)))
+        _run_gpu(gl, group, _band(settings), out)
     return out
 
 
-def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[int, FacadeTexture]:
-    """One upload, one dispatch for the whole group (shaders/blend_step.glsl: a work group is 256
-    texels of one facade), one read-back of the finished 8-bit texels and their sources."""
-    n_tex = [plan.mask.size for _, plan in group]
-    t_off = np.concatenate([[0], np.cumsum(n_tex)]).astype(np.int64)
-    n_texels = int(t_off[-1])
-    blank = {fid: _facade_texture(np.zeros(plan.mask.shape + (4,), np.uint8),
-                                  np.full(plan.mask.shape, NO_PHOTO, np.int32), plan) for fid, plan in group}
-    n_steps = sum(len(plan.steps) for _, plan in group)
-    if n_texels == 0 or n_steps == 0:
-        return blank
-    n_slaves = sum(n * len(plan.steps) for n, (_, plan) in zip(n_tex, group))
-    slaves = []  # (texel offset, rgba): written straight into the GPU buffer (no staging copy)
-    inside = np.zeros(-(-n_texels // 4) * 4, np.uint8)  # polygon texels, one byte each
-    blending = [st for _, plan in group for st in plan.steps if st.d_fill is not None]
+def _direct_fill(plan: _Plan) -> FacadeTexture:
+    """Master + fill: each step's F takes its photo's RGBA (alpha STATUS_USABLE = 255) and source;
+    0 and NO_PHOTO where no photo supplied the texel (the GPU pass's values off the zones)."""
+    h, w = plan.mask.shape
+    rgba = np.zeros((h, w, 4), np.uint8)
+    source = np.full((h, w), NO_PHOTO, np.int32)
+    flat, src = rgba.reshape(-1, 4), source.reshape(-1)
+    for st in plan.steps:
+        flat[st.fill] = st.rgba.reshape(-1, 4)[st.fill]
+        src[st.fill] = st.photo
+    return _facade_texture(rgba, source, plan)
+
+
+def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan, np.ndarray]], band: int,
+             out: dict[int, FacadeTexture]) -> None:
+    """The zone texels of a group of facades: one upload, one dispatch (shaders/blend_step.glsl:
+    an invocation per zone texel), one read-back of the finished 8-bit texels and their sources,
+    written into out[facade id] (its direct fill). group : (facade id, plan, zone texels (flat,
+    ascending)). Each step's slave colours are uploaded at the zone texels only."""
+    n_zone = np.array([zone.size for _, _, zone in group], np.int64)
+    z_off = np.concatenate([[0], np.cumsum(n_zone)]).astype(np.int64)
+    n_entries = int(z_off[-1])
+    n_steps = sum(len(plan.steps) for _, plan, _ in group)
+    blending = [st for _, plan, _ in group for st in plan.steps if st.d_fill is not None]
     d_fill = np.empty(sum(st.d_fill.size for st in blending), np.float32)
     d_keep = np.empty(sum(st.d_keep.size for st in blending), np.float32)
+    slave = np.empty(int((n_zone * [len(plan.steps) for _, plan, _ in group]).sum()), np.uint32)
     # (photo, slave offset, d_fill offset or -1, d_keep offset), d_fill's window, d_keep's (x, y, w, h)
     steps = np.zeros((n_steps, 3, 4), np.int32)
     facades = np.zeros((len(group), 4), np.int32)  # (first step, steps, width, -)
+    entries = np.zeros((n_entries, 4), np.int32)   # (facade, texel in the facade, entry in the facade, -)
     n_slave = n_f = n_k = k = 0
-    for i, (_, plan) in enumerate(group):
+    for i, (_, plan, zone) in enumerate(group):
         h, w = plan.mask.shape
-        inside[t_off[i]:t_off[i + 1]] = plan.mask.ravel()
+        nz = zone.size
         facades[i] = (k, len(plan.steps), w, 0)
+        entries[z_off[i]:z_off[i + 1], 0] = i
+        entries[z_off[i]:z_off[i + 1], 1] = zone
+        entries[z_off[i]:z_off[i + 1], 2] = np.arange(nz)
         for st in plan.steps:
-            # the raw samples: the shader takes alpha STATUS_USABLE inside the polygon as usable
-            slaves.append((n_slave, st.rgba))
+            # the raw samples at the zone texels: the shader takes alpha STATUS_USABLE as usable
+            slave[n_slave:n_slave + nz] = st.rgba.reshape(-1, 4)[zone].view(np.uint32).ravel()
             if st.d_fill is None:
                 steps[k, 0] = (st.photo, n_slave, -1, -1)
             else:
@@ -274,43 +326,34 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan]], band: int) -> dict[i
                 steps[k] = [(st.photo, n_slave, n_f, n_k), (st.win_fill[1].start, st.win_fill[0].start, fw, fh),
                             (st.win_keep[1].start, st.win_keep[0].start, kw, kh)]
                 n_f, n_k = n_f + fh * fw, n_k + kh * kw
-            n_slave += h * w
+            n_slave += nz
             k += 1
-    # work groups: (first texel of the facade, first texel of the group in it, facade texels, facade)
-    wg = [np.stack([np.full(c, t_off[i]), np.arange(c) * _GROUP, np.full(c, n), np.full(c, i)], 1)
-          for i, n in enumerate(n_tex) if n for c in [-(-n // _GROUP)]]
-    wg = np.concatenate(wg).astype(np.int32)
-    gx = min(len(wg), 1 << 15)
-    ctx = gl.ctx
+    n_wg = -(-n_entries // _GROUP)
+    gx = min(n_wg, 1 << 15)
     prog = gl.program("blend_step")
     with gl.buffers() as bufs:
         def buf(data=None, reserve=0):
             return bufs.new(data) if data is not None and data.nbytes else bufs.new(reserve=max(reserve, 16))
 
-        texels = buf(reserve=4 * n_texels)
-        source = buf(reserve=4 * n_texels)
-        slave = buf(reserve=4 * n_slaves)
-        for off, rgba in slaves:
-            slave.write(np.ascontiguousarray(rgba), offset=4 * off)
-        # bindings 0..8, in the order of blend_step.glsl
-        for k, b in enumerate([texels, source, slave, buf(d_fill), buf(d_keep), buf(steps), buf(inside),
-                               buf(facades), buf(wg)]):
-            b.bind_to_storage_buffer(k)
+        texels = buf(reserve=4 * n_entries)
+        source = buf(reserve=4 * n_entries)
+        # bindings 0..7, in the order of blend_step.glsl
+        for b, x in enumerate([texels, source, buf(slave), buf(d_fill), buf(d_keep), buf(steps), buf(facades),
+                               buf(entries)]):
+            x.bind_to_storage_buffer(b)
         prog["srgb_linear"].write(srgb8_linear_table().tobytes())
         prog["band"].value = float(band)
         prog["tie"].value = SOURCE_TIE_MARGIN
-        prog["n_groups"].value = len(wg)
-        prog.run(gx, -(-len(wg) // gx))
-        ctx.memory_barrier()
+        prog["n_entries"].value = n_entries
+        prog.run(gx, -(-n_wg // gx))
+        gl.ctx.memory_barrier()
         rgba = np.frombuffer(texels.read(), np.uint8).reshape(-1, 4)
         src = np.frombuffer(source.read(), np.int32)
         gl.check("blend_step")
-    out = {}
-    for i, (fid, plan) in enumerate(group):
-        h, w = plan.mask.shape
-        out[fid] = _facade_texture(rgba[t_off[i]:t_off[i + 1]].reshape(h, w, 4).copy(),
-                                   src[t_off[i]:t_off[i + 1]].reshape(h, w).copy(), plan)
-    return out
+    for i, (fid, _, zone) in enumerate(group):
+        tex = out[fid]
+        tex.rgba.reshape(-1, 4)[zone] = rgba[z_off[i]:z_off[i + 1]]
+        tex.source.reshape(-1)[zone] = src[z_off[i]:z_off[i + 1]]
 
 
 def blend_facade(gl: GLContext, samples: Sequence[FacadeSample], mask: np.ndarray, settings) -> FacadeTexture:

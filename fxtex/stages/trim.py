@@ -348,7 +348,7 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         # int row | DEFINED | label << 9, 0 = not examined; + 16 bytes: PASS 1 loads whole ivec4s
         state = bufs.new(reserve=H * W * 4 + 16)
         state.clear()
-        removed = bufs.new(reserve=n * 4)  # int per t: 2 stable, 1 removed, 0 neither
+        removed = bufs.new(reserve=n * 4)  # int per t: 2 stable, 1 removed, 0 neither (or not asked)
         list_b = bufs.new(texels.tobytes())
         for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6), (list_b, 7)):
             b.bind_to_storage_buffer(binding)
@@ -363,18 +363,16 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         p0 = gl.program("trim_border", PASS=0, STABLE_ROWS=S)
         _set(p0, common)
         run(p0, 0, n)
+        # row by row outward: a texel of row k > 1 is examined only next to a removal in row k - 1
         p1 = gl.program("trim_border", PASS=1, STABLE_ROWS=S)
         _set(p1, dict(common, radius=settings.trim_window_texels // 2, min_ncc=float(settings.trim_min_ncc),
                       max_step=float(settings.trim_max_step), flat_var=float(settings.trim_flat_std) ** 2,
                       noise_var=NOISE_FLOOR ** 2, min_pairs=MIN_PAIRS))
-        run(p1, 0, n)
-        p2 = gl.program("trim_border", PASS=2, STABLE_ROWS=S)
-        _set(p2, common)
         for k in range(1, B):
             count = int(starts[k] - starts[k - 1])
             if count:
-                p2["row"].value = k
-                run(p2, starts[k - 1], count)
+                p1["row"].value = k
+                run(p1, starts[k - 1], count)
         result = np.zeros(H * W, bool)
         result[texels[np.frombuffer(removed.read(), np.int32) == 1]] = True
         gl.check("trim_border")
