@@ -7,9 +7,10 @@
 //   PASS 1 (rows):    distance = min(sqrt(min over |dx| <= reach of dx^2 + v(x + dx)^2), cap) over
 //          the texels of the same label in the row; cap where there is none. The scan stops once
 //          dx^2 alone reaches the best found, so texels near the area (most of the work) are cheap.
-// Both passes run over the 8 x 8 blocks listed in `blocks` only: the others are all seeds (most of
-// a trim crop is occluded), where distance.py cleared dist to 0 and col to 0, which PASS 1 reads
-// as "v = 0, label from labels".
+// Both passes run over the 8 x 8 blocks listed in `blocks` only (each pass its own list): the
+// others are all seeds (most of a trim crop is occluded), where distance.py set dist to 0 and col
+// to 0, which PASS 1 reads as "v = 0, label from labels", or have no seed within reach, where
+// distance.py set dist to cap (PASS 1 skips them; PASS 0 also runs on those whose col PASS 1 reads).
 
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 8, local_size_y = 8) in;

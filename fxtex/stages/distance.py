@@ -7,7 +7,9 @@ distances by repeated morphological erosion; here the GPU computes them, for the
 passes use (cap <= ``EXACT_MAX_CAP``), exactly in two separable passes (shaders/distance_exact.glsl:
 per column the nearest area texel within the cap, by bit scans, then per row the nearest of those
 columns' — O(cap) per texel at worst, O(1) next to the area; 8 x 8 blocks that lie wholly in the
-area, most of a trim crop, are not visited at all), and for larger caps by jump flooding
+area, most of a trim crop, and blocks with no area texel within the cap, where every distance is
+the cap, are not visited at all: the cost follows the band around the area), and for larger caps
+by jump flooding
 (shaders/distance_jfa.glsl: log2(cap) + 2 compute passes over int32 SSBOs, ping-pong), which is
 exact except in rare configurations (see ``JFA_TOLERANCE``).
 
@@ -206,7 +208,10 @@ def flood_canvas(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
 
 def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
     """shaders/distance_exact.glsl: a column pass, then a row pass over |dx|, |dy| <= ceil(cap) - 1,
-    both over the 8 x 8 blocks that are not all seeds (the others' distance is 0)."""
+    both over the 8 x 8 blocks that need them only: a block that is all seeds has distance 0, one
+    with no seed within reach of any of its texels has distance cap everywhere (the result is
+    written for them here, not computed), so the passes cost in proportion to the band around the
+    area, not to the canvas."""
     H, W = area.shape
     if labels.size and int(labels.max()) + 1 >= 1 << 23:  # col packs label + 1 with a byte
         raise ValueError(f"{int(labels.max()) + 1} tiles on a canvas: at most {(1 << 23) - 1}")
@@ -217,42 +222,68 @@ def _flood_exact(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float
     packed = np.pad(packed, ((0, -packed.shape[0] % 4), (0, -W % _GROUP)))
     # a block is all seeds when its 8 bytes (8 columns of 8 rows) are 0xff (partial blocks at the
     # bottom and right edges are padded with 0: never all seeds)
-    full = packed.view(np.uint64) == np.uint64(0xFFFFFFFFFFFFFFFF)  # (rows of blocks, blocks a row)
-    blocks_x = (W + _GROUP - 1) // _GROUP
-    blocks = np.flatnonzero(~full[:(H + _GROUP - 1) // _GROUP, :blocks_x]).astype(np.int32)
+    blocks_y, blocks_x = (H + _GROUP - 1) // _GROUP, (W + _GROUP - 1) // _GROUP
+    words = packed.view(np.uint64)[:blocks_y, :blocks_x]       # (rows of blocks, blocks a row)
+    full = words == np.uint64(0xFFFFFFFFFFFFFFFF)
+    reach = max(int(np.ceil(cap)) - 1, 0)
+    # the row pass: blocks with a seed (of any tile: more than needed, never less) within reach
+    # of one of their texels; the column pass also under every block whose columns the row pass
+    # reads (reach to either side); elsewhere col stays 0, read only in blocks of seeds
+    g = -(-reach // _GROUP)
+    near = _grow_blocks(words != 0, g, g) & ~full
+    col_blocks = np.flatnonzero(_grow_blocks(near, 0, g) & ~full).astype(np.int32)
+    row_blocks = np.flatnonzero(near).astype(np.int32)
     bits = np.ascontiguousarray(packed[:, :W].reshape(-1, 4, W).transpose(0, 2, 1))
     ctx = gl.ctx
     columns = gl.program("distance_exact", PASS=0)
     rows = gl.program("distance_exact", PASS=1)
-    gx = min(blocks.size, 1 << 12)
-    groups = (max(gx, 1), (blocks.size + gx - 1) // gx if gx else 0, 1)
-    reach = max(int(np.ceil(cap)) - 1, 0)
     with gl.buffers() as bufs:
         a = bufs.new(bits.tobytes())
         if labels_buffer is None:
             labels_buffer = bufs.new(np.ascontiguousarray(labels, np.int32).tobytes())
         col = bufs.new(reserve=H * W * 4)
         col.clear()  # 0: a block of seeds (not listed)
-        out = bufs.new(reserve=H * W * 4)
-        out.clear()  # float 0.0: the distance in a block of seeds
-        listed = bufs.new(blocks.tobytes() if blocks.size else b"\0" * 4)
-        if blocks.size:
+        if row_blocks.size == int((~full).sum()):
+            out = bufs.new(reserve=H * W * 4)
+            out.clear()  # float 0.0: the distance in a block of seeds
+        else:
+            # 0 in blocks of seeds, cap in blocks beyond reach of every seed; the rest is computed
+            init = np.where(full, np.float32(0), np.float32(cap)).astype(np.float32)
+            init = np.repeat(np.repeat(init, _GROUP, axis=0), _GROUP, axis=1)[:H, :W]
+            out = bufs.new(np.ascontiguousarray(init).tobytes())
+        gl.check("distance_exact")
+        for prog, listed in ((columns, col_blocks), (rows, row_blocks)):
+            if not listed.size:
+                continue
+            blocks = bufs.new(listed.tobytes())
             a.bind_to_storage_buffer(0)
             labels_buffer.bind_to_storage_buffer(1)
             col.bind_to_storage_buffer(2)
             out.bind_to_storage_buffer(3)
-            listed.bind_to_storage_buffer(4)
-            for prog in (columns, rows):
-                prog["size"].value = (W, H)
-                prog["reach"].value = reach
-                prog["n_blocks"].value = int(blocks.size)
-            rows["cap"].value = float(cap)
-            columns.run(*groups)
-            ctx.memory_barrier()
-            rows.run(*groups)
+            blocks.bind_to_storage_buffer(4)
+            prog["size"].value = (W, H)
+            prog["reach"].value = reach
+            prog["n_blocks"].value = int(listed.size)
+            if prog is rows:
+                prog["cap"].value = float(cap)
+            gx = min(listed.size, 1 << 12)
+            prog.run(gx, (listed.size + gx - 1) // gx, 1)
             ctx.memory_barrier()
         gl.check("distance_exact")
         return bufs.keep(out)
+
+
+def _grow_blocks(b: np.ndarray, gy: int, gx: int) -> np.ndarray:
+    """(rows, cols) bool block map dilated by gy blocks up and down and gx left and right."""
+    out = b.copy()
+    for d in range(1, min(gy, b.shape[0] - 1) + 1):
+        out[d:] |= b[:-d]
+        out[:-d] |= b[d:]
+    tmp = out.copy()
+    for d in range(1, min(gx, b.shape[1] - 1) + 1):
+        out[:, d:] |= tmp[:, :-d]
+        out[:, :-d] |= tmp[:, d:]
+    return out
 
 
 def _flood_jfa(gl: GLContext, area: np.ndarray, labels: np.ndarray, cap: float, labels_buffer):
