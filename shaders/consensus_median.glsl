@@ -15,6 +15,8 @@
 //      reject : word 0 of each texel (pass 2's output buffer, at the piece's reject offset): 1 where
 //               a sample's distance exceeds max_delta_e (the only texels where pass 2 has anything
 //               to decide), else 0.
+//      tile_flags : per tile of the dispatch, set to 1 where a texel of the tile has a distance
+//               over max_delta_e (the buffer comes cleared): pass 2 runs on those tiles only.
 //      median : (DIAGNOSTICS only) per piece h x w vec4 (L*, a*, b*, number of usable samples); the
 //               Lab part is 0 where none. Without DIAGNOSTICS a texel with fewer than min_photos
 //               usable samples stops after counting them (no colour work; nothing reads its median).
@@ -39,6 +41,7 @@ layout(std430, binding = 1) readonly buffer Inside { uint inside[]; };
 layout(std430, binding = 2) writeonly buffer Reject { uint reject[]; };
 layout(std430, binding = 3) readonly buffer Pieces { ivec4 pieces[]; };
 layout(std430, binding = 4) readonly buffer Tiles { ivec4 tiles[]; };
+layout(std430, binding = 7) writeonly buffer TileFlags { uint tile_flags[]; };
 #ifdef DIAGNOSTICS
 layout(std430, binding = 5) writeonly buffer Median { vec4 median[]; };
 #endif
@@ -110,5 +113,7 @@ void main() {
             data[t + k * texels] = floatBitsToUint(d);
         }
     reject[pb.y + local] = uint(any_over);
+    // every writer writes the same value: no atomics needed
+    if (any_over) tile_flags[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] = 1u;
 }
 #endif

@@ -471,6 +471,10 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
     b_rej = buffers.get("reject", 4 * n_words)   # pass 1 puts its per-texel "over" flags here
     b_pieces = buffers.get("pieces", table.nbytes)
     b_tiles = buffers.get("tiles", tiles.nbytes)
+    b_flags = buffers.get("tile_flags", 4 * n_tiles)
+    b_flags.clear(size=4 * n_tiles)
+    if any(p.k > 32 for p in pieces):
+        b_rej.clear(size=4 * n_words)   # pass 1 writes word 0 only; pass 2 skips tiles (below)
     b_data.write(data)
     b_inside.write(inside)
     b_pieces.write(table)
@@ -482,6 +486,7 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
     reject_prog = gl.program("consensus_reject", **defines)
     for k, b in enumerate((b_data, b_inside, b_rej, b_pieces, b_tiles)):
         b.bind_to_storage_buffer(k)
+    b_flags.bind_to_storage_buffer(7)
     if diagnostics:
         b_med = buffers.get("median", 16 * n_t)
         b_sm = buffers.get("smoothed", 4 * n_st)
@@ -493,10 +498,21 @@ def _run_batch(gl: GLContext, buffers: _Buffers, pieces: list[_Piece], stack_int
     median_prog["srgb_linear"].write(srgb8_decode_table().tobytes())
     median_prog.run(*groups)
     gl.ctx.memory_barrier()
+    if not diagnostics:
+        # pass 2 only on the tiles where pass 1 flagged a distance over the limit (a few percent:
+        # nothing is rejected elsewhere, and pass 1 left those texels' word 0 at 0)
+        flagged = np.frombuffer(b_flags.read(size=4 * n_tiles), np.uint32) != 0
+        tiles = tiles[flagged]
+        n_tiles = len(tiles)
+        if n_tiles:
+            b_tiles.write(np.ascontiguousarray(tiles))
+            gx = min(n_tiles, 1 << 15)
+            groups = (gx, -(-n_tiles // gx))
     reject_prog["n_tiles"].value = n_tiles
     reject_prog["max_delta_e"].value = float(max_delta_e)
     reject_prog["radius"].value = int(radius)
-    reject_prog.run(*groups)
+    if n_tiles:
+        reject_prog.run(*groups)
     gl.ctx.memory_barrier()
     bits = np.frombuffer(b_rej.read(size=4 * n_words), np.uint32)
     if diagnostics:
