@@ -197,17 +197,20 @@ def unseen_reasons(statuses: Sequence[np.ndarray], mask: np.ndarray, seen: np.nd
 
     statuses : each kept photo's sample status per texel (FacadeSample.rgba[..., 3], resample
     STATUS_*). A rejection as an occluder (OCCLUDER_STATUSES) in any photo wins over trimming,
-    trimming over the rest (hidden by the model, off the frame, grazing, or no photo kept)."""
-    reason = np.full(mask.shape, REASON_UNSEEN, np.uint8)
-    trimmed = np.zeros(mask.shape, bool)
-    occluder = np.zeros(mask.shape, bool)
-    for st in statuses:
-        trimmed |= st == STATUS_TRIMMED
-        occluder |= np.isin(st, OCCLUDER_STATUSES)
-    reason[trimmed] = REASON_TRIMMED
-    reason[occluder] = REASON_OCCLUDER
-    reason[seen & mask] = REASON_SEEN
-    reason[~mask] = REASON_OUTSIDE
+    trimming over the rest (hidden by the model, off the frame, grazing, or no photo kept). The
+    statuses are read at the unseen polygon texels only (a facade's holes, not its whole stack)."""
+    reason = np.where(mask, np.where(seen, REASON_SEEN, REASON_UNSEEN), REASON_OUTSIDE).astype(np.uint8)
+    unseen = np.flatnonzero(mask & ~seen)
+    if unseen.size and len(statuses):
+        trimmed = np.zeros(unseen.size, bool)
+        occluder = np.zeros(unseen.size, bool)
+        for st in statuses:
+            at = np.asarray(st).reshape(-1)[unseen]     # a view of rgba[..., 3] flattens without a copy
+            trimmed |= at == STATUS_TRIMMED
+            for code in OCCLUDER_STATUSES:
+                occluder |= at == code
+        reason.reshape(-1)[unseen] = np.where(occluder, REASON_OCCLUDER,
+                                              np.where(trimmed, REASON_TRIMMED, REASON_UNSEEN))
     return reason
 
 
