@@ -1,5 +1,5 @@
 """Colour balancing (fxtex.stages.balance): the joint solve recovers known per-photo gains from synthetic
-overlaps, also with occluder outliers; the GPU apply pass equals its numpy twin."""
+overlaps, also with occluder outliers; the apply (table lookups) equals its numpy twin."""
 import numpy as np
 import pytest
 
@@ -13,13 +13,14 @@ from fxtex.stages.balance import (
     overlap_statistics,
     solve_gains,
     srgb_to_linear,
+    transfer_tables,
 )
 from fxtex.stages.mosaic import FacadeSample
 from fxtex.stages.resample import STATUS_OCCLUDED, STATUS_USABLE
 
 #: stated tolerances
 GAIN_REL_TOL = 0.01          # recovered gains within 1 % of the truth
-APPLY_MAX_LEVELS = 1         # GPU apply vs numpy twin, 8-bit levels
+APPLY_MAX_LEVELS = 1         # apply (float64 tables) vs numpy twin (float32 curves), 8-bit levels
 
 
 def _scene(seed: int, n_photos: int = 6, n_facades: int = 10, jitter: float = 0.15, outliers: float = 0.0,
@@ -101,7 +102,7 @@ def test_statistics_of_chunks_concatenate_to_those_of_the_whole():
     assert np.allclose(solve_gains(both, 6), solve_gains(whole, 6))
 
 
-def test_gpu_apply_equals_the_numpy_reference_within_1_level(gl_clean):
+def test_apply_equals_the_numpy_reference_within_1_level(gl_clean):
     rng = np.random.default_rng(6)
     samples = {fid: [FacadeSample(p, rng.integers(0, 256, (int(rng.integers(1, 90)), int(rng.integers(1, 70)), 4),
                                                    dtype=np.uint8), 1.0, 30.0, 0.1)
@@ -109,9 +110,13 @@ def test_gpu_apply_equals_the_numpy_reference_within_1_level(gl_clean):
     gains = rng.uniform(0.6, 1.6, (5, 3))
     gpu = apply_gains(gl_clean, samples, gains)
     ref = apply_gains_reference(samples, gains)
+    tables = transfer_tables(gains)
     diffs = []
     for fid in samples:
         for s, g, r in zip(samples[fid], gpu[fid], ref[fid]):
+            # exactly the photo's transfer tables, channel by channel (two 16-bit lookups a texel)
+            for c in range(3):
+                np.testing.assert_array_equal(g.rgba[..., c], tables[s.photo, c][s.rgba[..., c]])
             assert g.photo == s.photo and g.rgba.shape == s.rgba.shape and g.rgba.dtype == np.uint8
             assert np.array_equal(g.rgba[..., 3], s.rgba[..., 3]), "alpha (STATUS_*) must not change"
             diffs.append(np.abs(g.rgba[..., :3].astype(int) - r.rgba[..., :3]).ravel())

@@ -282,3 +282,12 @@ def test_consensus_cuts_occluder_leak_by_70_percent(occluder_scene, gl):
     assert seen.reduction(1, 0) >= MIN_LEAK_REDUCTION, leak
     assert _covered(voted) >= _covered(plain) - 1e-4
     assert "consensus" in voted.timings and "consensus" not in plain.timings
+
+
+@pytest.mark.parametrize("k", [1, 8, 32, 33, 70])
+def test_vote_bits_unpack_to_the_flags_they_were_packed_from(k):
+    from fxtex.stages.consensus import _pack_bits, _unpack_bits
+    flags = np.random.default_rng(k).random((k, 9, 13)) < 0.3
+    words = _pack_bits(flags)
+    assert words.shape == (-(-k // 32), 9, 13) and words.dtype == np.uint32
+    np.testing.assert_array_equal(_unpack_bits(words, k), flags)

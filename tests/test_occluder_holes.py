@@ -218,3 +218,64 @@ def test_gpu_pass_in_bands_and_batches_gives_each_facade_its_own_result(gl_clean
     got = consensus.occluder_gpu(gl_clean, inputs)
     for key in inputs:
         np.testing.assert_array_equal(got[key], want[key])
+
+
+def _steps_one_by_one(gl, stacks, masks, pools, settings):
+    """consensus_samples' final alphas the long way, from the public pieces: the vote of every
+    facade with enough photos (consensus_gpu: pass 2 on every tile), its building's histograms
+    (sample_bins, vote_histograms), and the occluder pass on every tile of every facade
+    (occluder_gpu)."""
+    votes, hists = {}, {}
+    for fid, stack in stacks.items():
+        usable = (stack[..., 3] == STATUS_USABLE) & masks[fid][None]
+        vote = (consensus.consensus_gpu(gl, stack, masks[fid], settings.consensus_min_photos,
+                                        settings.consensus_max_delta_e).reject
+                if len(stack) >= settings.consensus_min_photos else np.zeros(usable.shape, bool))
+        bins = cielab.sample_bins(stack, usable)
+        o, w = cielab.vote_histograms(bins, usable, vote, settings.consensus_min_photos)
+        acc = hists.setdefault(pools[fid], [0, 0])
+        acc[0], acc[1] = acc[0] + o, acc[1] + w
+        votes[fid] = (vote, bins)
+    inputs = {}
+    for fid, (vote, bins) in votes.items():
+        o, w = hists[pools[fid]]
+        share = occluder_share_table(o, w)
+        limit = max(settings.consensus_occluder_share, cielab.OCCLUDER_BASE_FACTOR * o.sum() / max(o.sum() + w.sum(), 1))
+        score = np.where(bins >= 0, share[np.maximum(bins, 0)], -1.0).astype(np.float32)
+        inputs[fid] = (score, vote, limit)
+    final = consensus.occluder_gpu(gl, inputs)
+    return {fid: np.where(final[fid], STATUS_REJECTED, stacks[fid][..., 3]) for fid in stacks}
+
+
+def test_consensus_samples_equals_its_steps_done_one_by_one(gl_clean):
+    """The bake's path (the vote's pass 2 and the occluder pass only on the tiles that can change,
+    histograms from one bincount per facade, the vote's bits never unpacked and packed again) gives
+    the same alphas, bit for bit, as the steps done one by one on every tile; with facades of one
+    and two words of vote bits (33 photos), some without a vote, two buildings."""
+    rng = np.random.default_rng(31)
+    stacks, masks, _ = _scene(rng)
+    pools = {0: 0, 1: 0}
+    for fid, (k, h, w) in enumerate([(33, 30, 41), (5, 50, 70), (3, 19, 23), (2, 30, 30)], start=2):
+        stack = _photos(rng, _wall(rng, h, w), k)
+        for j in range(0, k, 4):     # trees in some photos: evidence, and where the vote keeps them
+            _tree(stack, j, _disc((h, w), (rng.integers(h), rng.integers(w)), 4), rng)
+        stack[..., 3] = np.where(rng.random((k, h, w)) < 0.9, STATUS_USABLE, STATUS_OCCLUDED)
+        stacks[fid], masks[fid], pools[fid] = stack, rng.random((h, w)) < 0.95, fid % 2
+    want = _steps_one_by_one(gl_clean, stacks, masks, pools, ON)
+    got = consensus_samples(gl_clean, _samples(stacks), masks, ON, pools=pools)
+    for fid, stack in stacks.items():
+        alpha = np.stack([s.rgba[..., 3] for s in got[fid]])
+        np.testing.assert_array_equal(alpha, want[fid])
+        np.testing.assert_array_equal(np.stack([s.rgba[..., :3] for s in got[fid]]), stack[..., :3])
+    changed = [fid for fid in stacks if (want[fid] != stacks[fid][..., 3]).any()]
+    assert len(changed) >= 3 and not all((want[f] == STATUS_REJECTED).any(axis=0).all() for f in changed)
+
+
+def test_texel_bins_are_lab_bins_of_every_texel():
+    rng = np.random.default_rng(32)
+    rgba = rng.integers(0, 256, (3, 17, 29, 4)).astype(np.uint8)
+    usable = rng.random((3, 17, 29)) < 0.7
+    bins = cielab.texel_bins(rgba)
+    assert bins.dtype == np.int16 and bins.shape == usable.shape
+    np.testing.assert_array_equal(bins.astype(np.int64), lab_bins(rgba[..., :3].reshape(-1, 3)).reshape(usable.shape))
+    np.testing.assert_array_equal(np.where(usable, bins, -1), cielab.sample_bins(rgba, usable))
