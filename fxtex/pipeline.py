@@ -30,9 +30,10 @@ from .errors import OutputError, SceneError
 from .estimate import check_size
 from .gl.context import GLContext
 from .output.export import write_output
-from .output.quality import facades_quality
+from .output.quality import facade_quality
 from .output.result import BakeResult, PhotoReport
 from .scene.facades import Facade, extract_facades, texel_masks
+from .scene.images import ReducedPhoto, decode_shifts
 from .scene.model import Photo, Scene
 from .scene.topology import orient_faces
 from .settings import BakeSettings
@@ -193,7 +194,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                                                          or settings.blend)
     if resampled is None:
         samples, reports, skipped = resample_photos(gl, scene, settings, photos, charts, timer, progress,
-                                                    load=photo_cache.get if photo_cache is not None else Photo.load,
+                                                    load=photo_cache.get if photo_cache is not None else _decode,
                                                     prune=prune, trace=trace)
         samples = post_passes(gl, samples, masks, settings, len(scene.photos), gains, timer,
                               pools={f.id: f.building for f in local})
@@ -221,11 +222,9 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         # what the model shows where no photo saw (issue 15; per facade, so chunks stay identical)
         # and the per-texel quality layer (source photo, incidence, GSD, status)
         for f in local:
-            textures[f.id] = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes,
-                                     settings.hole_colour)
-        # batched over facades; a facade's layer depends on its own texels only
-        for f, q in zip(local, facades_quality(local, [textures[f.id] for f in local], scene.photos)):
-            textures[f.id].quality = q
+            tex = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes, settings.hole_colour)
+            tex.quality = facade_quality(f, tex, scene.photos)
+            textures[f.id] = tex
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,
@@ -239,6 +238,11 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
             write_output(result, Path(out), overwrite=overwrite, write_facade_pngs=write_facade_pngs)
         timer.seconds["total"] = time.perf_counter() - t_all
     return result
+
+
+def _decode(photo) -> np.ndarray:
+    """The default photo loader: ``photo.load()`` (a Photo, or a ReducedPhoto at its decode scale)."""
+    return photo.load()
 
 
 @dataclass(frozen=True)
@@ -279,6 +283,14 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
             renderer = DepthIdRenderer(gl, facade_mesh(scene.buildings, charts.all_facades, scene.origin))
             depth_ids = np.array([f.id for f in charts.targets])
             resampler = Resampler(gl, local, charts.layout, scene.origin, depth_ids=depth_ids)
+        with timer.stage("decode scale"):
+            # each photo's decode scale (issue 14.4) from every facade of the city it sees, not this bake's
+            # (chunks decode a photo alike); SceneError for a frame over the GL texture limit
+            shifts = decode_shifts(photos, charts.all_facades, settings.max_incidence_deg,
+                                   int(gl.ctx.info["GL_MAX_TEXTURE_SIZE"]))
+
+        def request(k: int):
+            return photos[k] if not shifts[k] else ReducedPhoto(photos[k], shifts[k])
         plan = None
         if ranked:
             with timer.stage("rank"):
@@ -298,7 +310,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                     if plan is not None and not len(plan[k]):
                         # ranked out of every facade it sees: not decoded
                         reports[k] = PhotoReport(photos[k].id, facades_visible=int(charts_seen[k]))
-            pending = pool.submit(load, photos[todo[0]]) if todo else None
+            pending = pool.submit(load, request(todo[0])) if todo else None
             for j, k in enumerate(todo):
                 photo = photos[k]
                 t_photo = time.perf_counter()
@@ -310,7 +322,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                         image = None
                         skipped.append(_skipped(photo, exc))
                         log.warning("skipped photo %s: %s", photo.id, exc)
-                pending = pool.submit(load, photos[todo[j + 1]]) if j + 1 < len(todo) else None
+                pending = pool.submit(load, request(todo[j + 1])) if j + 1 < len(todo) else None
                 if image is None:
                     failed.add(k)
                     if trace is not None:
@@ -334,7 +346,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                         # its pixels are those of the whole frame's render of every building (render.py)
                         renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
                     with timer.stage("resample"):
-                        resampler.upload_photo(image)
+                        resampler.upload_photo(image, shifts[k], (cam.calibration.width, cam.calibration.height))
                         tex = resampler.resample(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
                     with timer.stage("imaging geometry"):
                         for fid, s in _samples(photo_index[photo.id], tex, masks, centres, local, cam, scene.origin):

@@ -24,6 +24,8 @@ void main() {
 
 #ifdef FRAGMENT_SHADER
 uniform sampler2D photo;            // mipmapped, anisotropic; row 0 = top image row
+uniform vec2 photo_extent;          // frame pixels the photo texture spans: (width, height), or 2^shift x its size
+uniform int photo_shift;            // the texture is the frame decoded at 1 / 2^photo_shift (resample.py upload_photo)
 uniform usampler2D id_buffer;       // facade id + 1 per photo pixel (depth_id pass; valid where distance > 0)
 uniform sampler2D distance_buffer;  // metres from the perspective centre, 0 = nothing rendered
 uniform float max_incidence_deg;
@@ -49,8 +51,7 @@ bool unoccluded(ivec2 q, float dist, float bias) {
 
 void main() {
     vec4 p = camera_project(vs_world);
-    vec2 size = vec2(cam_width, cam_height);
-    vec2 st = p.xy / size;
+    vec2 st = p.xy / photo_extent;
     // Derivatives in uniform control flow: the texel's footprint in the photo drives mip level
     // and anisotropy (a photo pixel covering several texels, or a texel covering several pixels).
     vec2 dx = dFdx(st), dy = dFdy(st);
@@ -83,7 +84,7 @@ void main() {
     ivec2 q0 = ivec2(floor(p.xy - 0.5));
     bool clean = unoccluded(q0, dist, bias) && unoccluded(q0 + ivec2(1, 0), dist, bias)
               && unoccluded(q0 + ivec2(0, 1), dist, bias) && unoccluded(q0 + ivec2(1, 1), dist, bias);
-    vec3 rgb = clean ? filtered : texelFetch(photo, q, 0).rgb;
+    vec3 rgb = clean ? filtered : texelFetch(photo, q >> photo_shift, 0).rgb;
     out_color = vec4(rgb, 1.0);
 }
 #endif

@@ -11,6 +11,10 @@ Thread-safe: the bake decodes one photo ahead in a worker thread while the main 
 cache. Two threads asking for the same photo at once decode it once. Decoding goes through
 ``Photo.load`` (``scene.decode_image``, the one place photos are decoded); its SceneError for a
 corrupt or missing file passes through unchanged and nothing is cached for it.
+
+Big frames (issue 14.4): the bake may ask for a photo decoded at 1 / 2**k (``scene.images.ReducedPhoto``,
+chosen per photo from the whole city, so every chunk asks for the same k); entries are keyed by that
+scale too and charged their decoded bytes, so a 150 MP frame decoded at 1/4 costs the budget 28 MB.
 """
 from __future__ import annotations
 
@@ -70,9 +74,11 @@ class CacheStats:
 class PhotoCache:
     """LRU cache of decoded photos, at most ``budget_bytes`` of pixel data kept.
 
-    ``get(photo)`` returns the (h, w, 3) uint8 RGB array of ``Photo.load`` (read-only: it may be
-    shared with other callers). Entries are keyed by the image path, its size and its modification
-    time, so a photo replaced on disk is decoded again. In-memory images bypass the cache."""
+    ``get(photo)`` returns the (h, w, 3) uint8 RGB array of ``photo.load()`` (read-only: it may be
+    shared with other callers); ``photo`` is a Photo or a ``ReducedPhoto`` (decoded at 1 / 2**shift).
+    Entries are keyed by the image path, its size, its modification time and the decode shift, so a
+    photo replaced on disk is decoded again, and charged their decoded bytes. In-memory images
+    bypass the cache."""
 
     def __init__(self, budget_bytes: int | str = DEFAULT_BUDGET):
         self.budget = parse_bytes(budget_bytes)
@@ -139,8 +145,9 @@ class PhotoCache:
 
 def _key(photo) -> tuple:
     path = os.fspath(photo.image)
+    shift = int(getattr(photo, "shift", 0))      # ReducedPhoto: the scale it is decoded at
     try:
         st = os.stat(path)
-        return (path, st.st_size, st.st_mtime_ns)
+        return (path, st.st_size, st.st_mtime_ns, shift)
     except OSError:
-        return (path, -1, -1)   # missing: Photo.load raises the SceneError that names it
+        return (path, -1, -1, shift)   # missing: Photo.load raises the SceneError that names it

@@ -1,6 +1,11 @@
-"""Photo files: header reads (size, EXIF orientation; no decode) and full decodes to (h, w, 3) uint8,
-with the caps that keep a hostile or broken file from costing time or memory. Errors are SceneError
-naming the file.
+"""Photo files: header reads (size, EXIF orientation; no decode) and decodes to (h, w, 3) uint8,
+full or reduced (1 / 2**shift: JPEG in the DCT domain), with the caps that keep a hostile or broken
+file from costing time or memory. Errors are SceneError naming the file.
+
+Big frames (issue 14.4): ``decode_shift`` picks per photo the coarsest scale at which every texel
+the photo can serve is still sampled as from the full frame (its footprint's minor axis, over a
+grid of every facade of the city it sees, >= DECODE_SAFETY x 2**shift photo pixels), so a bake
+decodes, caches and uploads only what the resample reads; ``ReducedPhoto`` is that request.
 """
 from __future__ import annotations
 
@@ -9,12 +14,14 @@ import os
 import threading
 import warnings as _pywarnings
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Sequence
 
 import numpy as np
 from PIL import Image
 
-from ..camera import Calibration
+from ..camera import Calibration, Camera, project
 from ..errors import SceneError
 
 log = logging.getLogger(__name__)
@@ -107,20 +114,220 @@ def read_image_size(path: Path) -> tuple[int, int]:
     return int(size[0]), int(size[1])
 
 
-def decode_image(path: Path) -> np.ndarray:
-    """Decode an image file to (h, w, 3) uint8 RGB, row 0 at the top, the stored pixel grid.
+def reduced_size(width: int, height: int, shift: int) -> tuple[int, int]:
+    """(width, height) of a frame decoded at 1 / 2**shift: ceil of each (libjpeg's scaled IDCT and
+    PIL's reduce both keep the last, partial block of pixels). Reduced pixel i covers full-frame
+    pixels [i 2**shift, (i + 1) 2**shift)."""
+    f = 1 << shift
+    return -(-width // f), -(-height // f)
 
-    The one place photos are decoded (a later byte-budget cache wraps this function). 16-bit
-    grey images keep their 8 high bits (mode "I" is taken as 16-bit, as older PIL reads 16-bit
-    PNGs); grey, palette, CMYK and alpha images are converted to RGB."""
+
+def decode_image(path: Path, shift: int = 0) -> np.ndarray:
+    """Decode an image file to (h, w, 3) uint8 RGB, row 0 at the top, the stored pixel grid; with
+    ``shift`` > 0 at 1 / 2**shift of its size (``reduced_size``): a JPEG in the DCT domain (PIL's
+    draft, libjpeg's scaled IDCT: the full frame is never in memory), other formats decoded and
+    box-reduced (PIL's reduce).
+
+    The one place photos are decoded (``farm.cache.PhotoCache`` wraps it). 16-bit grey images keep
+    their 8 high bits (mode "I" is taken as 16-bit, as older PIL reads 16-bit PNGs); grey,
+    palette, CMYK and alpha images are converted to RGB."""
     with _image_errors(path, "cannot decode image"), _open_image(path) as im:
+        full = im.size
+        want = reduced_size(*full, shift)
+        if shift and im.format == "JPEG" and min(full) >> shift:
+            im.draft("RGB", (full[0] >> shift, full[1] >> shift))     # scale 2**shift exactly (PIL picks 8, 4, 2)
         if im.mode in ("I;16", "I;16B", "I;16L", "I"):
-            grey = np.clip(np.asarray(im, dtype=np.int64), 0, 65535) >> 8
-            return np.repeat(grey.astype(np.uint8)[:, :, None], 3, axis=2)
+            grey = (np.clip(np.asarray(im, dtype=np.int64), 0, 65535) >> 8).astype(np.uint8)
+            im = Image.fromarray(grey, "L")
         if im.mode != "RGB":
             im = im.convert("RGB")
+        if im.size != want:       # not a JPEG (or one the draft could not scale): decode, then reduce
+            im = im.reduce(1 << shift)
+        if im.size != want:
+            raise SceneError(f"{path}: decoded at 1/{1 << shift} it is {im.size[0]} x {im.size[1]} px, "
+                             f"expected {want[0]} x {want[1]} px")
         pixels = np.asarray(im, dtype=np.uint8)
     return np.ascontiguousarray(pixels)
+
+
+#: a photo is decoded at 1 / 2**k only if the finest texel footprint it can serve (minor axis, photo
+#: pixels) is >= DECODE_SAFETY x 2**k. 2: the anisotropic filter reads down to one level below
+#: log2(minor axis) (measured on llvmpipe 22.3 over footprints of 2..16 px, axis ratios 1..15,
+#: every rotation and shear: worst level - log2(minor) = -1.000; EXT_texture_filter_anisotropic's
+#: N = ceil(major / minor) allows the same), x 1.1 for the footprint grid's gaps (the footprint
+#: varies smoothly: < 2 % between grid points DECODE_GRID_M apart at the usual ranges).
+DECODE_SAFETY = 2.2
+#: finest decode scale: JPEG's DCT-domain scaling goes to 1/8
+MAX_DECODE_SHIFT = 3
+#: spacing (m) of the footprint grid over each facade's texture rectangle (at least 3 x 3 points,
+#: at most DECODE_GRID_MAX per side)
+DECODE_GRID_M = 2.0
+DECODE_GRID_MAX = 17
+
+
+@dataclass(frozen=True)
+class FootprintGrid:
+    """Points of every facade of a city where ``finest_footprint`` measures a photo's texel
+    footprint: per facade its texture rectangle's corners + centre (a cheap cull), per grid point
+    its world position and one texel's step along u and v. Float64 world metres."""
+
+    corners: np.ndarray     # (n, 5, 3) texture-rectangle corners + centre
+    normals: np.ndarray     # (n, 3)
+    start: np.ndarray       # (n + 1,) facade i's points are points[start[i]:start[i + 1]]
+    points: np.ndarray      # (P, 3)
+    du: np.ndarray          # (P, 3) one texel along u
+    dv: np.ndarray          # (P, 3) one texel along v
+
+
+def footprint_grid(facades: Sequence[Any]) -> FootprintGrid:
+    """The grid of ``facades`` (scene.facades.Facade: origin, u_axis, v_axis, size, texel_size,
+    normal): every facade of the city, so that a photo's scale does not depend on a chunk."""
+    n = len(facades)
+    corners, pts, du, dv, start = np.zeros((n, 5, 3)), [], [], [], [0]
+    normals = np.array([f.normal for f in facades], float).reshape(n, 3)
+    for i, f in enumerate(facades):
+        w, h = f.size
+        ts = f.texel_size
+        rect = np.array([(0, 0), (w, 0), (w, h), (0, h), (w / 2, h / 2)], float) * ts
+        corners[i] = f.origin + rect[:, :1] * f.u_axis + rect[:, 1:] * f.v_axis
+        nu = int(np.clip(np.ceil(w * ts / DECODE_GRID_M) + 1, 3, DECODE_GRID_MAX))
+        nv = int(np.clip(np.ceil(h * ts / DECODE_GRID_M) + 1, 3, DECODE_GRID_MAX))
+        # texel centres from the first to the last (the resample's fragments)
+        a, b = np.meshgrid(np.linspace(0.5, max(w - 0.5, 0.5), nu) * ts, np.linspace(0.5, max(h - 0.5, 0.5), nv) * ts)
+        p = f.origin + a.reshape(-1, 1) * f.u_axis + b.reshape(-1, 1) * f.v_axis
+        pts.append(p)
+        du.append(np.broadcast_to(ts * np.asarray(f.u_axis, float), p.shape))
+        dv.append(np.broadcast_to(ts * np.asarray(f.v_axis, float), p.shape))
+        start.append(start[-1] + len(p))
+    cat = (lambda a: np.concatenate(a) if a else np.zeros((0, 3)))
+    return FootprintGrid(corners, normals, np.array(start, np.int64), cat(pts), cat(du), cat(dv))
+
+
+def _minor_axes(camera: Camera, x: np.ndarray, du: np.ndarray, dv: np.ndarray, normal: np.ndarray,
+                max_incidence_deg: float) -> np.ndarray:
+    """(P,) the minor axis (photo pixels) of one texel's footprint at world points ``x`` (texel steps
+    du, dv; facade normals), NaN where the camera cannot serve the point (off the frame, behind,
+    incidence >= max_incidence_deg)."""
+    cal = camera.calibration
+    pos = camera.exterior.position
+    uv = project(np.concatenate([x, x + du, x + dv]), camera).reshape(3, len(x), 2)
+    to_cam = pos - x
+    cos_inc = (to_cam * normal).sum(axis=1) / np.sqrt((to_cam * to_cam).sum(axis=1))
+    with np.errstate(invalid="ignore"):
+        ok = ((uv[0, :, 0] >= 0) & (uv[0, :, 0] <= cal.width) & (uv[0, :, 1] >= 0) & (uv[0, :, 1] <= cal.height)
+              & (cos_inc > np.cos(np.radians(max_incidence_deg))))
+    fx, fy = uv[1] - uv[0], uv[2] - uv[0]
+    a, b, c = (fx * fx).sum(-1), (fy * fy).sum(-1), (fx * fy).sum(-1)
+    root = np.sqrt(((a - b) / 2) ** 2 + c * c)
+    minor = np.sqrt(np.maximum((a + b) / 2 - root, 0.0))
+    return np.where(ok & np.isfinite(minor), minor, np.nan)
+
+
+def finest_footprint(camera: Camera, grid: FootprintGrid, max_incidence_deg: float, *,
+                     stop_below: float = 0.0) -> float:
+    """The smallest minor axis (photo pixels) of one texel's footprint over the grid points this
+    camera can serve: in the frame, in front, incidence < max_incidence_deg (the others are never
+    usable texels). The footprint is the resample's: the pixel steps of one texel along u and v
+    (finite differences through the camera model), its minor axis their Jacobian's smaller singular
+    value. inf where the photo serves no grid point. Occlusion is ignored (conservative).
+
+    stop_below : the facades' corners and centres are measured first; when one of them is already
+    below this, that value is returned without the grid (any value below it decides the same k)."""
+    n = len(grid.corners)
+    if n == 0:
+        return float("inf")
+    cal = camera.calibration
+    pos = camera.exterior.position
+    # cull facades: back-facing (a plane faces the camera everywhere or nowhere), or every corner off
+    # one side of the frame (as stages.visibility.visible_facades; partly behind the camera: kept)
+    facing = ((pos - grid.corners[:, 4]) * grid.normals).sum(axis=1) > 0.0
+    uv = project(grid.corners[:, :4].reshape(-1, 3), camera).reshape(n, 4, 2)
+    with np.errstate(invalid="ignore"):
+        off = ((uv[..., 0] < 0).all(1) | (uv[..., 0] > cal.width).all(1)
+               | (uv[..., 1] < 0).all(1) | (uv[..., 1] > cal.height).all(1) | np.isnan(uv[..., 0]).all(1))
+    keep = np.flatnonzero(facing & ~off)
+    if not len(keep):
+        return float("inf")
+    counts = grid.start[keep + 1] - grid.start[keep]
+    # the facades' first grid points (a corner texel) and their grid's middle point first: cheap, and on
+    # oblique photos a grazing wall there already decides k = 0
+    first = np.concatenate([grid.start[keep], grid.start[keep] + counts // 2])
+    cheap = _minor_axes(camera, grid.points[first], grid.du[first], grid.dv[first],
+                        np.concatenate([grid.normals[keep]] * 2), max_incidence_deg)
+    if np.isfinite(cheap).any() and np.nanmin(cheap) < stop_below:
+        return float(np.nanmin(cheap))
+    idx = np.repeat(grid.start[keep] - np.cumsum(np.r_[0, counts[:-1]]), counts) + np.arange(counts.sum())
+    minor = _minor_axes(camera, grid.points[idx], grid.du[idx], grid.dv[idx],
+                        np.repeat(grid.normals[keep], counts, axis=0), max_incidence_deg)
+    return float(np.nanmin(minor)) if np.isfinite(minor).any() else float("inf")
+
+
+def decode_shift(camera: Camera, grid: FootprintGrid, max_incidence_deg: float, *,
+                 max_texture: int | None = None, name: str = "photo") -> int:
+    """k in 0..MAX_DECODE_SHIFT: decode this photo at 1 / 2**k, the largest k with
+    finest_footprint >= DECODE_SAFETY x 2**k (the levels below k of the full frame's mipmaps are
+    never read). Depends on the photo and the whole city only, so chunked, distributed and single
+    runs decode a photo alike.
+
+    SceneError naming ``name`` when the frame is over ``max_texture`` px (GL_MAX_TEXTURE_SIZE) on
+    either side: the photo itself could be decoded reduced to fit, but the depth + ID pass renders
+    the whole frame at its calibration's size, and GL would silently make no target (a reduced or
+    tiled depth pass is open work)."""
+    cal = camera.calibration
+    if max_texture and max(cal.width, cal.height) > max_texture:
+        raise SceneError(f"{name}: {cal.width} x {cal.height} px is over the GL texture limit of {max_texture} px "
+                         "(the depth + ID pass renders the whole frame): split or downscale the photo and its calibration")
+    foot = finest_footprint(camera, grid, max_incidence_deg, stop_below=DECODE_SAFETY * 2.0)
+    if foot == float("inf"):
+        return 0        # serves nothing: never decoded for a texel anyway
+    k = 0
+    while k < MAX_DECODE_SHIFT and foot >= DECODE_SAFETY * 2.0 ** (k + 1):
+        k += 1
+    return k
+
+
+def decode_shifts(photos: Sequence[Any], facades: Sequence[Any], max_incidence_deg: float,
+                  max_texture: int | None = None) -> list[int]:
+    """``decode_shift`` of each photo (scene.model.Photo) over ``facades``: every facade of the city."""
+    grid = footprint_grid(facades)
+    return [decode_shift(p.camera, grid, max_incidence_deg, max_texture=max_texture,
+                         name=str(p.image) if not isinstance(p.image, np.ndarray) else p.id) for p in photos]
+
+
+@dataclass(frozen=True)
+class ReducedPhoto:
+    """A photo to be decoded at 1 / 2**shift (shift >= 1): what the bake hands its photo loader
+    (``Photo.load``'s place: ``load()``; ``farm.cache.PhotoCache.get`` keys it by its shift) in place
+    of the Photo. id, image and calibration are the photo's (the calibration of the full frame)."""
+
+    photo: Any
+    shift: int
+
+    @property
+    def id(self) -> str:
+        return self.photo.id
+
+    @property
+    def image(self):
+        return self.photo.image
+
+    @property
+    def calibration(self) -> Calibration:
+        return self.photo.calibration
+
+    def load(self) -> np.ndarray:
+        """(ceil(h / 2**shift), ceil(w / 2**shift), 3) uint8 RGB; an in-memory image is box-reduced."""
+        cal = self.photo.calibration
+        want = reduced_size(cal.width, cal.height, self.shift)
+        if isinstance(self.photo.image, np.ndarray):
+            full = self.photo.load()
+            return np.asarray(Image.fromarray(np.ascontiguousarray(full[..., :3])).reduce(1 << self.shift))
+        pixels = decode_image(self.photo.image, self.shift)
+        if pixels.shape[:2] != want[::-1]:
+            raise SceneError(f"{self.photo.image}: decoded at 1/{1 << self.shift} it is {pixels.shape[1]} x "
+                             f"{pixels.shape[0]} px; its calibration ({cal.width} x {cal.height} px) says "
+                             f"{want[0]} x {want[1]} px")
+        return pixels
 
 
 @contextmanager

@@ -118,16 +118,27 @@ class Resampler:
         # only the box that is read back: a chunk's charts are a part of the city's pages
         self._fbo.clear(0.0, 0.0, 0.0, 0.0, viewport=box)
 
-    def upload_photo(self, image: np.ndarray) -> None:
-        """image : (h, w, 3) uint8 RGB, row 0 at the top; mipmapped, anisotropic."""
+    def upload_photo(self, image: np.ndarray, shift: int = 0, frame: tuple[int, int] | None = None) -> None:
+        """image : (h, w, 3) uint8 RGB, row 0 at the top; mipmapped, anisotropic. shift : the image
+        is the frame decoded at 1 / 2**shift (scene.images.decode_shift): reduced pixel i covers
+        frame pixels [i 2**shift, (i + 1) 2**shift), so the pass maps a frame pixel p to texture
+        coordinate p / (2**shift x size) (uniform photo_extent; the full frame's (width, height)
+        when shift is 0, as before) and its own-pixel fallback to texel p >> shift (photo_shift).
+        The filter then reads level L - shift where the full frame would read level L. frame : the
+        calibration's (width, height), checked against the image (ValueError: a loader that did
+        not decode at the requested scale would otherwise map every texel wrong)."""
         h, w = image.shape[:2]
+        if frame is not None and (-(-frame[0] >> shift), -(-frame[1] >> shift)) != (w, h):
+            raise ValueError(f"photo of {w} x {h} px is not the {frame[0]} x {frame[1]} px frame at 1/{1 << shift}")
         mgl = self.gl.mgl
         if self._photo_size != (w, h):
             if self._photo is not None:
                 self._photo.release()
             self._photo = self.gl.ctx.texture((w, h), 3, dtype="f1")
             self._photo_size = (w, h)
-        self._photo.write(np.ascontiguousarray(image[..., :3]).tobytes())
+        # the array itself (buffer protocol), not a bytes copy: 450 MB less at 150 MP
+        self._photo.write(np.ascontiguousarray(image[..., :3]))
+        set_uniforms(self.program, {"photo_extent": (float(w << shift), float(h << shift)), "photo_shift": int(shift)})
         self._photo.build_mipmaps()
         self._photo.filter = (mgl.LINEAR_MIPMAP_LINEAR, mgl.LINEAR)
         self._photo.anisotropy = ANISOTROPY
