@@ -30,7 +30,7 @@ from .errors import OutputError, SceneError
 from .estimate import check_size
 from .gl.context import GLContext
 from .output.export import write_output
-from .output.quality import facade_quality
+from .output.quality import facades_quality
 from .output.result import BakeResult, PhotoReport
 from .scene.facades import Facade, extract_facades, texel_masks
 from .scene.images import ReducedPhoto, decode_shifts
@@ -222,9 +222,11 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         # what the model shows where no photo saw (issue 15; per facade, so chunks stay identical)
         # and the per-texel quality layer (source photo, incidence, GSD, status)
         for f in local:
-            tex = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes, settings.hole_colour)
-            tex.quality = facade_quality(f, tex, scene.photos)
-            textures[f.id] = tex
+            textures[f.id] = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes,
+                                     settings.hole_colour)
+        # batched over facades; a facade's layer depends on its own texels only
+        for f, q in zip(local, facades_quality(local, [textures[f.id] for f in local], scene.photos)):
+            textures[f.id].quality = q
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,
