@@ -31,7 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..camera import ground_sampling_distance, incidence_angle
 from ..scene.facades import Facade
 from ..stages.atlas import AtlasLayout
 from ..stages.holes import CONTENT_PHOTO, REASON_OUTSIDE, REASON_SEEN

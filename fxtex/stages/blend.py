@@ -308,7 +308,7 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan, np.ndarray]], band: in
     entries = np.zeros((n_entries, 4), np.int32)   # (facade, texel in the facade, entry in the facade, -)
     n_slave = n_f = n_k = k = 0
     for i, (_, plan, zone) in enumerate(group):
-        h, w = plan.mask.shape
+        w = plan.mask.shape[1]
         nz = zone.size
         facades[i] = (k, len(plan.steps), w, 0)
         entries[z_off[i]:z_off[i + 1], 0] = i
