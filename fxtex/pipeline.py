@@ -186,7 +186,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         oriented = [orient_faces(b) for b in scene.buildings]
         masks = texel_masks(local, [b.vertices for b in scene.buildings], oriented)   # same masks as texel_mask, all at once
         corners = np.stack([facade_corners(f) for f in local]) if local else np.zeros((0, 5, 3))
-        centres = [f.texel_centres(scene.origin).reshape(-1, 3) for f in local]
+        centres = _TexelCentres(local, scene.origin)     # computed where asked: the whole grids took 24 B a texel
 
     gl = gl or GLContext.shared()
     charts = _Charts(all_facades, targets, local, layout, masks, corners, centres)
@@ -257,7 +257,29 @@ class _Charts:
     layout: AtlasLayout
     masks: list[np.ndarray]         # (h, w) bool polygon texels
     corners: np.ndarray             # (n, 5, 3) float64 world: texture-rectangle corners and centre
-    centres: list[np.ndarray]       # (h*w, 3) float64 texel centres relative to the local origin
+    centres: "_TexelCentres"        # centres[i][flat]: (n, 3) float64 texel centres relative to the local origin
+
+
+class _TexelCentres:
+    """``centres[i][flat]``: (n, 3) float64 centres of chart i's texels at the row-major indices
+    ``flat``, relative to the local origin (``Facade.texel_centres_at``: the values of the whole
+    grid). The passes ask for a few hundred texels a facade; every chart's grid at once took 24 bytes
+    a texel (305 MB on the realistic city, issue 14 point 5)."""
+
+    def __init__(self, facades: list[Facade], origin: np.ndarray):
+        self._facades, self._origin = facades, origin
+
+    def __getitem__(self, i: int) -> "_ChartCentres":
+        return _ChartCentres(self._facades[i], self._origin)
+
+
+@dataclass(frozen=True)
+class _ChartCentres:
+    facade: Facade
+    origin: np.ndarray
+
+    def __getitem__(self, flat: np.ndarray) -> np.ndarray:
+        return self.facade.texel_centres_at(flat, self.origin)
 
 
 def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts,
@@ -497,7 +519,11 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
     """The passes over every photo's samples (issue 4), in order, each switchable; all off leaves
     the samples as resampled (master + fill). Each takes and returns {facade: [FacadeSample]}
     (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself. pools :
-    {facade: building}, over which the consensus learns occluder colours (consensus.py)."""
+    {facade: building}, over which the consensus learns occluder colours (consensus.py).
+    ``samples`` is taken over (the caller's dict is left empty), so each pass's input is freed once
+    its output exists, not held by the caller to the end (issue 14 point 5: peak memory)."""
+    samples, given = dict(samples), samples
+    given.clear()
     if settings.trim:
         with timer.stage("trim"):
             samples = trim_samples(gl, samples, masks, settings)

@@ -118,3 +118,50 @@ def test_texture_shape_or_dtype_mismatch_names_the_chart():
         build_pages(layout, [np.zeros((4, 5, 4), np.float32), np.zeros((3, 3, 4), np.uint8)])
     with pytest.raises(ValueError, match="expected 2"):
         build_pages(layout, [np.zeros((4, 5, 4), np.uint8)])
+
+
+def _reference_fill(rgba):
+    """fill_chart as it was before issue 14.5 (the whole float32 pyramid pushed down to level 0)."""
+    def up2(a, n, axis):
+        c = np.moveaxis(a, axis, 0)
+        prev, nxt = np.concatenate([c[:1], c[:-1]]), np.concatenate([c[1:], c[-1:]])
+        out = np.empty((2 * len(c),) + c.shape[1:], c.dtype)
+        out[0::2], out[1::2] = 0.75 * c + 0.25 * prev, 0.75 * c + 0.25 * nxt
+        return np.moveaxis(out[:n], 0, axis)
+
+    valid = rgba[..., 3] > 0
+    out = rgba[..., :3].copy()
+    if valid.all():
+        return out
+    if not valid.any():
+        out[...] = EMPTY_CHART_RGB
+        return out
+    weight = valid.astype(np.float32)
+    P, A = [rgba[..., :3].astype(np.float32) * weight[..., None]], [weight]
+    while A[-1].shape[0] > 1 or A[-1].shape[1] > 1:
+        p, a = P[-1], A[-1]
+        eh, ew = a.shape[0] % 2, a.shape[1] % 2
+        p, a = np.pad(p, ((0, eh), (0, ew), (0, 0))), np.pad(a, ((0, eh), (0, ew)))
+        sp = p[0::2, 0::2] + p[1::2, 0::2] + p[0::2, 1::2] + p[1::2, 1::2]
+        sa = a[0::2, 0::2] + a[1::2, 0::2] + a[0::2, 1::2] + a[1::2, 1::2]
+        clamped = np.minimum(sa, 1.0)
+        P.append(sp * np.divide(clamped, sa, out=np.zeros_like(sa), where=sa > 0)[..., None])
+        A.append(clamped)
+    F = P[-1] / A[-1][..., None]
+    for k in range(len(P) - 2, -1, -1):
+        F = P[k] + (1.0 - A[k])[..., None] * up2(up2(F, P[k].shape[0], 0), P[k].shape[1], 1)
+    out[~valid] = np.clip(np.rint(F[~valid]), 0, 255).astype(np.uint8)
+    return out
+
+
+@pytest.mark.parametrize("h,w", [(1, 2), (2, 1), (2, 2), (3, 3), (1, 17), (16, 1), (7, 64), (33, 65), (128, 96)])
+def test_fill_equals_the_whole_pyramid_push_bit_for_bit(h, w):
+    """fill_chart pushes level 0 only at the holes and sums level 1 in integers: every texel is
+    the one the whole float32 pyramid gives (random colours, holes of every size)."""
+    rng = np.random.default_rng(h * 1000 + w)
+    for share in (0.02, 0.3, 0.9, 0.999):
+        t = rng.integers(0, 256, (h, w, 4), dtype=np.uint8)
+        t[..., 3] = np.where(rng.random((h, w)) < share, 0, rng.integers(1, 256, (h, w)))
+        if h * w > 40:      # a big hole too
+            t[h // 4:h // 2 + 1, w // 4:(3 * w) // 4 + 1, 3] = 0
+        assert np.array_equal(fill_chart(t), _reference_fill(t)), (h, w, share)

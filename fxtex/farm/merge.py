@@ -6,6 +6,7 @@ OUT/.merge.tmp-HOST-PID/ and moved into OUT, report.json last; returns report.js
 """
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import json
 import logging
@@ -31,6 +32,7 @@ from ..output.quality import write_quality_pages
 from ..output.report import facade_report
 from ..output.result import BakeResult, PhotoReport
 from ..settings import BakeSettings
+from ..stages.holes import REASON_SEEN
 from .chunks import (
     CHUNK_DIR,
     TEXTURES_FILE,
@@ -77,9 +79,21 @@ def _plan_of(out: Path, plan: Plan | None) -> Plan:
     return plan
 
 
+def release_free_heap() -> None:
+    """Hand the C heap's free pages back to the system (glibc ``malloc_trim``; elsewhere nothing).
+    A bake frees most of what it held, but in the middle of the heap, which the process keeps: the
+    merge's page-sized arrays would be mapped anew on top of it (issue 14 point 5: 1.5 GB of such
+    free heap under the realistic city's merge)."""
+    try:
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError):       # no glibc
+        pass
+
+
 def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     out = Path(out)
     t0 = time.perf_counter()
+    release_free_heap()
     plan = _plan_of(out, plan)      # read again under the lock: another merge may have changed OUT
     manifest = read_manifest(out)
     outdir.check_out(out, plan.scene)
@@ -145,6 +159,10 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
             tmp.mkdir()
             lay = plan.layout
             g = int(lay.gutter)
+            fmt = plan.settings.texture_format
+            # {facade: [chart texels, quality "seen"]} as the pages and quality layers get them, for the
+            # QA thumbnails (lossless pages only): each chunk member is read once
+            kept: dict[int, list] | None = {} if fmt == "png" else None
 
             def pages():
                 for page, (pw, ph) in enumerate(lay.page_sizes):
@@ -152,6 +170,8 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                     for c in np.flatnonzero(lay.page == page).tolist():
                         fid = plan.targets[c]
                         block = npz[where[fid]][f"chart_{fid}"]
+                        if kept is not None:
+                            kept[fid] = [block[g:block.shape[0] - g, g:block.shape[1] - g], None]
                         y0, x0 = int(lay.y[c]) - g, int(lay.x[c]) - g
                         py0, px0 = max(y0, 0), max(x0, 0)
                         py1, px1 = min(y0 + block.shape[0], img.shape[0]), min(x0 + block.shape[1], img.shape[1])
@@ -159,11 +179,26 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                             img[py0:py1, px0:px1] = block[py0 - y0:py1 - y0, px0 - x0:px1 - x0]
                     yield img
 
+            def quality_block(c: int) -> np.ndarray:
+                fid = plan.targets[c]
+                block = npz[where[fid]][f"quality_{fid}"]
+                if kept is not None and fid in kept:
+                    kept[fid][1] = (block[..., 3] & 255) == REASON_SEEN
+                return block
+
+            def chart_texels(fid: int) -> tuple[np.ndarray, np.ndarray]:
+                """A facade's chart as its page holds it (the block's inside) and its quality "seen"."""
+                rgba, seen = kept.pop(fid, (None, None))
+                if rgba is None or seen is None:
+                    quality = npz[where[fid]][f"quality_{fid}"]
+                    rgba = npz[where[fid]][f"chart_{fid}"][g:g + quality.shape[0], g:g + quality.shape[1]]
+                    seen = (quality[..., 3] & 255) == REASON_SEEN
+                return rgba, seen
+
             # pasted here, encoded in threads (export.encode_pages) as the next page is pasted
-            fmt = plan.settings.texture_format
             encoded = encode_pages(pages(), fmt, encode=png_bytes if fmt == "png" else None)
             # the quality layer (issue 15) while the first pages encode: each chart's block as its chunk computed it
-            write_quality_pages(tmp, lay, lambda c: npz[where[plan.targets[c]]][f"quality_{plan.targets[c]}"])
+            write_quality_pages(tmp, lay, quality_block)
             write_model_files(result, tmp, encoded)
             if manifest.get("facade_pngs"):
                 (tmp / "facades").mkdir()
@@ -177,7 +212,10 @@ def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
                                  "photos": [len(p) for p in plan.chunk_photos]}
             content["warnings"] = list(plan.scene.warnings)     # the skipped photos are in "skipped"
             write_report(tmp, content)
-            qa.write_qa_report(tmp)
+            # thumbnails from the chunks' blocks, as the lossless pages and quality layers hold them
+            # (no page decoded again); lossy pages are read back as a viewer shows them
+            qa.write_qa_report(tmp, chart_texels if kept is not None else None)
+            kept = None
             # into OUT: the model files, the pages (and no stale page of an earlier merge), report.json last
             n_pages = len(lay.page_sizes)
             page_names = page_files(plan.settings, n_pages)        # atlas_<k>.png / .jpg / .webp

@@ -511,7 +511,9 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
     resampled once for the group, not once per chunk that it sees; issue 10.8). A group whose bake
     fails (not for good: a full disk, bad input) is measured again chunk by chunk, with the retries."""
 
-    cache = PhotoCache(cache_bytes)
+    # one chunk's bake asks for no photo twice (the bake decodes one ahead itself): none is kept
+    # (issue 14 point 5: the realistic city's 40 decoded photos were 343 MB of its peak)
+    cache = PhotoCache(cache_bytes if phase == "stats" or len(stale) > 1 else 0)
     progress = progress or (lambda *a: None)
     groups = stats_groups(plan, stale, cache.budget) if phase == "stats" else [[k] for k in stale]
     sizes = [len(group_photos(plan, g)) if len(g) > 1 else len(plan.chunk_photos[g[0] - 1]) for g in groups]

@@ -38,13 +38,17 @@ import logging
 import math
 import os
 import shutil
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 from PIL import Image
 
 from ..errors import OutputError
 from ..stages.holes import REASON_SEEN
+from .encode import ENCODE_THREADS
 from .qa_page import PAGE_CSS, PAGE_HTML, PAGE_JS
 from .quality import read_png16
 
@@ -110,24 +114,32 @@ MASTER_PHOTO_TEXT = ("Master photo: the facade's photo with the highest score, c
                      "facade (after blending, the photo each texel was taken from).")
 
 
-def write_qa_report(out: Path) -> Path:
+#: ChartTexels(facade id) -> (rgba, seen): the (h, w, 4) uint8 texels of a facade's chart as its
+#: atlas page holds them and the (h, w) bool "a photo supplied this texel" of its quality layer
+ChartTexels = Callable[[int], "tuple[np.ndarray, np.ndarray]"]
+
+
+def write_qa_report(out: Path, charts: ChartTexels | None = None) -> Path:
     """Write ``out/report.html`` and ``out/qa/`` (thumbnails, facade details) from ``out/report.json``
     and the atlas pages it names; returns the page's path. An existing ``out/qa`` is replaced.
 
     out : an output folder as ``export.write_output`` writes it (or its temporary folder). A missing
     or unreadable report.json raises OutputError; a missing or unreadable atlas page only costs the
-    thumbnails of its facades (listed as a warning on the page and in the log)."""
+    thumbnails of its facades (listed as a warning on the page and in the log). charts : the
+    charted facades' texels and quality "seen" (``ChartTexels``) when the caller holds them, exactly
+    as the (lossless) pages and quality layers in ``out`` hold them: no page is decoded again (the
+    farm's merge; issue 14.5)."""
     out = Path(out)
     collecting = gc.isenabled()
     gc.disable()   # millions of small acyclic rows: the cyclic collector would cost ~40 % of the time
     try:
-        return _write_qa_report(out)
+        return _write_qa_report(out, charts)
     finally:
         if collecting:
             gc.enable()
 
 
-def _write_qa_report(out: Path) -> Path:
+def _write_qa_report(out: Path, charts: ChartTexels | None = None) -> Path:
     path = out / REPORT_JSON
     try:
         report = json.loads(path.read_text(encoding="utf-8"))
@@ -146,7 +158,7 @@ def _write_qa_report(out: Path) -> Path:
 
     problems: list[str] = []
     facades = sorted(report["facades"], key=lambda e: int(e["id"]))
-    thumbs = write_thumbnails(out, report, facades, problems)
+    thumbs = write_thumbnails(out, report, facades, problems, charts)
     photo_ids = [str(p["id"]) for p in report.get("photos", [])]
     photo_index = {pid: i for i, pid in enumerate(photo_ids)}
     for e in facades:   # a photo a facade names but the photo list lacks still gets a name
@@ -232,12 +244,27 @@ def _quality_seen(out: Path, report: dict, k: int, problems: list[str]) -> np.nd
         return None
 
 
-def write_thumbnails(out: Path, report: dict, facades: list[dict], problems: list[str]) -> dict[int, tuple[int, int]]:
+def _save_thumbnails(out: Path, fid: int, rgba: np.ndarray, seen: np.ndarray | None, policy: str) -> tuple[int, int]:
+    """The hole map (alpha 0 where no photo supplied a texel: ``seen`` when given, else the
+    texels' own alpha) and the delivered texture of facade ``fid``; returns the thumbnails' (w, h)."""
+    holes = rgba if seen is None else np.concatenate([rgba[..., :3], np.where(seen, 255, 0).astype(np.uint8)[..., None]], axis=-1)
+    for folder, img in ((THUMB_FOLDER, holes), (DELIVERED_FOLDER, delivered_rgba(rgba, policy))):
+        small = thumbnail(img)
+        path = out / thumb_path(fid, folder)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(small, "RGBA").save(path, format="PNG", compress_level=THUMB_PNG_COMPRESS_LEVEL)
+    return small.shape[1], small.shape[0]
+
+
+def write_thumbnails(out: Path, report: dict, facades: list[dict], problems: list[str],
+                     charts: ChartTexels | None = None) -> dict[int, tuple[int, int]]:
     """Write qa/thumbs/ for every baked facade; returns {facade id: (width, height)} of those written.
 
     Charts are cut from their atlas page (report["files"]["atlas"][page]["file"]), one page decoded
-    at a time; a baked facade without a chart uses facades/<id>.png when it exists. Pages or charts
-    that cannot be read are appended to ``problems`` and skipped."""
+    at a time, or taken from ``charts`` when given (write_qa_report); a baked facade without a chart
+    uses facades/<id>.png when it exists. Pages or charts that cannot be read are appended to
+    ``problems`` and skipped. The thumbnails are shrunk and encoded in ENCODE_THREADS threads (PIL's
+    resize and zlib release the GIL), a few facades ahead of the one being cut."""
 
     pages = (report.get("files") or {}).get("atlas") or []
     by_page: dict[int, list[dict]] = {}
@@ -252,54 +279,58 @@ def write_thumbnails(out: Path, report: dict, facades: list[dict], problems: lis
             loose.append(e)
     written: dict[int, tuple[int, int]] = {}
     policy = hole_policy(report)
+    jobs: deque = deque()
+    with ThreadPoolExecutor(max_workers=ENCODE_THREADS, thread_name_prefix="fxtex-thumbs") as pool:
 
-    def save(fid: int, rgba: np.ndarray, seen: np.ndarray | None = None) -> None:
-        """The hole map (alpha 0 where no photo supplied a texel: ``seen`` when given, else the
-        texels' own alpha) and the delivered texture of facade ``fid``."""
-        holes = rgba if seen is None else np.concatenate([rgba[..., :3], np.where(seen, 255, 0).astype(np.uint8)[..., None]], axis=-1)
-        for folder, img in ((THUMB_FOLDER, holes), (DELIVERED_FOLDER, delivered_rgba(rgba, policy))):
-            small = thumbnail(img)
-            path = out / thumb_path(fid, folder)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            Image.fromarray(small, "RGBA").save(path, format="PNG", compress_level=THUMB_PNG_COMPRESS_LEVEL)
-        written[fid] = (small.shape[1], small.shape[0])
+        def save(fid: int, rgba: np.ndarray, seen: np.ndarray | None = None) -> None:
+            jobs.append((fid, pool.submit(_save_thumbnails, out, fid, rgba, seen, policy)))
+            while len(jobs) > 4 * ENCODE_THREADS:       # a few ahead, not the whole city's charts
+                done_fid, job = jobs.popleft()
+                written[done_fid] = job.result()
 
-    for k in sorted(by_page):
-        name = pages[k].get("file") if 0 <= k < len(pages) and isinstance(pages[k], dict) else None
-        if not name:
-            problems.append(f"qa: atlas page {k} is not listed in report.json; {len(by_page[k])} facades have no thumbnail")
-            continue
-        try:
-            with Image.open(out / name) as img:
-                page = np.asarray(img.convert("RGBA"))
-        except (OSError, ValueError, Image.DecompressionBombError) as exc:
-            problems.append(f"qa: {name}: cannot read the atlas page ({exc}); {len(by_page[k])} facades have no thumbnail")
-            continue
-        seen = _quality_seen(out, report, k, problems)
-        if seen is not None and seen.shape != page.shape[:2]:
-            problems.append(f"qa: the quality layer of atlas page {k} is not the page's size; hole maps from the atlas alpha")
-            seen = None
-        for e in by_page[k]:
+        for k in sorted(by_page):
+            if charts is not None:
+                for e in by_page[k]:
+                    save(int(e["id"]), *charts(int(e["id"])))
+                continue
+            name = pages[k].get("file") if 0 <= k < len(pages) and isinstance(pages[k], dict) else None
+            if not name:
+                problems.append(f"qa: atlas page {k} is not listed in report.json; {len(by_page[k])} facades have no thumbnail")
+                continue
             try:
-                c = e["chart"]
-                save(int(e["id"]), chart_rgba(page, c),
-                     None if seen is None else seen[int(c["y"]):int(c["y"]) + int(c["h"]), int(c["x"]):int(c["x"]) + int(c["w"])])
-            except ValueError as exc:
-                problems.append(f"qa: facade {e['id']}: {exc} ({name}); no thumbnail")
-        del page, seen
-    try:   # one listing, not a stat per facade
-        own = set(os.listdir(out / FACADE_FOLDER)) if loose else set()
-    except OSError:
-        own = set()
-    for e in loose:
-        if f"{int(e['id'])}.png" not in own:
-            continue
-        path = out / FACADE_FOLDER / f"{int(e['id'])}.png"
-        try:
-            with Image.open(path) as img:
-                save(int(e["id"]), np.asarray(img.convert("RGBA")))
-        except (OSError, ValueError, Image.DecompressionBombError) as exc:
-            problems.append(f"qa: {path.relative_to(out)}: cannot read ({exc}); no thumbnail")
+                with Image.open(out / name) as img:
+                    page = np.asarray(img.convert("RGBA"))
+            except (OSError, ValueError, Image.DecompressionBombError) as exc:
+                problems.append(f"qa: {name}: cannot read the atlas page ({exc}); {len(by_page[k])} facades have no thumbnail")
+                continue
+            seen = _quality_seen(out, report, k, problems)
+            if seen is not None and seen.shape != page.shape[:2]:
+                problems.append(f"qa: the quality layer of atlas page {k} is not the page's size; hole maps from the atlas alpha")
+                seen = None
+            for e in by_page[k]:
+                try:
+                    c = e["chart"]
+                    save(int(e["id"]), chart_rgba(page, c),
+                         None if seen is None else seen[int(c["y"]):int(c["y"]) + int(c["h"]), int(c["x"]):int(c["x"]) + int(c["w"])])
+                except ValueError as exc:
+                    problems.append(f"qa: facade {e['id']}: {exc} ({name}); no thumbnail")
+            del page, seen
+        try:   # one listing, not a stat per facade
+            own = set(os.listdir(out / FACADE_FOLDER)) if loose else set()
+        except OSError:
+            own = set()
+        for e in loose:
+            if f"{int(e['id'])}.png" not in own:
+                continue
+            path = out / FACADE_FOLDER / f"{int(e['id'])}.png"
+            try:
+                with Image.open(path) as img:
+                    save(int(e["id"]), np.asarray(img.convert("RGBA")))
+            except (OSError, ValueError, Image.DecompressionBombError) as exc:
+                problems.append(f"qa: {path.relative_to(out)}: cannot read ({exc}); no thumbnail")
+        while jobs:
+            done_fid, job = jobs.popleft()
+            written[done_fid] = job.result()
     for p in problems:
         log.warning("%s", p)
     return written

@@ -108,6 +108,18 @@ class Facade:
         return (base[None, None, :] + cols[None, :, None] * self.u_axis[None, None, :]
                 + ups[:, None, None] * self.v_axis[None, None, :])
 
+    def texel_centres_at(self, flat: np.ndarray, relative_to: np.ndarray | None = None) -> np.ndarray:
+        """``texel_centres(relative_to).reshape(-1, 3)[flat]`` without the whole grid: (n, 3)
+        float64, the same values bit for bit (the same operations per texel). flat : (n,) int
+        row-major texel indices."""
+        w, h = self.size
+        ts = self.texel_size
+        base = self.origin if relative_to is None else self.origin - np.asarray(relative_to, np.float64)
+        flat = np.asarray(flat, np.int64)
+        cols = (flat % w + 0.5) * ts
+        ups = (h - (flat // w).astype(np.float64) - 0.5) * ts
+        return base[None, :] + cols[:, None] * self.u_axis[None, :] + ups[:, None] * self.v_axis[None, :]
+
     def world_to_texel(self, points: np.ndarray) -> np.ndarray:
         """Continuous texel coordinates of world points.
 

@@ -128,16 +128,46 @@ def fill_chart(rgba: np.ndarray) -> np.ndarray:
     if not valid.any():
         out[...] = EMPTY_CHART_RGB
         return out
-    filled = _pull_push(rgba[..., :3].astype(np.float32), valid.astype(np.float32))
-    holes = ~valid
-    out[holes] = np.clip(np.rint(filled[holes]), 0, 255).astype(np.uint8)
+    rows, cols = np.nonzero(~valid)
+    out[rows, cols] = np.clip(np.rint(_pull_push_at(out, valid, rows, cols)), 0, 255).astype(np.uint8)
     return out
 
 
-def _pull_push(colour: np.ndarray, weight: np.ndarray) -> np.ndarray:
-    """colour (h, w, 3) float32, weight (h, w) float32 in [0, 1] (some > 0) -> (h, w, 3) float32
-    with every texel defined (see fill_chart)."""
-    P = [colour * weight[..., None]]            # premultiplied colour per level
+def _pull_push_at(rgb: np.ndarray, valid: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """The pull-push colour (fill_chart) at the unsupplied texels (rows, cols) of a chart: (n, 3)
+    float32. rgb (h, w, 3) uint8, valid (h, w) bool (some True, some False; h w >= 2).
+
+    The float32 values of the whole-chart pyramid, computed only where needed (issue 14.5: the
+    chart blocks of a city took seconds): level 1 is summed from the uint8 texels in integers
+    (sums of at most four values <= 255 are exact in float32, so they equal the float sums), and
+    level 0 is pushed only at the holes, where its weight is 0 and its texel is the upsampled
+    level 1 (the same products and sums, elementwise, as the whole-level push)."""
+    h, w = valid.shape
+    eh, ew = h % 2, w % 2
+    m = rgb * valid[..., None]                       # premultiplied level 0 (weights 0 or 1), uint8
+    v = valid.view(np.uint8)
+    if eh or ew:                                     # odd size: a zero-weight row/column
+        m = np.pad(m, ((0, eh), (0, ew), (0, 0)))
+        v = np.pad(v, ((0, eh), (0, ew)))
+    sp = (m[0::2, 0::2].astype(np.uint16) + m[1::2, 0::2] + m[0::2, 1::2] + m[1::2, 1::2]).astype(np.float32)
+    sa = (v[0::2, 0::2] + v[1::2, 0::2] + v[0::2, 1::2] + v[1::2, 1::2]).astype(np.float32)
+    clamped = np.minimum(sa, 1.0)
+    scale = np.divide(clamped, sa, out=np.zeros_like(sa), where=sa > 0)
+    F = _pull_push(sp * scale[..., None], clamped)   # level 1, every texel defined
+    # level 0 at the holes: bilinear 2x upsampling of level 1 along rows, then columns (_upsample2)
+    n0, n1 = F.shape[0] - 1, F.shape[1] - 1
+    r, q = rows // 2, cols // 2
+    rn = np.where(rows % 2 == 0, np.maximum(r - 1, 0), np.minimum(r + 1, n0))
+    qn = np.where(cols % 2 == 0, np.maximum(q - 1, 0), np.minimum(q + 1, n1))
+    near = 0.75 * F[r, q] + 0.25 * F[rn, q]
+    side = 0.75 * F[r, qn] + 0.25 * F[rn, qn]
+    return 0.75 * near + 0.25 * side
+
+
+def _pull_push(premultiplied: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """premultiplied (h, w, 3) float32 colour x weight, weight (h, w) float32 in [0, 1] (some > 0)
+    -> (h, w, 3) float32 with every texel defined (see fill_chart)."""
+    P = [premultiplied]                         # premultiplied colour per level
     A = [weight]                                # weight per level, clamped to [0, 1]
     while A[-1].shape[0] > 1 or A[-1].shape[1] > 1:
         p, a = P[-1], A[-1]

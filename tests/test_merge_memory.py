@@ -1,0 +1,72 @@
+"""The farm's memory and merge shortcuts (issue 14 point 5) change nothing that is written: the
+merge's QA thumbnails come from the chunks' blocks, not from decoding the pages it has just
+encoded, and are the bytes the pages give; a one-chunk bake keeps no decoded photo; the passes
+take their input samples over, so that each is freed once its output exists."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fxtex.cli.main import main
+from fxtex.farm import run as farm_run
+from fxtex.output import qa
+from fxtex.pipeline import post_passes
+from fxtex.settings import BakeSettings
+from fxtex.synth import SynthSpec, write_synthetic_scene
+
+
+@pytest.fixture(scope="module")
+def scene_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("merge-memory") / "scene"
+    write_synthetic_scene(root, SynthSpec(n_buildings=4, width=640, height=480, photos_per_direction=2,
+                                          supersample=1, seed=5))
+    return root
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_merge_thumbnails_are_those_of_the_written_pages(scene_dir, tmp_path, monkeypatch):
+    caches = []
+    real = farm_run.PhotoCache
+
+    def recording(budget):
+        caches.append(real(budget))
+        return caches[-1]
+    monkeypatch.setattr(farm_run, "PhotoCache", recording)
+    out = tmp_path / "out"
+    assert main(["bake", str(scene_dir), "-o", str(out)]) == 0
+    merged = _files(out / qa.QA_FOLDER)
+    assert any(name.startswith("thumbs/") for name in merged) and any(name.startswith("delivered/") for name in merged)
+    # the same folder's QA page made from its pages and quality layers, as `write_qa_report(OUT)` reads them
+    qa.write_qa_report(out)
+    assert _files(out / qa.QA_FOLDER) == merged
+    # one chunk: the bake's photo cache kept no decoded photo (each is decoded once, one ahead)
+    bake_caches = [c for c in caches if c.stats.misses]
+    assert bake_caches and all(c.stats.peak_bytes == 0 and c.stats.hits == 0 for c in bake_caches)
+
+
+def test_post_passes_take_the_samples_over(gl, scene_dir):
+    from fxtex.pipeline import bake
+    from fxtex.scene.load import load_scene
+
+    scene = load_scene(scene_dir)
+    off = BakeSettings(texel_size=scene.settings.texel_size, trim=False, balance=False, consensus=False, blend=False)
+    result = bake(scene, off, keep_samples=True)
+    samples = {i: list(result.samples[fid]) for i, fid in enumerate(result.atlas_facades)}
+    masks = [result.textures[fid].mask for fid in result.atlas_facades]
+    before = {i: [s.rgba.copy() for s in v] for i, v in samples.items()}
+    on = BakeSettings(texel_size=scene.settings.texel_size)
+
+    class Timer:
+        def stage(self, name):
+            import contextlib
+            return contextlib.nullcontext()
+    given = dict(samples)
+    out = post_passes(gl, given, masks, on, len(scene.photos), None, Timer())
+    assert given == {}                  # nothing of the input is held by the caller's dict any more
+    assert sorted(out) == sorted(samples)
+    for i, v in samples.items():        # the input arrays themselves are not written to
+        for s, b in zip(v, before[i]):
+            assert np.array_equal(s.rgba, b)
