@@ -68,9 +68,11 @@ def packed_bins(key: np.ndarray) -> np.ndarray:
     key = np.bitwise_and(key, np.uint32(0xFFFFFF), dtype=np.uint32)
     got = _BIN_LUT[key]
     if got.size and got.min() < 0:
-        new = np.unique(key[got < 0])
+        miss = np.flatnonzero(got < 0)
+        missing = key.reshape(-1)[miss]
+        new = np.unique(missing)
         _BIN_LUT[new] = _lab_bins_exact(np.stack([new & 255, (new >> 8) & 255, new >> 16], axis=1).astype(np.uint8))
-        got = _BIN_LUT[key]
+        got.reshape(-1)[miss] = _BIN_LUT[missing]   # the colours met before stay as looked up
     return got
 
 
