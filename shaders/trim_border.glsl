@@ -5,11 +5,15 @@
 // vec4 loads) and removed are per list entry t (compact: a canvas is mostly not examined), index
 // maps a texel to its t.
 //   PASS 0  row, outward direction and profiles v_0 .. v_S       -> prof, state, index
+//           (row 1: every texel; a row k > 1: only where need = k, the windows PASS 1 will read)
 //   PASS 1  (once per row k = 1 .. B-1, over that row's texels) the texels that can be removed:
-//           all of row 1 (next to the occluded area), in a row k > 1 those with an 8-neighbour
-//           of row k - 1 that was removed; only for them the window statistics of the row pairs
-//           -> stable or not -> removed (2 = stable, 1 = removed, 0 = cannot be removed): the
-//           costly windows follow the removal front outward, not the whole band
+//           all of row 1 (next to the occluded area), in a row k > 1 those PASS 2 found (need =
+//           2 k + 1); only for them the window statistics of the row pairs -> stable or not ->
+//           removed (2 = stable, 1 = removed, 0 = cannot be removed)
+//   PASS 2  (after PASS 1 of row k, from the texels it removed) need = 2 (k + 1) + 1 at their
+//           8-neighbours in row k + 1, at least 2 (k + 1) over those neighbours' windows
+// So, row by row outward, the costly profiles and windows follow the removal front, not the
+// whole band (need is 0 at the start and only grows).
 // STABLE_ROWS (S, 1 .. 6) is a compile-time define. state is 0 (not examined: trim.py clears it)
 // unless PASS 0 set it to row | DEFINED | label << 9 (row >= 1, label < 2^22): one load and one
 // compare tell a neighbour's tile, row and definedness at once; index is read only where state
@@ -28,6 +32,7 @@ layout(std430, binding = 5) buffer State { int state[]; };              // per t
 layout(std430, binding = 5) readonly buffer State4 { ivec4 state4[]; };  // the same, 4 texels a load
 layout(std430, binding = 6) buffer Removed { int removed[]; };          // per t: 2 stable, 1 removed, 0 neither
 layout(std430, binding = 7) readonly buffer Texels { int texels[]; };   // examined texels y * width + x
+layout(std430, binding = 8) buffer Need { int need[]; };                // per texel: 2 k + 1 asked in row k, 2 k in a window
 
 uniform ivec2 size;    // canvas width, height, texels
 uniform int band;      // B
@@ -41,14 +46,22 @@ const int NV = STABLE_ROWS + 1;   // profile values per texel
 
 bool in_canvas(ivec2 q) { return all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size)); }
 
-#if PASS == 1
+#if PASS == 0
+uniform int only_row;      // 0: every listed texel; k > 1: row k's, where need >= 2 k
+#elif PASS == 2
 uniform int radius;        // W // 2
+uniform int row;           // k, 1 .. B-2
+uniform int mark;          // 0: the windows, 1: the 8-neighbours in row k + 1
+#else
+uniform int radius;        // W // 2
+uniform int row;           // k, 1 .. B-1
+#endif
+#if PASS == 1
 uniform float min_ncc;     // trim_min_ncc
 uniform float max_step;    // trim_max_step, luminance
 uniform float flat_var;    // trim_flat_std^2
 uniform float noise_var;   // NOISE_FLOOR^2
 uniform int min_pairs;     // MIN_PAIRS
-uniform int row;           // k, 1 .. B-1
 #endif
 
 #if PASS == 0
@@ -91,6 +104,7 @@ void main() {
     int i = texels[t];
     ivec2 p = ivec2(i % size.x, i / size.x);
 #if PASS == 0
+    if (only_row > 1 && need[i] < 2 * only_row) return;   // in no window PASS 1 reads
     int label = labels[i];
     float d = dist[i];
     int row = int(floor(d + 0.5));
@@ -113,20 +127,7 @@ void main() {
     int s = state[i];
     removed[t] = 0;
     if (s == 0) return;
-    if (row > 1) {
-        // an 8-neighbour of the same tile in row k - 1 that was removed (the previous dispatch)
-        int prev = (s & ~(DEFINED | 255)) | (row - 1);
-        bool next_to_removed = false;
-        for (int dy = -1; dy <= 1 && !next_to_removed; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-                ivec2 q = p + ivec2(dx, dy);
-                if ((dx == 0 && dy == 0) || !in_canvas(q)) continue;
-                int j = q.y * size.x + q.x;
-                if ((state[j] & ~DEFINED) == prev && removed[index[j]] == 1) { next_to_removed = true; break; }
-            }
-        }
-        if (!next_to_removed) return;
-    }
+    if (row > 1 && need[i] != 2 * row + 1) return;   // not next to a removed texel of row k - 1
     // the window: texels of row k with defined profiles, |q - p|_inf <= radius, i.e. those whose
     // state is exactly `want` (same tile, row, DEFINED), tested 4 texels a load; two passes (means,
     // then centred sums) keep float32 variances accurate. The hits of each window row are noted
@@ -187,6 +188,28 @@ void main() {
         stable = stable && abs(mean[j] - mean[j + 1]) < max_step && (flat_pair || r >= min_ncc);
     }
     removed[t] = stable ? 2 : 1;
+#else
+    // after PASS 1 of row k, from each texel it removed: every texel within radius + 1 (the
+    // windows of its 8-neighbours) gets need >= 2 (k + 1) (mark 0), then its 8-neighbours of the
+    // same tile in row k + 1 (examined: usable, that row) get need = 2 (k + 1) + 1 (mark 1, a
+    // dispatch of its own: plain writes, each dispatch's writers all write the same value)
+    if (removed[t] != 1) return;
+    int label = labels[i];
+    int next = row + 1;
+    int reach = mark == 0 ? radius + 1 : 1;
+    for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dx = -reach; dx <= reach; ++dx) {
+            ivec2 q = p + ivec2(dx, dy);
+            if (!in_canvas(q)) continue;
+            int j = q.y * size.x + q.x;
+            if (mark == 0) {
+                need[j] = 2 * next;   // above every earlier row's marks
+            } else if ((dx != 0 || dy != 0) && labels[j] == label && lum[j] >= 0.0
+                       && int(floor(dist[j] + 0.5)) == next) {
+                need[j] = 2 * next + 1;
+            }
+        }
+    }
 #endif
 }
 #endif

@@ -47,8 +47,10 @@ Settings (fxtex.settings.BakeSettings, defaults):
   trim_max_step = 0.05      luminance (of 1.0 = white) step between the rows' means that breaks it
   trim_flat_std = 0.02      luminance standard deviation under which a profile counts as flat
 
-``trim_samples`` runs on the GPU (shaders/trim_border.glsl: profiles, windows, one propagation
-pass per row, over the examined texels only; every sample cropped to its occluded area's
+``trim_samples`` runs on the GPU (shaders/trim_border.glsl: row by row outward over the examined
+texels only; row 1 whole, in a row k > 1 only the texels next to a removal in row k - 1 are
+judged and only their windows get profiles, since no other texel of the row can be removed: the
+cost follows the removal front, not the band; every sample cropped to its occluded area's
 neighbourhood and packed with the others on a few canvases); ``trim_reference`` is the numpy twin
 (whole sample, exact distances). Stated agreement (``TWIN_TOLERANCE``): the same decision on
 >= 99.5 % of the examined texels. A decision can differ only where float32 and float64 fall on
@@ -350,9 +352,13 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
         state.clear()
         removed = bufs.new(reserve=n * 4)  # int per t: 2 stable, 1 removed, 0 neither (or not asked)
         list_b = bufs.new(texels.tobytes())
-        for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6), (list_b, 7)):
+        need = bufs.new(reserve=H * W * 4)  # int per texel: 2 k + 1 asked in row k, 2 k in such a window
+        need.clear()
+        for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6),
+                           (list_b, 7), (need, 8)):
             b.bind_to_storage_buffer(binding)
         common = {"size": (W, H), "band": B}
+        radius = settings.trim_window_texels // 2
 
         def run(prog, first, count):
             prog["first"].value = int(first)
@@ -362,17 +368,27 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
 
         p0 = gl.program("trim_border", PASS=0, STABLE_ROWS=S)
         _set(p0, common)
-        run(p0, 0, n)
-        # row by row outward: a texel of row k > 1 is examined only next to a removal in row k - 1
         p1 = gl.program("trim_border", PASS=1, STABLE_ROWS=S)
-        _set(p1, dict(common, radius=settings.trim_window_texels // 2, min_ncc=float(settings.trim_min_ncc),
+        _set(p1, dict(common, radius=radius, min_ncc=float(settings.trim_min_ncc),
                       max_step=float(settings.trim_max_step), flat_var=float(settings.trim_flat_std) ** 2,
                       noise_var=NOISE_FLOOR ** 2, min_pairs=MIN_PAIRS))
+        p2 = gl.program("trim_border", PASS=2, STABLE_ROWS=S)
+        _set(p2, dict(common, radius=radius))
+        # row by row outward: row 1 whole; in a row k > 1 only the texels next to a removal in row
+        # k - 1 are asked, and only their windows get profiles (PASS 2 marks them from the removals)
         for k in range(1, B):
-            count = int(starts[k] - starts[k - 1])
-            if count:
-                p1["row"].value = k
-                run(p1, starts[k - 1], count)
+            first, count = int(starts[k - 1]), int(starts[k] - starts[k - 1])
+            if not count:
+                continue
+            p0["only_row"].value = k if k > 1 else 0
+            run(p0, first, count)
+            p1["row"].value = k
+            run(p1, first, count)
+            if k + 1 < B:
+                p2["row"].value = k
+                for mark in (0, 1):
+                    p2["mark"].value = mark
+                    run(p2, first, count)
         result = np.zeros(H * W, bool)
         result[texels[np.frombuffer(removed.read(), np.int32) == 1]] = True
         gl.check("trim_border")
