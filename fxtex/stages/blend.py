@@ -157,7 +157,7 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
         for s in ranked:
             if not open_.size:
                 break
-            got = s.rgba.reshape(-1, 4)[open_, 3] == STATUS_USABLE
+            got = (_texels32(s.rgba)[open_] >> np.uint32(24)) == STATUS_USABLE
             fill = open_[got]
             if not fill.size:
                 continue  # fills nothing: no buffer zone either
@@ -275,15 +275,22 @@ def blend_facades(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]],
     return out
 
 
+def _texels32(rgba: np.ndarray) -> np.ndarray:
+    """(h * w,) little-endian uint32 per texel of an (h, w, 4) uint8 array (alpha in the top byte):
+    a view when rgba is contiguous (then writes go through), else a copy. One element a texel
+    makes the gathers and scatters of texels cheap."""
+    return np.ascontiguousarray(rgba).view("<u4").reshape(-1)
+
+
 def _direct_fill(plan: _Plan) -> FacadeTexture:
     """Master + fill: each step's F takes its photo's RGBA (alpha STATUS_USABLE = 255) and source;
     0 and NO_PHOTO where no photo supplied the texel (the GPU pass's values off the zones)."""
     h, w = plan.mask.shape
     rgba = np.zeros((h, w, 4), np.uint8)
     source = np.full((h, w), NO_PHOTO, np.int32)
-    flat, src = rgba.reshape(-1, 4), source.reshape(-1)
+    flat, src = _texels32(rgba), source.reshape(-1)
     for st in plan.steps:
-        flat[st.fill] = st.rgba.reshape(-1, 4)[st.fill]
+        flat[st.fill] = _texels32(st.rgba)[st.fill]
         src[st.fill] = st.photo
     return _facade_texture(rgba, source, plan)
 
@@ -316,7 +323,7 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan, np.ndarray]], band: in
         entries[z_off[i]:z_off[i + 1], 2] = np.arange(nz)
         for st in plan.steps:
             # the raw samples at the zone texels: the shader takes alpha STATUS_USABLE as usable
-            slave[n_slave:n_slave + nz] = st.rgba.reshape(-1, 4)[zone].view(np.uint32).ravel()
+            slave[n_slave:n_slave + nz] = _texels32(st.rgba)[zone]
             if st.d_fill is None:
                 steps[k, 0] = (st.photo, n_slave, -1, -1)
             else:
@@ -347,12 +354,12 @@ def _run_gpu(gl: GLContext, group: list[tuple[int, _Plan, np.ndarray]], band: in
         prog["n_entries"].value = n_entries
         prog.run(gx, -(-n_wg // gx))
         gl.ctx.memory_barrier()
-        rgba = np.frombuffer(texels.read(), np.uint8).reshape(-1, 4)
+        rgba = np.frombuffer(texels.read(), "<u4")
         src = np.frombuffer(source.read(), np.int32)
         gl.check("blend_step")
     for i, (fid, _, zone) in enumerate(group):
         tex = out[fid]
-        tex.rgba.reshape(-1, 4)[zone] = rgba[z_off[i]:z_off[i + 1]]
+        _texels32(tex.rgba)[zone] = rgba[z_off[i]:z_off[i + 1]]
         tex.source.reshape(-1)[zone] = src[z_off[i]:z_off[i + 1]]
 
 
