@@ -153,6 +153,7 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
         # earlier photo) and on its windows: the cost follows what is left to fill, not the stack.
         # Once every polygon texel is filled a later photo fills nothing, so it blends nothing.
         open_ = np.flatnonzero(mask)
+        n_polygon = open_.size
         filled = np.zeros((h, w), bool)
         for s in ranked:
             if not open_.size:
@@ -163,7 +164,7 @@ def _plan(facades: Sequence[tuple[Sequence[FacadeSample], np.ndarray]], settings
                 continue  # fills nothing: no buffer zone either
             step = _Step(s.photo, s.rgba, mask, fill, cap)
             plan.steps.append(step)
-            if band > 0 and open_.size < np.count_nonzero(mask):   # something was filled before
+            if band > 0 and open_.size < n_polygon:   # something was filled before
                 rows, cols = fill // w, fill % w
                 r0, r1, c0, c1 = int(rows[0]), int(rows[-1]), int(cols.min()), int(cols.max())
                 win = _grown(r0, r1, c0, c1, band, h, w)
