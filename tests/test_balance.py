@@ -142,3 +142,24 @@ def test_given_gains_are_used_as_they_are(gl_clean):
             assert np.abs(a.rgba.astype(int) - b.rgba).max() <= APPLY_MAX_LEVELS
     with pytest.raises(ValueError, match="gains"):
         balance_samples(gl_clean, samples, masks, BakeSettings(), n_photos=6, gains=gains[:3])
+
+
+def test_ratios_of_facades_taken_together_equal_those_of_each_alone():
+    """overlap_statistics takes the facades of one sample count together (subsets padded to the
+    largest): each facade's pairs, overlap counts, log ratios and pair indices equal those it gets
+    alone, bit for bit (facades of 48 x 64 and 90 x 60 texels: subsets of 2304 texels and more)."""
+    from fxtex.stages.balance import _facade_log_ratios, _facades_log_ratios
+    samples, masks, _ = _scene(seed=12, n_facades=6)
+    big, big_masks, _ = _scene(seed=13, n_facades=4, shape=(90, 60))
+    samples.update({10 + f: g for f, g in big.items()})
+    masks.update({10 + f: m for f, m in big_masks.items()})
+    by_n = {}
+    for fid in sorted(samples):
+        by_n.setdefault(len(samples[fid]), []).append(fid)
+    assert max(map(len, by_n.values())) >= 2
+    for fids in by_n.values():
+        together = _facades_log_ratios([(fid, samples[fid], masks[fid]) for fid in fids])
+        for fid, got in zip(fids, together):
+            for a, b in zip(got, _facade_log_ratios(fid, samples[fid], masks[fid])):
+                assert a.dtype == b.dtype
+                np.testing.assert_array_equal(a, b)

@@ -227,7 +227,8 @@ def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray
     """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels (counted in the facade's
     strided subset, times its stride), (k, 3) float32 natural-log ratios log(c_j / c_i) of linear
     RGB over each pair's strided share, (k,) int64 pair of each, ascending), pairs whose overlap
-    is >= MIN_OVERLAP_TEXELS only."""
+    is >= MIN_OVERLAP_TEXELS only. (overlap_statistics takes facades in groups, ``_facades_log_ratios``;
+    this is its one-facade twin, test.)"""
     group = sorted(group, key=lambda s: s.photo)
     for a, b in zip(group, group[1:]):
         if a.photo == b.photo:
@@ -266,6 +267,72 @@ def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray
     return np.stack([photos[ia], photos[ib]], axis=1), texels, d, pair
 
 
+#: facades of one sample count whose strided subsets go through ``_facades_log_ratios`` together
+_FACADES_PER_GROUP = 64
+
+
+def _facades_log_ratios(items: Sequence[tuple[int, Sequence[FacadeSample], np.ndarray]]) -> list:
+    """``_facade_log_ratios`` of several facades with the same number of samples at once (the same
+    arithmetic on the same values, in arrays padded to the largest subset, padding unusable), so
+    the per-facade numpy calls are paid per group. items : [(facade id, samples, mask)]; returns
+    their results in that order."""
+    groups, polys, strides = [], [], []
+    for fid, group, mask in items:
+        group = sorted(group, key=lambda s: s.photo)
+        for a, b in zip(group, group[1:]):
+            if a.photo == b.photo:
+                raise ValueError(f"facade {fid}: photo {a.photo} has two samples")
+        for s in group:
+            if s.rgba.shape[:2] != mask.shape:
+                raise ValueError(f"facade {fid}, photo {s.photo}: sample {s.rgba.shape[:2]} != mask {mask.shape}")
+        poly = np.flatnonzero(mask.reshape(-1))
+        stride = max(-(-len(poly) // MAX_FACADE_TEXELS), 1)
+        groups.append(group)
+        polys.append(poly[::stride])  # the facade's evenly strided subset
+        strides.append(stride)
+    f_n, n = len(items), len(groups[0])
+    width = max(max(len(p) for p in polys), 1)
+    words = np.zeros((f_n, n, width), np.uint32)           # RGBA8 as uint32; alpha 0 (unusable) pads
+    for f, (group, poly) in enumerate(zip(groups, polys)):
+        for k, smp in enumerate(group):
+            words[f, k, :len(poly)] = np.ascontiguousarray(smp.rgba).view("<u4").reshape(-1)[poly]
+    rgb = words.view(np.uint8).reshape(f_n, n, width, 4)[..., :3]
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    valid = ((words >> np.uint32(24) == STATUS_USABLE) & (np.minimum(np.minimum(r, g), b) >= _DARK_U8)
+             & (np.maximum(np.maximum(r, g), b) < SATURATED_U8))
+    ia, ib = np.triu_indices(n, 1)  # pairs in the order (0, 1), (0, 2), ..., (1, 2), ...
+    both = valid[:, ia] & valid[:, ib]                      # (f_n, m, width)
+    count = np.count_nonzero(both, axis=2)
+    texels = count * np.array(strides)[:, None]             # overlap texels the subset stands for
+    ok = texels >= MIN_OVERLAP_TEXELS
+    row_f, row_j = np.nonzero(ok)                           # kept (facade, pair) rows, facade-major
+    both, count = both[ok], count[ok]
+    # about MAX_PAIR_TEXELS of each pair's overlap: the overlap texels among every step-th texel of
+    # the subset, step = ceil(overlap / MAX_PAIR_TEXELS) (rows grouped by step: a strided view each)
+    step = -(-count // MAX_PAIR_TEXELS)
+    parts = []
+    for st in np.unique(step):
+        rows = np.flatnonzero(step == st)
+        p, t = np.nonzero(both[rows, ::st])
+        parts.append((rows[p], t * st))
+    pair = np.concatenate([p for p, _ in parts]) if parts else np.zeros(0, np.int64)
+    texel = np.concatenate([t for _, t in parts]) if parts else np.zeros(0, np.int64)
+    order = np.argsort(pair, kind="stable")  # by row (facade, then pair), then texel
+    pair, texel = pair[order], texel[order]
+    log_rgb = _LOG_LINEAR[rgb]  # (f_n, n, width, 3) float32
+    fa = row_f[pair]
+    d = log_rgb[fa, ib[row_j[pair]], texel] - log_rgb[fa, ia[row_j[pair]], texel]
+    first_row = np.searchsorted(row_f, np.arange(f_n + 1))  # each facade's rows: a contiguous run
+    first_val = np.searchsorted(pair, first_row)
+    out = []
+    for f, group in enumerate(groups):
+        r0, r1, v0, v1 = first_row[f], first_row[f + 1], first_val[f], first_val[f + 1]
+        photos = np.array([s.photo for s in group], np.int64)
+        js = row_j[r0:r1]
+        out.append((np.stack([photos[ia[js]], photos[ib[js]]], axis=1), texels[f][js], d[v0:v1], pair[v0:v1] - r0))
+    return out
+
+
 def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
                        masks: Mapping[int, np.ndarray] | Sequence[np.ndarray]) -> OverlapStats:
     """Per facade and pair of its photos, the robust linear-RGB log ratio over their overlap.
@@ -288,10 +355,20 @@ def overlap_statistics(samples: Mapping[int, Sequence[FacadeSample]],
             located.append(_locate(np.concatenate(batch_d), np.concatenate(batch_pair), n_batch))
         batch_d, batch_pair, n_batch = [], [], 0
 
-    for fid in sorted(samples):
-        if len(samples[fid]) < 2:
-            continue
-        p, count, d, pair = _facade_log_ratios(fid, samples[fid], np.asarray(masks[fid], bool))
+    # the facades' ratios in groups of one sample count, then taken in facade order (the rows'
+    # order is the solve's)
+    todo = [fid for fid in sorted(samples) if len(samples[fid]) >= 2]
+    by_n: dict[int, list[int]] = {}
+    for fid in todo:
+        by_n.setdefault(len(samples[fid]), []).append(fid)
+    ratios = {}
+    for fids in by_n.values():
+        for a in range(0, len(fids), _FACADES_PER_GROUP):
+            part = fids[a:a + _FACADES_PER_GROUP]
+            got = _facades_log_ratios([(fid, samples[fid], np.asarray(masks[fid], bool)) for fid in part])
+            ratios.update(zip(part, got))
+    for fid in todo:
+        p, count, d, pair = ratios.pop(fid)
         if not len(p):
             continue
         pairs.append(p)
