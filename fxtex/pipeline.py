@@ -38,7 +38,7 @@ from .scene.model import Photo, Scene
 from .scene.topology import orient_faces
 from .settings import BakeSettings
 from .stages.atlas import AtlasLayout, pack_charts
-from .stages.balance import balance_samples
+from .stages.balance import balance_samples, overlap_statistics, solve_gains
 from .stages.blend import blend_facades
 from .stages.consensus import consensus_samples
 from .stages.holes import deliver
@@ -69,6 +69,12 @@ BOX_EDGE_POINTS = 33
 BOX_MARGIN_PX = 8
 #: a scissor box above this share of the frame is not worth it: the whole frame is drawn
 BOX_MAX_SHARE = 0.75
+
+#: post_passes runs each pass on groups of whole buildings holding about this many bytes of samples
+#: (rgba), freeing a group's input once its output exists: a pass's input and output are never both
+#: the whole city's (issue 14 point 5; a facade's samples depend on its building's only, the same
+#: fact that keeps chunked bakes identical)
+PASS_GROUP_BYTES = 96 << 20
 
 #: progress(stage, done, total, detail) — called by bake() as it goes
 Progress = Callable[[str, int, int, str], None]
@@ -520,21 +526,64 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
     the samples as resampled (master + fill). Each takes and returns {facade: [FacadeSample]}
     (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself. pools :
     {facade: building}, over which the consensus learns occluder colours (consensus.py).
-    ``samples`` is taken over (the caller's dict is left empty), so each pass's input is freed once
-    its output exists, not held by the caller to the end (issue 14 point 5: peak memory)."""
+
+    Peak memory (issue 14 point 5): ``samples`` is taken over (the caller's dict is left empty), and
+    each pass runs on groups of whole pools (``_pass_groups``, PASS_GROUP_BYTES), a group's input
+    dropped once its output exists; the colour gains are solved over every facade first (as
+    balance_samples does), so the result is that of each pass run on all facades at once."""
+    order = list(samples)
     samples, given = dict(samples), samples
     given.clear()
+    groups = _pass_groups(samples, pools)
     if settings.trim:
         with timer.stage("trim"):
-            samples = trim_samples(gl, samples, masks, settings)
-    if settings.balance:
+            samples = _by_group(groups, samples, lambda part: trim_samples(gl, part, masks, settings))
+    if settings.balance and gains is None:
         with timer.stage("balance"):
-            samples = balance_samples(gl, samples, masks, settings, n_photos=n_photos,
-                                      **({"gains": gains} if gains is not None else {}))
-    if settings.consensus:
-        with timer.stage("consensus"):
-            samples = consensus_samples(gl, samples, masks, settings, pools=pools)
-    return samples
+            stats = overlap_statistics(samples, masks)
+            gains = solve_gains(stats, n_photos)
+            log.info("colour balance: %d overlaps, gains %.3f .. %.3f", len(stats), float(gains.min()), float(gains.max()))
+
+    def balance_consensus(part: dict[int, list[FacadeSample]]) -> dict[int, list[FacadeSample]]:
+        if settings.balance:
+            with timer.stage("balance"):
+                part = balance_samples(gl, part, masks, settings, n_photos=n_photos, gains=gains)
+        if settings.consensus:
+            with timer.stage("consensus"):
+                part = consensus_samples(gl, part, masks, settings, pools=pools)
+        return part
+
+    if settings.balance or settings.consensus:
+        samples = _by_group(groups, samples, balance_consensus)
+    return {fid: samples[fid] for fid in order}
+
+
+def _pass_groups(samples: dict[int, list[FacadeSample]], pools: dict[int, int] | None) -> list[list[int]]:
+    """The facades of ``samples`` in groups of whole pools (a facade alone without ``pools``), in
+    first-seen order, each closed once it holds PASS_GROUP_BYTES of rgba (a larger pool alone)."""
+    by_pool: dict[int, list[int]] = {}
+    for fid in samples:
+        by_pool.setdefault(fid if pools is None else pools[fid], []).append(fid)
+    groups: list[list[int]] = []
+    size = 0
+    for fids in by_pool.values():
+        n = sum(int(s.rgba.nbytes) for fid in fids for s in samples[fid])
+        if not groups or (size + n > PASS_GROUP_BYTES and groups[-1]):
+            groups.append([])
+            size = 0
+        groups[-1] += fids
+        size += n
+    return groups
+
+
+def _by_group(groups: list[list[int]], samples: dict[int, list[FacadeSample]], run) -> dict[int, list[FacadeSample]]:
+    """``run`` on each group's samples in turn, emptying ``samples`` as it goes; the union of the results."""
+    out: dict[int, list[FacadeSample]] = {}
+    for group in groups:
+        part = {fid: samples.pop(fid) for fid in group}
+        out.update(run(part))
+        del part
+    return out
 
 
 def _skipped(photo, exc: Exception) -> dict:

@@ -70,3 +70,32 @@ def test_post_passes_take_the_samples_over(gl, scene_dir):
     for i, v in samples.items():        # the input arrays themselves are not written to
         for s, b in zip(v, before[i]):
             assert np.array_equal(s.rgba, b)
+
+
+def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, monkeypatch):
+    """post_passes on groups of whole buildings (each building its own group here) gives the
+    textures and kept samples of the passes run on every facade at once, bit for bit."""
+    from fxtex import pipeline
+    from fxtex.scene.load import load_scene
+
+    scene = load_scene(scene_dir)
+    settings = BakeSettings(texel_size=scene.settings.texel_size, consensus_min_photos=2)
+    groups = []
+    real = pipeline._pass_groups
+
+    def counting(samples, pools):
+        groups.append(real(samples, pools))
+        return groups[-1]
+    monkeypatch.setattr(pipeline, "_pass_groups", counting)
+    whole = pipeline.bake(scene, settings, keep_samples=True)
+    assert len(groups[-1]) == 1
+    monkeypatch.setattr(pipeline, "PASS_GROUP_BYTES", 1)
+    split = pipeline.bake(scene, settings, keep_samples=True)
+    assert len(groups[-1]) == len({f.building for f in whole.facades if f.id in whole.textures}) > 1
+    for fid, tex in whole.textures.items():
+        other = split.textures[fid]
+        assert np.array_equal(tex.rgba, other.rgba) and np.array_equal(tex.source, other.source)
+        assert np.array_equal(tex.quality, other.quality)
+        assert [s.photo for s in whole.samples[fid]] == [s.photo for s in split.samples[fid]]
+        for a, b in zip(whole.samples[fid], split.samples[fid]):
+            assert np.array_equal(a.rgba, b.rgba) and a.coverage == b.coverage
