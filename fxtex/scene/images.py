@@ -146,6 +146,9 @@ def decode_image(path: Path, shift: int = 0) -> np.ndarray:
         if im.size != want:
             raise SceneError(f"{path}: decoded at 1/{1 << shift} it is {im.size[0]} x {im.size[1]} px, "
                              f"expected {want[0]} x {want[1]} px")
+        # np.asarray goes through a bytes copy: a 150 MP decode peaks at 3.3 x its array (PIL's 4-byte
+        # pixels + the bytes + the array), 1.44 GB; copying strips out peaks at 2.5 x but costs +0.8 CPU s
+        # (the conversion is 0.45 of the decode's 1.1 CPU s), so the whole frame at once
         pixels = np.asarray(im, dtype=np.uint8)
     return np.ascontiguousarray(pixels)
 
