@@ -26,8 +26,9 @@ rounded up to _SAMPLES_STEP, up to MAX_DISPATCH_SAMPLE_TEXELS sample texels; a l
 bands) are packed in one SSBO with per-facade offsets, one work group per 8 x 8 tile of a facade.
 A texel's result depends on its own facade's samples only, so batching changes no result. The
 median pass decodes sRGB through a 256-entry table, sorts by a sorting network
-(``sorting_network``) and skips texels with fewer than min_photos usable samples; the reject pass
-skips texels where no distance exceeds the threshold and writes its decisions as bits. numpy twin
+(``sorting_network``) and skips texels with fewer than min_photos usable samples, and flags the
+tiles where a distance exceeds the threshold; the reject pass runs on those tiles only (nothing is
+rejected elsewhere) and writes its decisions as bits. numpy twin
 ``consensus_reference``; the twin test states the tolerance (``GPU_TOLERANCE_DELTA_E``).
 
 The measure of leaks behind trees and cars on a synthetic scene is ``fxtex.synth.evaluate.occluder_leak``.
@@ -51,10 +52,13 @@ whole buildings, so a chunk decides as the whole city), after the vote:
    there are restored. A texel left with no usable sample is a hole for the hole policy: "unseen
    through an occluder" rather than the tree on the wall.
 
-Step 6 is numpy over the usable samples (a colour's bin by a lookup table, ``lab_bins``; the
-histograms by bincount); steps 7-8, per texel, are shaders/consensus_occluder.glsl, a dispatch
-per batch of facades (pieces and bands as the vote's; ``occluder_gpu``), numpy twin
-``occluder_reference`` (tolerance OCCLUDER_GPU_TOLERANCE). The figure is
+Step 6 is numpy over every texel of a facade's samples (each colour's bin by a lookup table on
+its RGBA8 word, ``cielab.texel_bins``; the histograms by one bincount of (class, bin) codes,
+``_vote_counts``); steps 7-8, per texel, are shaders/consensus_occluder.glsl, a dispatch per batch
+of facades (pieces and bands as the vote's; ``occluder_gpu``), in place on the vote's bits, only
+for the facades where a usable sample's colour has a share above the limit and there only on the
+tiles within reach of a share near it (elsewhere no 3 x 3 mean can exceed the limit and the vote
+stands: the same result); numpy twin ``occluder_reference`` (tolerance OCCLUDER_GPU_TOLERANCE). The figure is
 ``fxtex.synth.evaluate.few_view_leak`` (benchmarks/occluder_holes.py)."""
 from __future__ import annotations
 
