@@ -183,8 +183,10 @@ def test_a_city_from_12x_upsampled_photos_covers_and_leaks_as_from_the_originals
 
 
 @pytest.mark.xfail(strict=True, reason="issue 14.4 target not met: the 12x bake scores ~1.0 dB below the originals' "
-                                       "(30.4 vs 31.4 dB here; same source photo at 99 % of texels; the mip / "
-                                       "anisotropic filter at 12 px footprints, not the decode)")
+                                       "(30.4 vs 31.4 dB here) with the same source photo at 99 % of texels: at 12 px "
+                                       "footprints the mip chain box-filters ~1 original pixel more than the originals' "
+                                       "bilinear lookups at ~1 px (trilinear instead of 16x anisotropic: -0.8 dB; "
+                                       "decoding at 1/8: -0.6 dB); neither the decode nor the depth pass")
 def test_a_city_from_12x_upsampled_photos_scores_within_half_a_db(city_x12):
     small, large = city_x12
     assert abs(large.psnr_db - small.psnr_db) <= 0.5, (small.summary(), large.summary())
