@@ -72,6 +72,12 @@ def test_the_photo_cache_keys_and_charges_the_decoded_scale(tmp_path):
     assert cache.stats.misses == 2 and len(cache) == 2
     assert cache.stats.bytes == full.nbytes + quarter.nbytes
     assert cache.get(ReducedPhoto(photo, 2)) is quarter and cache.stats.hits == 1
+    # an in-memory photo is box-reduced (and not cached)
+    pixels = np.arange(600 * 800 * 3, dtype=np.uint32).reshape(600, 800, 3).astype(np.uint8)
+    mem = replace(photo, image=pixels)
+    half = cache.get(ReducedPhoto(mem, 1))
+    assert half.shape == (300, 400, 3) and len(cache) == 2
+    assert np.abs(half.astype(float) - box_reduce(pixels, 2)).max() <= 1.0
 
 
 def test_a_frame_over_the_texture_limit_is_refused_naming_the_file(tmp_path):
