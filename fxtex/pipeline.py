@@ -218,27 +218,37 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
         # trim ran when the samples were kept
         samples = post_passes(gl, samples, masks, replace(settings, trim=False), len(scene.photos), gains, timer,
                               pools={f.id: f.building for f in local})
+    textures: dict[int, object] = {}
+    used: dict[int, dict] = {}      # per chart, {photo: (mean incidence, mean GSD)} of its kept samples
     with timer.stage("mosaic"):
-        if settings.blend:
-            # all facades at once: two batched distance passes and one blend dispatch per group
-            # (a facade's texture does not depend on the others: chunked bakes stay identical)
-            textures = blend_facades(gl, {f.id: samples[f.id] for f in local}, masks, settings)
-        else:
-            textures = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in local}
-        # what the model shows where no photo saw (issue 15; per facade, so chunks stay identical)
-        # and the per-texel quality layer (source photo, incidence, GSD, status)
-        for f in local:
-            textures[f.id] = deliver(textures[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes,
-                                     settings.hole_colour)
-        # batched over facades; a facade's layer depends on its own texels only
-        for f, q in zip(local, facades_quality(local, [textures[f.id] for f in local], scene.photos)):
-            textures[f.id].quality = q
+        # in groups of PASS_GROUP_BYTES of samples, each group's samples dropped once its textures
+        # exist unless kept (issue 14 point 5: the samples and the textures were both the city's)
+        for group in _pass_groups(samples, None):
+            part = [local[i] for i in group]
+            if settings.blend:
+                # the group at once: two batched distance passes and one blend dispatch per group
+                # (a facade's texture does not depend on the others: chunked bakes stay identical)
+                got = blend_facades(gl, {f.id: samples[f.id] for f in part}, masks, settings)
+            else:
+                got = {f.id: mosaic_facade(samples[f.id], masks[f.id], f.texel_size) for f in part}
+            # what the model shows where no photo saw (issue 15; per facade, so chunks stay identical)
+            # and the per-texel quality layer (source photo, incidence, GSD, status)
+            for f in part:
+                got[f.id] = deliver(got[f.id], [s.rgba[..., 3] for s in samples[f.id]], settings.holes,
+                                    settings.hole_colour)
+            # batched over facades; a facade's layer depends on its own texels only
+            for f, q in zip(part, facades_quality(part, [got[f.id] for f in part], scene.photos)):
+                got[f.id].quality = q
+            for f in part:
+                used[f.id] = {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[f.id]}
+                if not keep_samples:
+                    samples[f.id] = []
+            textures.update(got)
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,
                         {targets[i].id: samples[i] for i in range(len(local))} if keep_samples else None,
-                        {targets[i].id: {s.photo: (s.mean_incidence_deg, s.mean_gsd_m) for s in samples[i]}
-                         for i in range(len(local))},
+                        {targets[i].id: used[i] for i in range(len(local))},
                         [f"{s['file']}: {s['reason']}" for s in skipped], skipped)
     if out is not None:
 

@@ -73,8 +73,8 @@ def test_post_passes_take_the_samples_over(gl, scene_dir):
 
 
 def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, monkeypatch):
-    """post_passes on groups of whole buildings (each building its own group here) gives the
-    textures and kept samples of the passes run on every facade at once, bit for bit."""
+    """post_passes on groups of whole buildings (each building its own group here), and the mosaic
+    on groups of facades, give the textures and kept samples of one group of all, bit for bit."""
     from fxtex import pipeline
     from fxtex.scene.load import load_scene
 
@@ -84,8 +84,10 @@ def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, 
     real = pipeline._pass_groups
 
     def counting(samples, pools):
-        groups.append(real(samples, pools))
-        return groups[-1]
+        got = real(samples, pools)
+        if pools is not None:       # the passes' (the mosaic's groups are of facades)
+            groups.append(got)
+        return got
     monkeypatch.setattr(pipeline, "_pass_groups", counting)
     whole = pipeline.bake(scene, settings, keep_samples=True)
     assert len(groups[-1]) == 1
