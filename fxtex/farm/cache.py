@@ -15,6 +15,10 @@ corrupt or missing file passes through unchanged and nothing is cached for it.
 Big frames (issue 14.4): the bake may ask for a photo decoded at 1 / 2**k (``scene.images.ReducedPhoto``,
 chosen per photo from the whole city, so every chunk asks for the same k); entries are keyed by that
 scale too and charged their decoded bytes, so a 150 MP frame decoded at 1/4 costs the budget 28 MB.
+A bake process's peak is this budget plus a constant of its largest frame of P pixels at scale k, about
+12 P (the full-frame depth + ID targets) + 22 P / 4**k bytes (the photo texture with llvmpipe's mipmap
+transient, the frame being resampled and the next one decoding): 5.1 GB at 151 MP and k = 0 (4.6 GB
+measured), 2.6 GB at k = 1 (BENCHMARKS.md "150 MP frames").
 """
 from __future__ import annotations
 
