@@ -528,8 +528,10 @@ def _bake_here(plan: Plan, stale: list[int], work: Path, cache_bytes, summary: F
         results = None
         if len(group) > 1:
             try:
-                results = dict(zip(group, chunk_stats_group(plan, group, work, photo_cache=cache,
-                                                             progress=photos_progress)))
+                # the only group asks for no photo twice: none is kept (as one chunk's bake, issue 14.5)
+                results = dict(zip(group, chunk_stats_group(
+                    plan, group, work, photo_cache=cache if len(groups) > 1 else PhotoCache(0),
+                    progress=photos_progress, keep_bytes=cache.budget)))
             except (KeyboardInterrupt, SystemExit):
                 raise
             except Exception as exc:        # noqa: BLE001 - each chunk alone next, with its retries
