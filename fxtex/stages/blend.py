@@ -34,11 +34,14 @@ keep the earlier photo). With one photo, or B = 0, the result equals ``mosaic_fa
 
 Everything but the colours follows from the photos' usability masks (what is filled before a step
 is the union of the earlier photos' masks), so the distance maps of all steps are computed first
-(two batched passes, distance.distance_to_areas, on windows around each step's fill) and the GPU
-pass (shaders/blend_step.glsl) then runs every step of every facade of a group in one dispatch, a
-loop per texel, and hands back finished 8-bit texels. ``blend_facades`` does many facades at once
-(bake() passes all of its facades: two distance passes and a dispatch per MAX_BATCH_TEXEL_STEPS for
-the whole bake); a facade's texture does not depend on the facades batched with it.
+(two batched rounds on windows around each step's fill: distance.distance_to_area_exact in numpy,
+the GPU's exact pass bit for bit; jump flooding on the GPU for caps above EXACT_MAX_CAP), master +
+fill is copied in numpy, and the GPU pass (shaders/blend_step.glsl) then runs every step of every
+facade of a group in one dispatch over the texels of the buffer zones only, a loop per texel, and
+hands back finished 8-bit texels: the cost follows the zones, not the facades' texels.
+``blend_facades`` does many facades at once (bake() passes groups of whole buildings: two
+distance rounds and a dispatch per MAX_BATCH_TEXEL_STEPS); a facade's texture does not depend on
+the facades batched with it.
 ``blend_reference`` is the numpy twin (float32, same formulas).
 
 ``seam_pairs`` / ``seam_step`` measure the colour step across seams against a synthetic scene's
@@ -52,7 +55,7 @@ import numpy as np
 
 from ..gl.context import GLContext
 from .balance import linear_to_srgb, srgb_to_linear
-from .distance import distance_to_area_reference, distance_to_areas
+from .distance import EXACT_MAX_CAP, distance_to_area_exact, distance_to_area_reference, distance_to_areas
 from .mosaic import NO_PHOTO, FacadeSample, FacadeTexture, photo_score
 from .resample import STATUS_USABLE
 
@@ -236,8 +239,15 @@ def _facade_texture(rgba: np.ndarray, source: np.ndarray, plan: _Plan) -> Facade
     return FacadeTexture(rgba, source, plan.mask, [s.photo for s in plan.ranked], [s.score for s in plan.ranked])
 
 
-def _gpu_distances(gl: GLContext) -> DistancesFn:
-    return lambda areas, cap: distance_to_areas(gl, areas, cap) if areas else []
+def _bake_distances(gl: GLContext) -> DistancesFn:
+    """The distances the bake uses: exact in numpy for the small caps (distance_to_area_exact: the
+    GPU's exact pass bit for bit, about half its CPU time on llvmpipe for the blend's windows), the
+    GPU's jump flooding above EXACT_MAX_CAP."""
+    def distances(areas, cap):
+        if cap <= EXACT_MAX_CAP:
+            return [distance_to_area_exact(a, cap) for a in areas]
+        return distance_to_areas(gl, areas, cap) if areas else []
+    return distances
 
 
 def _reference_distances(areas, cap):
@@ -255,7 +265,7 @@ def blend_facades(gl: GLContext, samples: Mapping[int, Sequence[FacadeSample]],
     only the texels of the zones (the union of the steps' Z) go to the GPU, with each step's colour
     at those texels; everywhere else the GPU pass would give the direct fill's colour unchanged."""
     ids = sorted(samples)
-    plans = _plan([(samples[f], masks[f]) for f in ids], settings, _gpu_distances(gl))
+    plans = _plan([(samples[f], masks[f]) for f in ids], settings, _bake_distances(gl))
     out: dict[int, FacadeTexture] = {}
     group: list[tuple[int, _Plan, np.ndarray]] = []
     size = 0

@@ -120,6 +120,39 @@ def distance_to_area_reference(area: np.ndarray, cap: float) -> np.ndarray:
     return out.astype(np.float32)
 
 
+def distance_to_area_exact(area: np.ndarray, cap: float) -> np.ndarray:
+    """The GPU's exact pass (cap <= EXACT_MAX_CAP) in numpy, bit for bit: (h, w) bool -> (h, w)
+    float32 texels, capped. Per column the nearest area texel within reach = ceil(cap) - 1 (running
+    maxima / minima of the area's row indices), then per row the least dx^2 + v^2 over |dx| <= reach
+    (2 reach shifted minima of integers), and sqrt of that integer in float32 (IEEE, as
+    distance_exact.glsl's sqrt on llvmpipe), min cap; cap where no area texel is within the square.
+    O(reach) integer operations per texel, no GPU round trip: on llvmpipe about a quarter of the
+    GPU pass's CPU time for the trim crops (benchmarks/passes.py), and the same bytes on any machine."""
+    area = _check_area(area, "area")
+    if not np.isfinite(cap) or cap <= 0 or cap > EXACT_MAX_CAP:
+        raise ValueError(f"cap = {cap!r}: must be in (0, {EXACT_MAX_CAP}] texels")
+    h, w = area.shape
+    reach = max(int(np.ceil(cap)) - 1, 0)
+    none = np.int32(1 << 20)    # no area texel within reach: above any dx^2 + v^2 <= 2 * 31^2
+    if not area.any():
+        return np.full((h, w), np.float32(cap))
+    y = np.arange(h, dtype=np.int32)[:, None]
+    above = np.where(area, y, np.int32(-(1 << 24)))
+    np.maximum.accumulate(above, axis=0, out=above)          # nearest area row at or above
+    below = np.where(area, y, np.int32(1 << 24))[::-1]
+    below = np.minimum.accumulate(below, axis=0)[::-1]       # nearest area row at or below
+    v = np.minimum(y - above, below - y)
+    best = np.where(v <= reach, v * v, none).astype(np.int32)
+    col = best.copy()
+    for dx in range(1, min(reach, w - 1) + 1):
+        d2 = np.int32(dx * dx)
+        np.minimum(best[:, dx:], col[:, :-dx] + d2, out=best[:, dx:])
+        np.minimum(best[:, :-dx], col[:, dx:] + d2, out=best[:, :-dx])
+    out = np.minimum(np.sqrt(best.astype(np.float32)), np.float32(cap))
+    out[best >= none] = np.float32(cap)
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # Packing many (h, w) tiles on canvases (also used by trim.py)
 @dataclass

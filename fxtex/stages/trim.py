@@ -54,7 +54,7 @@ cost follows the removal front, not the band; every sample cropped to its occlud
 neighbourhood and packed with the others on a few canvases); ``trim_reference`` is the numpy twin
 (whole sample, exact distances). Stated agreement (``TWIN_TOLERANCE``): the same decision on
 >= 99.5 % of the examined texels. A decision can differ only where float32 and float64 fall on
-two sides of a threshold (the GPU distances are exact at this cap: distance.EXACT_MAX_CAP), and
+two sides of a threshold (the distances are exact at this cap: distance.distance_to_area_exact), and
 then along the path outward from it; on the tests' crafted samples and on the 49 occluded samples
 of the test scene, none does."""
 from __future__ import annotations
@@ -65,7 +65,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..gl.context import GLContext
-from .distance import distance_to_area_reference, flood_canvas, pack_tiles
+from .distance import EXACT_MAX_CAP, distance_to_area_exact, distance_to_area_reference, flood_canvas, pack_tiles
 from .mosaic import FacadeSample
 from .resample import STATUS_OCCLUDED, STATUS_TRIMMED, STATUS_USABLE
 
@@ -280,8 +280,13 @@ def _trim_crops(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray],
     # box of its occluded polygon texels grown by CROP_MARGIN (which holds every occluded texel,
     # so distances stay exact, and every texel a decision reads: rows < B, their windows, their
     # profiles' taps); samples without an occluded or a usable texel are skipped.
-    crops, boxes, c_occ, c_lum = [], [], [], []
+    crops, boxes, c_dist, c_lum = [], [], [], []
     margin = crop_margin(settings)
+    cap = float(settings.trim_band_texels + DISTANCE_MARGIN)
+    # the distances per crop, exact, in numpy (distance.distance_to_area_exact: the GPU pass's values
+    # bit for bit, at a quarter of its CPU time on llvmpipe); caps above EXACT_MAX_CAP (bands over
+    # 30 texels) go to the GPU's jump flooding on the canvas, as before
+    exact = cap <= EXACT_MAX_CAP
     for i, (a, m) in enumerate(zip(rgbas, masks)):
         occ = (a[..., 3] == STATUS_OCCLUDED) & m
         if not occ.any():
@@ -304,13 +309,14 @@ def _trim_crops(gl: GLContext, rgbas: list[np.ndarray], masks: list[np.ndarray],
         lum[usable] = rgb @ LUMA / 255.0
         crops.append(i)
         boxes.append((y0, y1, x0, x1))
-        c_occ.append(occ[y0:y1, x0:x1])
+        c_dist.append(distance_to_area_exact(occ[y0:y1, x0:x1], cap) if exact else occ[y0:y1, x0:x1])
         c_lum.append(lum)
     out = []
-    c_shapes = [o.shape for o in c_occ]
+    c_shapes = [d.shape for d in c_dist]
     for canvas in pack_tiles(c_shapes):
         removed = _run_canvas(gl, canvas.labels(c_shapes), canvas.place(c_lum, -1.0, np.float32),
-                              canvas.place(c_occ, False, bool), settings)
+                              canvas.place(c_dist, cap, np.float32) if exact else canvas.place(c_dist, False, bool),
+                              settings)
         for t, part in canvas.cut(removed, c_shapes).items():
             out.append((crops[t], boxes[t], part))
     return out
@@ -323,9 +329,11 @@ def crop_margin(settings) -> int:
             + settings.trim_stable_rows + 2)
 
 
-def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np.ndarray, settings) -> np.ndarray:
+def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, distance: np.ndarray, settings) -> np.ndarray:
     """(H, W) bool removed texels of one packed canvas. lum : (H, W) float32 luminance of the
-    usable polygon texels, -1 elsewhere; occluded : (H, W) bool occluded polygon texels."""
+    usable polygon texels, -1 elsewhere; distance : (H, W) float32 texels to the tile's occluded
+    area, capped at B + DISTANCE_MARGIN (cap between tiles), or (H, W) bool, the occluded polygon
+    texels, whose distances the GPU then computes (flood_canvas)."""
     H, W = labels.shape
     B, S = settings.trim_band_texels, settings.trim_stable_rows
     if labels.max() >= 1 << 22:  # the shader's state packs the label with row and flags
@@ -333,9 +341,14 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, occluded: np
     ctx = gl.ctx
     with gl.buffers() as bufs:
         lab = bufs.new(labels.astype(np.int32).tobytes())
-        dist = bufs.own(flood_canvas(gl, occluded, labels, B + DISTANCE_MARGIN, labels_buffer=lab))
+        if distance.dtype == bool:
+            dist = bufs.own(flood_canvas(gl, distance, labels, B + DISTANCE_MARGIN, labels_buffer=lab))
+            d = np.frombuffer(dist.read(), np.float32)
+        else:
+            d = np.ascontiguousarray(distance, np.float32).ravel()
+            dist = bufs.new(d.tobytes())
         # the examined texels, sorted by row: the passes run over them only (a few % of the canvas)
-        row = np.floor(np.frombuffer(dist.read(), np.float32) + np.float32(0.5))
+        row = np.floor(d + np.float32(0.5))
         examined = np.flatnonzero((lum.ravel() >= 0) & (row >= 1) & (row <= B - 1))
         if examined.size == 0:
             return np.zeros((H, W), bool)
