@@ -3,8 +3,12 @@ trim and the blend use it for their small caps, issue 14 point 3)."""
 import numpy as np
 import pytest
 
-from fxtex.stages.distance import (EXACT_MAX_CAP, distance_to_area_exact, distance_to_area_reference,
-                                   distance_to_areas)
+from fxtex.stages.distance import (
+    EXACT_MAX_CAP,
+    distance_to_area_exact,
+    distance_to_area_reference,
+    distance_to_areas,
+)
 
 
 def _masks(seed, n=40):

@@ -55,7 +55,12 @@ import numpy as np
 
 from ..gl.context import GLContext
 from .balance import linear_to_srgb, srgb_to_linear
-from .distance import EXACT_MAX_CAP, distance_to_area_exact, distance_to_area_reference, distance_to_areas
+from .distance import (
+    EXACT_MAX_CAP,
+    distance_to_area_exact,
+    distance_to_area_reference,
+    distance_to_areas,
+)
 from .mosaic import NO_PHOTO, FacadeSample, FacadeTexture, photo_score
 from .resample import STATUS_USABLE
 

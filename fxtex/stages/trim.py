@@ -65,7 +65,13 @@ from dataclasses import replace
 import numpy as np
 
 from ..gl.context import GLContext
-from .distance import EXACT_MAX_CAP, distance_to_area_exact, distance_to_area_reference, flood_canvas, pack_tiles
+from .distance import (
+    EXACT_MAX_CAP,
+    distance_to_area_exact,
+    distance_to_area_reference,
+    flood_canvas,
+    pack_tiles,
+)
 from .mosaic import FacadeSample
 from .resample import STATUS_OCCLUDED, STATUS_TRIMMED, STATUS_USABLE
 
