@@ -29,23 +29,22 @@ from .camera import ground_sampling_distance, incidence_angle, project
 from .errors import OutputError, SceneError
 from .estimate import check_size
 from .gl.context import GLContext
+from .heap import release_free_heap
 from .output.export import write_output
 from .output.quality import facades_quality
 from .output.result import BakeResult, PhotoReport
+from .passes import _pass_groups, post_passes
 from .scene.facades import Facade, extract_facades, texel_masks
 from .scene.images import ReducedPhoto, decode_shifts
 from .scene.model import Photo, Scene
 from .scene.topology import orient_faces
 from .settings import BakeSettings
 from .stages.atlas import AtlasLayout, pack_charts
-from .stages.balance import balance_samples, overlap_statistics, solve_gains
 from .stages.blend import blend_facades
-from .stages.consensus import consensus_samples
 from .stages.holes import deliver
 from .stages.mosaic import FacadeSample, mosaic_facade, photo_score
 from .stages.render import DepthIdRenderer, facade_mesh
 from .stages.resample import STATUS_USABLE, RankProbe, Resampler, probe_texels
-from .stages.trim import trim_samples
 from .stages.visibility import facade_corners, visible_facades
 
 log = logging.getLogger(__name__)
@@ -69,12 +68,6 @@ BOX_EDGE_POINTS = 33
 BOX_MARGIN_PX = 8
 #: a scissor box above this share of the frame is not worth it: the whole frame is drawn
 BOX_MAX_SHARE = 0.75
-
-#: post_passes runs each pass on groups of whole buildings holding about this many bytes of samples
-#: (rgba), freeing a group's input once its output exists: a pass's input and output are never both
-#: the whole city's (issue 14 point 5; a facade's samples depend on its building's only, the same
-#: fact that keeps chunked bakes identical)
-PASS_GROUP_BYTES = 96 << 20
 
 #: progress(stage, done, total, detail) — called by bake() as it goes
 Progress = Callable[[str, int, int, str], None]
@@ -244,6 +237,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
                 if not keep_samples:
                     samples[f.id] = []
             textures.update(got)
+            release_free_heap()
     timer.seconds["total"] = time.perf_counter() - t_all
     result = BakeResult(scene, settings, all_facades, {targets[i].id: textures[i] for i in range(len(local))}, layout,
                         [f.id for f in targets], reports, timer.seconds,
@@ -273,7 +267,7 @@ class _Charts:
     layout: AtlasLayout
     masks: list[np.ndarray]         # (h, w) bool polygon texels
     corners: np.ndarray             # (n, 5, 3) float64 world: texture-rectangle corners and centre
-    centres: "_TexelCentres"        # centres[i][flat]: (n, 3) float64 texel centres relative to the local origin
+    centres: _TexelCentres          # centres[i][flat]: (n, 3) float64 texel centres relative to the local origin
 
 
 class _TexelCentres:
@@ -285,7 +279,7 @@ class _TexelCentres:
     def __init__(self, facades: list[Facade], origin: np.ndarray):
         self._facades, self._origin = facades, origin
 
-    def __getitem__(self, i: int) -> "_ChartCentres":
+    def __getitem__(self, i: int) -> _ChartCentres:
         return _ChartCentres(self._facades[i], self._origin)
 
 
@@ -527,73 +521,6 @@ def _depth_box(camera, corners: np.ndarray) -> tuple[int, int, int, int] | None:
     if (x1 - x0) * (y1 - y0) > BOX_MAX_SHARE * cal.width * cal.height:
         return None
     return x0, y0, x1 - x0, y1 - y0
-
-
-def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],
-                settings: BakeSettings, n_photos: int, gains, timer: "_Timer",
-                pools: dict[int, int] | None = None) -> dict[int, list[FacadeSample]]:
-    """The passes over every photo's samples (issue 4), in order, each switchable; all off leaves
-    the samples as resampled (master + fill). Each takes and returns {facade: [FacadeSample]}
-    (new arrays; STATUS_* alphas updated). Blending, the fourth, is the mosaic itself. pools :
-    {facade: building}, over which the consensus learns occluder colours (consensus.py).
-
-    Peak memory (issue 14 point 5): ``samples`` is taken over (the caller's dict is left empty), and
-    each pass runs on groups of whole pools (``_pass_groups``, PASS_GROUP_BYTES), a group's input
-    dropped once its output exists; the colour gains are solved over every facade first (as
-    balance_samples does), so the result is that of each pass run on all facades at once."""
-    order = list(samples)
-    samples, given = dict(samples), samples
-    given.clear()
-    groups = _pass_groups(samples, pools)
-    if settings.trim:
-        with timer.stage("trim"):
-            samples = _by_group(groups, samples, lambda part: trim_samples(gl, part, masks, settings))
-    if settings.balance and gains is None:
-        with timer.stage("balance"):
-            stats = overlap_statistics(samples, masks)
-            gains = solve_gains(stats, n_photos)
-            log.info("colour balance: %d overlaps, gains %.3f .. %.3f", len(stats), float(gains.min()), float(gains.max()))
-
-    def balance_consensus(part: dict[int, list[FacadeSample]]) -> dict[int, list[FacadeSample]]:
-        if settings.balance:
-            with timer.stage("balance"):
-                part = balance_samples(gl, part, masks, settings, n_photos=n_photos, gains=gains)
-        if settings.consensus:
-            with timer.stage("consensus"):
-                part = consensus_samples(gl, part, masks, settings, pools=pools)
-        return part
-
-    if settings.balance or settings.consensus:
-        samples = _by_group(groups, samples, balance_consensus)
-    return {fid: samples[fid] for fid in order}
-
-
-def _pass_groups(samples: dict[int, list[FacadeSample]], pools: dict[int, int] | None) -> list[list[int]]:
-    """The facades of ``samples`` in groups of whole pools (a facade alone without ``pools``), in
-    first-seen order, each closed once it holds PASS_GROUP_BYTES of rgba (a larger pool alone)."""
-    by_pool: dict[int, list[int]] = {}
-    for fid in samples:
-        by_pool.setdefault(fid if pools is None else pools[fid], []).append(fid)
-    groups: list[list[int]] = []
-    size = 0
-    for fids in by_pool.values():
-        n = sum(int(s.rgba.nbytes) for fid in fids for s in samples[fid])
-        if not groups or (size + n > PASS_GROUP_BYTES and groups[-1]):
-            groups.append([])
-            size = 0
-        groups[-1] += fids
-        size += n
-    return groups
-
-
-def _by_group(groups: list[list[int]], samples: dict[int, list[FacadeSample]], run) -> dict[int, list[FacadeSample]]:
-    """``run`` on each group's samples in turn, emptying ``samples`` as it goes; the union of the results."""
-    out: dict[int, list[FacadeSample]] = {}
-    for group in groups:
-        part = {fid: samples.pop(fid) for fid in group}
-        out.update(run(part))
-        del part
-    return out
 
 
 def _skipped(photo, exc: Exception) -> dict:

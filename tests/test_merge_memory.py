@@ -10,7 +10,7 @@ import pytest
 from fxtex.cli.main import main
 from fxtex.farm import run as farm_run
 from fxtex.output import qa
-from fxtex.pipeline import post_passes
+from fxtex.passes import post_passes
 from fxtex.settings import BakeSettings
 from fxtex.synth import SynthSpec, write_synthetic_scene
 
@@ -75,23 +75,23 @@ def test_post_passes_take_the_samples_over(gl, scene_dir):
 def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, monkeypatch):
     """post_passes on groups of whole buildings (each building its own group here), and the mosaic
     on groups of facades, give the textures and kept samples of one group of all, bit for bit."""
-    from fxtex import pipeline
+    from fxtex import passes, pipeline
     from fxtex.scene.load import load_scene
 
     scene = load_scene(scene_dir)
     settings = BakeSettings(texel_size=scene.settings.texel_size, consensus_min_photos=2)
     groups = []
-    real = pipeline._pass_groups
+    real = passes._pass_groups
 
     def counting(samples, pools):
         got = real(samples, pools)
         if pools is not None:       # the passes' (the mosaic's groups are of facades)
             groups.append(got)
         return got
-    monkeypatch.setattr(pipeline, "_pass_groups", counting)
+    monkeypatch.setattr(passes, "_pass_groups", counting)
     whole = pipeline.bake(scene, settings, keep_samples=True)
     assert len(groups[-1]) == 1
-    monkeypatch.setattr(pipeline, "PASS_GROUP_BYTES", 1)
+    monkeypatch.setattr(passes, "PASS_GROUP_BYTES", 1)
     split = pipeline.bake(scene, settings, keep_samples=True)
     assert len(groups[-1]) == len({f.building for f in whole.facades if f.id in whole.textures}) > 1
     for fid, tex in whole.textures.items():

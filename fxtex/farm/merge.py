@@ -6,7 +6,6 @@ OUT/.merge.tmp-HOST-PID/ and moved into OUT, report.json last; returns report.js
 """
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import json
 import logging
@@ -17,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OutputError, write_error
+from ..heap import release_free_heap
 from ..output import outdir, qa
 from ..output.encode import encode_pages, png_bytes
 from ..output.export import (
@@ -42,7 +42,13 @@ from .chunks import (
     solve_city_gains,
     stats_are_current,
 )
-from .manifest import MANIFEST_FILE, _record_chunk, merge_lock, read_manifest, update_manifest
+from .manifest import (
+    MANIFEST_FILE,
+    _record_chunk,
+    merge_lock,
+    read_manifest,
+    update_manifest,
+)
 from .plan import Plan, Say, load_scene_lenient, plan_bake
 from .registration import stored_scene
 
@@ -79,21 +85,10 @@ def _plan_of(out: Path, plan: Plan | None) -> Plan:
     return plan
 
 
-def release_free_heap() -> None:
-    """Hand the C heap's free pages back to the system (glibc ``malloc_trim``; elsewhere nothing).
-    A bake frees most of what it held, but in the middle of the heap, which the process keeps: the
-    merge's page-sized arrays would be mapped anew on top of it (issue 14 point 5: 1.5 GB of such
-    free heap under the realistic city's merge)."""
-    try:
-        ctypes.CDLL(None).malloc_trim(0)
-    except (OSError, AttributeError):       # no glibc
-        pass
-
-
 def _merge(out: Path, plan: Plan | None, say: Say) -> dict:
     out = Path(out)
     t0 = time.perf_counter()
-    release_free_heap()
+    release_free_heap()     # what the bake freed: the merge's page-sized arrays are mapped anew
     plan = _plan_of(out, plan)      # read again under the lock: another merge may have changed OUT
     manifest = read_manifest(out)
     outdir.check_out(out, plan.scene)
