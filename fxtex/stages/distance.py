@@ -131,26 +131,33 @@ def distance_to_area_exact(area: np.ndarray, cap: float) -> np.ndarray:
     area = _check_area(area, "area")
     if not np.isfinite(cap) or cap <= 0 or cap > EXACT_MAX_CAP:
         raise ValueError(f"cap = {cap!r}: must be in (0, {EXACT_MAX_CAP}] texels")
-    h, w = area.shape
     reach = max(int(np.ceil(cap)) - 1, 0)
-    none = np.int32(1 << 20)    # no area texel within reach: above any dx^2 + v^2 <= 2 * 31^2
-    if not area.any():
-        return np.full((h, w), np.float32(cap))
+    # no area texel within reach: above any dx^2 + v^2 <= 2 * 31^2, and none + 31^2 fits int16
+    none = np.int16(30000)
+    full = np.full(area.shape, np.float32(cap))
+    rows, cols = np.flatnonzero(area.any(axis=1)), np.flatnonzero(area.any(axis=0))
+    if not rows.size:
+        return full
+    # beyond reach of the area's bounding box every distance is the cap: compute inside it only
+    win = np.s_[max(rows[0] - reach, 0):rows[-1] + reach + 1, max(cols[0] - reach, 0):cols[-1] + reach + 1]
+    area = area[win]
+    h, w = area.shape
     y = np.arange(h, dtype=np.int32)[:, None]
     above = np.where(area, y, np.int32(-(1 << 24)))
     np.maximum.accumulate(above, axis=0, out=above)          # nearest area row at or above
     below = np.where(area, y, np.int32(1 << 24))[::-1]
     below = np.minimum.accumulate(below, axis=0)[::-1]       # nearest area row at or below
     v = np.minimum(y - above, below - y)
-    best = np.where(v <= reach, v * v, none).astype(np.int32)
+    best = np.where(v <= reach, v * v, none).astype(np.int16)
     col = best.copy()
     for dx in range(1, min(reach, w - 1) + 1):
-        d2 = np.int32(dx * dx)
+        d2 = np.int16(dx * dx)
         np.minimum(best[:, dx:], col[:, :-dx] + d2, out=best[:, dx:])
         np.minimum(best[:, :-dx], col[:, dx:] + d2, out=best[:, :-dx])
     out = np.minimum(np.sqrt(best.astype(np.float32)), np.float32(cap))
     out[best >= none] = np.float32(cap)
-    return out
+    full[win] = out
+    return full
 
 
 # --------------------------------------------------------------------------------------------
