@@ -22,7 +22,7 @@ log = logging.getLogger(__name__)
 #: (rgba), freeing a group's input once its output exists: a pass's input and output are never both
 #: the whole city's (issue 14 point 5; a facade's samples depend on its building's only, the same
 #: fact that keeps chunked bakes identical)
-PASS_GROUP_BYTES = 96 << 20
+PASS_GROUP_BYTES = 48 << 20     # realistic city: 8 groups; 96 MiB peaked 115 MiB higher, at the same CPU
 
 
 def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: list[np.ndarray],

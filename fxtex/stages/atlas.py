@@ -147,8 +147,7 @@ def _pull_push_at(rgb: np.ndarray, valid: np.ndarray, rows: np.ndarray, cols: np
     m = rgb * valid[..., None]                       # premultiplied level 0 (weights 0 or 1), uint8
     v = valid.view(np.uint8)
     if eh or ew:                                     # odd size: a zero-weight row/column
-        m = np.pad(m, ((0, eh), (0, ew), (0, 0)))
-        v = np.pad(v, ((0, eh), (0, ew)))
+        m, v = _even(m), _even(v)
     sp = (m[0::2, 0::2].astype(np.uint16) + m[1::2, 0::2] + m[0::2, 1::2] + m[1::2, 1::2]).astype(np.float32)
     sa = (v[0::2, 0::2] + v[1::2, 0::2] + v[0::2, 1::2] + v[1::2, 1::2]).astype(np.float32)
     clamped = np.minimum(sa, 1.0)
@@ -173,8 +172,7 @@ def _pull_push(premultiplied: np.ndarray, weight: np.ndarray) -> np.ndarray:
         p, a = P[-1], A[-1]
         eh, ew = a.shape[0] % 2, a.shape[1] % 2
         if eh or ew:                            # odd size: a zero-weight row/column
-            p = np.pad(p, ((0, eh), (0, ew), (0, 0)))
-            a = np.pad(a, ((0, eh), (0, ew)))
+            p, a = _even(p), _even(a)
         sp = p[0::2, 0::2] + p[1::2, 0::2] + p[0::2, 1::2] + p[1::2, 1::2]
         sa = a[0::2, 0::2] + a[1::2, 0::2] + a[0::2, 1::2] + a[1::2, 1::2]
         clamped = np.minimum(sa, 1.0)
@@ -189,13 +187,27 @@ def _pull_push(premultiplied: np.ndarray, weight: np.ndarray) -> np.ndarray:
     return F
 
 
+def _even(a: np.ndarray) -> np.ndarray:
+    """``a`` with a zero row and / or column appended where its first two sides are odd."""
+    h, w = a.shape[:2]
+    out = np.zeros((h + h % 2, w + w % 2) + a.shape[2:], a.dtype)
+    out[:h, :w] = a
+    return out
+
+
 def _upsample2(a: np.ndarray, n: int, axis: int) -> np.ndarray:
     """Bilinear 2x upsampling of ``a`` along ``axis`` (edge clamped), cropped to ``n`` samples:
-    fine sample i lies at coarse coordinate i / 2 - 1/4."""
-    c = np.moveaxis(a, axis, 0)
-    prev = np.concatenate([c[:1], c[:-1]])
-    nxt = np.concatenate([c[1:], c[-1:]])
-    out = np.empty((2 * len(c),) + c.shape[1:], c.dtype)
-    out[0::2] = 0.75 * c + 0.25 * prev
-    out[1::2] = 0.75 * c + 0.25 * nxt
-    return np.moveaxis(out[:n], 0, axis)
+    fine sample i lies at coarse coordinate i / 2 - 1/4 (2i: 0.75 a[i] + 0.25 a[i - 1], 2i + 1:
+    0.75 a[i] + 0.25 a[i + 1], the index clamped to the ends)."""
+
+    def at(s):
+        return (slice(None),) * axis + (s,)
+    t, q = 0.75 * a, 0.25 * a
+    shape = list(a.shape)
+    shape[axis] *= 2
+    out = np.empty(shape, a.dtype)
+    out[at(0)] = t[at(0)] + q[at(0)]
+    out[at(slice(2, None, 2))] = t[at(slice(1, None))] + q[at(slice(None, -1))]
+    out[at(slice(1, -1, 2))] = t[at(slice(None, -1))] + q[at(slice(1, None))]
+    out[at(-1)] = t[at(-1)] + q[at(-1)]
+    return out[at(slice(None, n))]
