@@ -1,4 +1,4 @@
-// Unseen through an occluder (fxtex/consensus.py steps 7-8), after the vote: a usable sample is
+// Unseen through an occluder (fxtex/stages/occluder.py steps 7-8), after the vote: a usable sample is
 // foreign where the mean of its colour's occluder share over the 3 x 3 texels around (where the
 // same sample is usable) exceeds the piece's limit; foreign samples are rejected, and so are the
 // vote's rejections, except at a texel where every sample the vote kept is foreign (the occluder
@@ -11,7 +11,7 @@
 //              rejected by the vote.
 // Out: vote  : overwritten in place with the final rejections (an invocation reads its texel's
 //              words before it writes them and touches no other texel's), so a tile the dispatch
-//              leaves out (consensus.py: no share near the limit within its reach) keeps the vote.
+//              leaves out (occluder.py: no share near the limit within its reach) keeps the vote.
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 8, local_size_y = 8) in;
 

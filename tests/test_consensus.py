@@ -96,7 +96,7 @@ def test_gpu_pass_equals_numpy_reference(gl_clean, k):
 
 
 def test_a_facade_too_large_for_one_dispatch_goes_in_bands_with_the_same_result(gl_clean, monkeypatch):
-    import fxtex.stages.consensus as consensus
+    from fxtex.stages import consensus_common
 
     rng = np.random.default_rng(7)
     wall = _wall(rng, 61, 37)
@@ -105,8 +105,8 @@ def test_a_facade_too_large_for_one_dispatch_goes_in_bands_with_the_same_result(
         stack[k, _disc(wall.shape[:2], centre, 6), :3] = (34, 62, 28)
     mask = np.ones(wall.shape[:2], bool)
     whole = consensus_reference(stack, mask, 3, 20.0)
-    monkeypatch.setattr(consensus, "MAX_DISPATCH_SAMPLE_TEXELS", 5 * 37 * 9)  # bands of 7 rows + halo
-    assert len(consensus._bands(5, 61, 37, 1)) == 9
+    monkeypatch.setattr(consensus_common, "MAX_DISPATCH_SAMPLE_TEXELS", 5 * 37 * 9)  # bands of 7 rows + halo
+    assert len(consensus_common._bands(5, 61, 37, 1)) == 9
     banded = consensus_gpu(gl_clean, stack, mask, 3, 20.0)
     np.testing.assert_array_equal(banded.reject, whole.reject)
     np.testing.assert_array_equal(np.isfinite(banded.smoothed), np.isfinite(whole.smoothed))
@@ -286,7 +286,7 @@ def test_consensus_cuts_occluder_leak_by_70_percent(occluder_scene, gl):
 
 @pytest.mark.parametrize("k", [1, 8, 32, 33, 70])
 def test_vote_bits_unpack_to_the_flags_they_were_packed_from(k):
-    from fxtex.stages.consensus import _pack_bits, _unpack_bits
+    from fxtex.stages.consensus_common import _pack_bits, _unpack_bits
     flags = np.random.default_rng(k).random((k, 9, 13)) < 0.3
     words = _pack_bits(flags)
     assert words.shape == (-(-k // 32), 9, 13) and words.dtype == np.uint32

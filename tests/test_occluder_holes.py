@@ -1,4 +1,4 @@
-"""Unseen-through-occluder marking (issue 15 point 3, fxtex/stages/consensus.py steps 6-8): the
+"""Unseen-through-occluder marking (issue 15 point 3, fxtex/stages/occluder.py steps 6-8): the
 colours the vote rejects on a building mark the same colours elsewhere on it, where no vote can
 help (every photo shows the tree, or only one or two photos see the texel)."""
 from dataclasses import replace
@@ -8,7 +8,7 @@ import pytest
 
 from fxtex.errors import SceneError
 from fxtex.settings import BakeSettings, validate_settings
-from fxtex.stages import cielab, consensus
+from fxtex.stages import cielab, consensus, consensus_common, occluder
 from fxtex.stages.cielab import N_LAB_BINS, lab_bins, occluder_share_table
 from fxtex.stages.consensus import consensus_samples
 from fxtex.stages.mosaic import FacadeSample
@@ -191,12 +191,12 @@ def test_gpu_pass_equals_numpy_reference(gl_clean, k):
     vote = usable & (rng.random((k, h, w)) < 0.2)
     share = rng.random(N_LAB_BINS) ** 3
     limit = 0.2
-    ref, _ = consensus.occluder_reference(rgba, mask, vote, share, limit)
+    ref, _ = occluder.occluder_reference(rgba, mask, vote, share, limit)
     bins = cielab.sample_bins(rgba, usable)
     score = np.where(bins >= 0, share[np.maximum(bins, 0)], -1.0).astype(np.float32)
-    got = consensus.occluder_gpu(gl_clean, {7: (score, vote, limit)})[7]
-    mean = consensus._box_mean(np.where(usable, share[np.maximum(bins, 0)], 0.0), usable, 1)
-    clear = ~(np.abs(mean - limit) <= consensus.OCCLUDER_GPU_TOLERANCE).any(axis=0)
+    got = occluder.occluder_gpu(gl_clean, {7: (score, vote, limit)})[7]
+    mean = consensus_common._box_mean(np.where(usable, share[np.maximum(bins, 0)], 0.0), usable, 1)
+    clear = ~(np.abs(mean - limit) <= occluder.OCCLUDER_GPU_TOLERANCE).any(axis=0)
     assert clear.mean() > 0.99
     np.testing.assert_array_equal(got[:, clear], ref[:, clear])
     assert ref.any() and (~ref & usable).any()     # the stacks exercise both outcomes
@@ -211,11 +211,11 @@ def test_gpu_pass_in_bands_and_batches_gives_each_facade_its_own_result(gl_clean
         mask = np.ones((h, w), bool)
         vote = rng.random((k, h, w)) < 0.2
         share = rng.random(N_LAB_BINS) ** 3
-        want[key] = consensus.occluder_reference(rgba, mask, vote, share, 0.25)[0]
+        want[key] = occluder.occluder_reference(rgba, mask, vote, share, 0.25)[0]
         bins = cielab.sample_bins(rgba, np.ones((k, h, w), bool))
         inputs[key] = (share[bins].astype(np.float32), vote, 0.25)
-    monkeypatch.setattr(consensus, "MAX_DISPATCH_SAMPLE_TEXELS", 4 * 37 * 9)   # facade 0 in bands
-    got = consensus.occluder_gpu(gl_clean, inputs)
+    monkeypatch.setattr(consensus_common, "MAX_DISPATCH_SAMPLE_TEXELS", 4 * 37 * 9)   # facade 0 in bands
+    got = occluder.occluder_gpu(gl_clean, inputs)
     for key in inputs:
         np.testing.assert_array_equal(got[key], want[key])
 
@@ -243,7 +243,7 @@ def _steps_one_by_one(gl, stacks, masks, pools, settings):
         limit = max(settings.consensus_occluder_share, cielab.OCCLUDER_BASE_FACTOR * o.sum() / max(o.sum() + w.sum(), 1))
         score = np.where(bins >= 0, share[np.maximum(bins, 0)], -1.0).astype(np.float32)
         inputs[fid] = (score, vote, limit)
-    final = consensus.occluder_gpu(gl, inputs)
+    final = occluder.occluder_gpu(gl, inputs)
     return {fid: np.where(final[fid], STATUS_REJECTED, stacks[fid][..., 3]) for fid in stacks}
 
 

@@ -1,6 +1,6 @@
 """CIELAB colours for the consensus pass (stages/consensus.py): the sRGB -> CIELAB conversion
 of its vote, and the colour statistics of its occluder marking (issue 15 point 3, steps 6-7 of
-consensus.py's docstring): each colour's CIELAB histogram bin and its occluder share per pool.
+occluder.py's docstring): each colour's CIELAB histogram bin and its occluder share per pool.
 
 Colours are 8-bit sRGB; CIELAB is D65 / 2 degrees, L* 0..100; CIE76 distances."""
 from __future__ import annotations

@@ -23,7 +23,7 @@ that see it wins the vote and is kept.
 GPU pass: shaders/consensus_median.glsl (steps 1-3) and shaders/consensus_reject.glsl (4-5), one
 dispatch each per batch of facades: the samples of many facades (facades with the same sample count
 rounded up to _SAMPLES_STEP, up to MAX_DISPATCH_SAMPLE_TEXELS sample texels; a larger facade in row
-bands) are packed in one SSBO with per-facade offsets, one work group per 8 x 8 tile of a facade.
+bands; consensus_common.py) are packed in one SSBO with per-facade offsets, one work group per 8 x 8 tile of a facade.
 A texel's result depends on its own facade's samples only, so batching changes no result. The
 median pass decodes sRGB through a 256-entry table, sorts by a sorting network
 (``sorting_network``) and skips texels with fewer than min_photos usable samples, and flags the
@@ -33,67 +33,40 @@ rejected elsewhere) and writes its decisions as bits. numpy twin
 
 The measure of leaks behind trees and cars on a synthetic scene is ``fxtex.synth.evaluate.occluder_leak``.
 
-Unseen through an occluder (issue 15 point 3; ``settings.consensus_occluder_holes``). The vote
-cannot help where every photo of a texel shows the tree, nor where only one or two photos see
-it; there the tree would be painted on the wall. But the vote tells what the occluders in front of
-a building look like: the samples it rejected. Per pool (a building: ``pools``; a farm chunk holds
-whole buildings, so a chunk decides as the whole city), after the vote:
-
-6. two histograms of the CIELAB colours (bins of OCCLUDER_BIN_DELTA_E, ``lab_bins``) of the
-   pool's samples: O, those the vote rejected; W, those it kept at decided texels; each bin's counts
-   summed over the 3 x 3 x 3 bins around it; a colour's occluder share is O / (O + W) where that O
-   holds at least OCCLUDER_MIN_EVIDENCE samples, else 0 (``occluder_share_table``);
-7. a usable sample is foreign where the mean of its colour's share over the 3 x 3 texels around
-   (where the same sample is usable) exceeds ``settings.consensus_occluder_share`` and
-   OCCLUDER_BASE_FACTOR times the pool's share over all colours: wall colours are rejected once in
-   hundreds of samples (edges), foliage once in a few;
-8. foreign samples are rejected (STATUS_REJECTED) at every texel, whatever the count; where every
-   sample the vote kept is foreign (the occluder won the vote), the non-foreign samples it rejected
-   there are restored. A texel left with no usable sample is a hole for the hole policy: "unseen
-   through an occluder" rather than the tree on the wall.
-
-Step 6 is numpy over every texel of a facade's samples (each colour's bin by a lookup table on
-its RGBA8 word, ``cielab.texel_bins``; the histograms by one bincount of (class, bin) codes,
-``_vote_counts``); steps 7-8, per texel, are shaders/consensus_occluder.glsl, a dispatch per batch
-of facades (pieces and bands as the vote's; ``occluder_gpu``), in place on the vote's bits, only
-for the facades where a usable sample's colour has a share above the limit and there only on the
-tiles within reach of a share near it (elsewhere no 3 x 3 mean can exceed the limit and the vote
-stands: the same result); numpy twin ``occluder_reference`` (tolerance OCCLUDER_GPU_TOLERANCE). The figure is
-``fxtex.synth.evaluate.few_view_leak`` (benchmarks/occluder_holes.py)."""
+Unseen through an occluder (issue 15 point 3, steps 6-8 after the vote): fxtex/stages/occluder.py."""
 from __future__ import annotations
 
 import logging
 import warnings
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from ..gl.context import GLContext
 from .balance import srgb_to_linear64
-from .cielab import N_LAB_BINS, OCCLUDER_BASE_FACTOR, occluder_share_table, sample_bins, srgb_to_lab, texel_bins
+from .cielab import N_LAB_BINS, OCCLUDER_BASE_FACTOR, occluder_share_table, srgb_to_lab, texel_bins
+from .consensus_common import (
+    _GROUP,
+    NEIGHBOURHOOD_RADIUS,
+    _batches,
+    _box_mean,
+    _Buffers,
+    _check_stack,
+    _facade_pieces,
+    _Piece,
+    _unpack_bits,
+)
 from .mosaic import FacadeSample
+from .occluder import _KEPT, _NEAR_LIMIT, _REJECTED, _UNDECIDED, _dilate, _occluder_words, _vote_counts
 from .resample import STATUS_REJECTED, STATUS_USABLE
 
 log = logging.getLogger(__name__)
 
-#: half side of the square over which a sample's distance to the consensus is averaged, texels (1: 3 x 3)
-NEIGHBOURHOOD_RADIUS = 1
 #: the GPU (float32) against the numpy reference (float64): largest difference of the median L*a*b*,
 #: of the distances and of their 3 x 3 means, CIE76 units; the decisions agree at every texel where
 #: no sample's distance or mean lies within this of the threshold
 GPU_TOLERANCE_DELTA_E = 2e-3
-#: at most this many sample texels (K x rows x width, summed over the facades of a batch) per
-#: dispatch, i.e. 16 MiB per SSBO; a larger facade goes in bands of rows (with a halo of
-#: NEIGHBOURHOOD_RADIUS rows for the 3 x 3 means). Small enough that the buffers and upload arrays
-#: stay under glibc's mmap threshold (at most 32 MiB): they reuse memory the process has touched
-#: before, where a fresh mapping costs its page faults (~0.5 ms per MiB on llvmpipe; 64 MiB
-#: batches made XL's consensus ~25 ms slower, with the same result)
-MAX_DISPATCH_SAMPLE_TEXELS = 1 << 22
-#: compute work group (both shaders: local_size 8 x 8)
-_GROUP = 8
-#: the median shader is compiled for a sample count rounded up to a multiple of this (few variants)
-_SAMPLES_STEP = 8
 
 @dataclass(frozen=True)
 class Consensus:
@@ -116,16 +89,6 @@ class Consensus:
     reject: np.ndarray
 
 
-def _check_stack(rgba: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    rgba = np.asarray(rgba)
-    if rgba.ndim != 4 or rgba.shape[-1] != 4 or rgba.dtype != np.uint8:
-        raise ValueError(f"rgba: expected (K, h, w, 4) uint8, got {rgba.shape} {rgba.dtype}")
-    mask = np.asarray(mask, bool)
-    if mask.shape != rgba.shape[1:3]:
-        raise ValueError(f"mask: shape {mask.shape} does not match the samples' {rgba.shape[1:3]}")
-    return rgba, mask
-
-
 def _check_group(group: Sequence[FacadeSample], mask) -> np.ndarray:
     """A facade's samples must share one (h, w, 4) uint8 shape, the mask's (h, w); returns the mask."""
     mask = np.asarray(mask, bool)
@@ -135,22 +98,6 @@ def _check_group(group: Sequence[FacadeSample], mask) -> np.ndarray:
         if s.rgba.shape[:2] != mask.shape:
             raise ValueError(f"photo {s.photo}: rgba {s.rgba.shape[:2]} does not match the mask's {mask.shape}")
     return mask
-
-
-def _box_mean(values: np.ndarray, valid: np.ndarray, radius: int) -> np.ndarray:
-    """(K, h, w): mean of ``values`` over the valid texels of each (2 radius + 1)^2 square, clipped
-    at the borders; NaN where the square holds none."""
-    v = np.pad(np.where(valid, values, 0.0), ((0, 0), (radius, radius), (radius, radius)))
-    c = np.pad(valid.astype(np.int64), ((0, 0), (radius, radius), (radius, radius)))
-    h, w = values.shape[1:]
-    s = np.zeros(values.shape)
-    n = np.zeros(values.shape, np.int64)
-    for dy in range(2 * radius + 1):
-        for dx in range(2 * radius + 1):
-            s += v[:, dy:dy + h, dx:dx + w]
-            n += c[:, dy:dy + h, dx:dx + w]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(n > 0, s / n, np.nan)
 
 
 def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max_delta_e: float,
@@ -176,159 +123,6 @@ def consensus_reference(rgba: np.ndarray, mask: np.ndarray, min_photos: int, max
     no_consensus = (reject.sum(axis=0) == decided.sum(axis=0)) & decided.any(axis=0)
     reject &= ~no_consensus[None]
     return Consensus(median, count, delta_e, smoothed, reject)
-
-
-def occluder_reference(rgba: np.ndarray, mask: np.ndarray, vote_reject: np.ndarray, share: np.ndarray,
-                       threshold: float, radius: int = NEIGHBOURHOOD_RADIUS,
-                       bins: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Steps 7-8 of the module docstring for one facade: (reject, foreign), both (K, h, w) bool.
-
-    rgba : (K, h, w, 4) uint8 samples before the vote (alpha = STATUS_*); mask : (h, w) polygon
-    texels; vote_reject : (K, h, w) bool, the vote's rejections; share : (N_LAB_BINS,) the pool's
-    ``occluder_share_table``; threshold : settings.consensus_occluder_share. reject is the final
-    rejection: the foreign samples, and the vote's except where the occluder won it. bins : the
-    samples' ``sample_bins`` when known."""
-    rgba, mask = _check_stack(rgba, mask)
-    usable = (rgba[..., 3] == STATUS_USABLE) & mask[None]
-    bins = sample_bins(rgba, usable) if bins is None else bins
-    score = np.zeros(usable.shape)
-    score[usable] = share[bins[usable]]
-    foreign = usable & (np.nan_to_num(_box_mean(score, usable, radius)) > threshold)
-    kept = usable & ~vote_reject
-    elected = kept.any(axis=0) & ~(kept & ~foreign).any(axis=0)   # every sample the vote kept is foreign
-    reject = foreign | (vote_reject & usable & ~elected[None])
-    return reject, foreign
-
-
-#: the occluder pass on the GPU (float32 shares and means) against ``occluder_reference``
-#: (float64): the decisions agree at every texel where no sample's 3 x 3 mean share lies within
-#: this of the limit
-OCCLUDER_GPU_TOLERANCE = 1e-6
-
-
-def _pack_bits(flags: np.ndarray) -> np.ndarray:
-    """(k, h, w) bool -> (ceil(k / 32), h, w) uint32, bit j % 32 of word j / 32 = flags[j]."""
-    k = flags.shape[0]
-    out = np.zeros((-(-k // 32),) + flags.shape[1:], np.uint32)
-    for j in range(out.shape[0]):
-        part = flags[32 * j:32 * j + 32].astype(np.uint32)
-        out[j] = np.bitwise_or.reduce(part << np.arange(len(part), dtype=np.uint32)[:, None, None], axis=0)
-    return out
-
-
-def _unpack_bits(words: np.ndarray, k: int) -> np.ndarray:
-    """(ceil(k / 32), h, w) uint32 -> (k, h, w) bool, the inverse of ``_pack_bits``."""
-    nw, h, w = words.shape
-    b = np.ascontiguousarray(words, "<u4").view(np.uint8).reshape(nw, h, w, 4)
-    out = np.empty((k, h, w), np.uint8)
-    for j in range(k):  # sample j: bit j % 8 of byte (j % 32) / 8 of word j / 32
-        np.bitwise_and(b[j >> 5, :, :, (j & 31) >> 3] >> np.uint8(j & 7), np.uint8(1), out=out[j])
-    return out.view(bool)
-
-
-def _dilate(flags: np.ndarray, radius: int) -> np.ndarray:
-    """(h, w) bool: True within ``radius`` texels (Chebyshev) of a True texel."""
-    out = flags.copy()
-    for _ in range(radius):
-        rows = out.copy()
-        rows[1:] |= out[:-1]
-        rows[:-1] |= out[1:]
-        out = rows.copy()
-        out[:, 1:] |= rows[:, :-1]
-        out[:, :-1] |= rows[:, 1:]
-    return out
-
-
-def _tiles(i: int, h: int, w: int, active: np.ndarray | None = None) -> np.ndarray:
-    """(n, 4) the _GROUP x _GROUP tiles (piece i, x0, y0, 0) of an h x w piece, row-major; only those
-    holding an ``active`` texel ((h, w) bool) when given."""
-    ty, tx = np.mgrid[0:-(-h // _GROUP), 0:-(-w // _GROUP)]
-    if active is not None:
-        pad = np.zeros((ty.shape[0] * _GROUP, tx.shape[1] * _GROUP), bool)
-        pad[:h, :w] = active
-        keep = pad.reshape(ty.shape[0], _GROUP, tx.shape[1], _GROUP).any(axis=(1, 3))
-        ty, tx = ty[keep], tx[keep]
-    return np.stack([np.full(tx.size, i), tx.ravel() * _GROUP, ty.ravel() * _GROUP, np.zeros(tx.size, int)], 1)
-
-
-def _occluder_words(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float, np.ndarray | None]],
-                    radius: int) -> dict[int, np.ndarray]:
-    """Steps 7-8 on the GPU. inputs : {key: (score, vote, limit, active)}: score (k, h, w) float32
-    as ``occluder_gpu``'s, vote (ceil(k / 32), h, w) uint32 the vote's rejections as bits
-    (``_pack_bits``), active (h, w) bool or None: the texels the pass may change (elsewhere the
-    vote stands: the shader runs only on the tiles holding one). Returns {key: the final rejections
-    as bits}, in the vote's layout."""
-    pieces: list[_Piece] = []
-    for key, (score, vote, limit, active) in inputs.items():
-        pieces += _facade_pieces(key, score.shape[0], score.shape[1], score.shape[2], radius)
-    out = {key: np.array(vote, np.uint32, copy=True) for key, (_, vote, _, _) in inputs.items()}
-    if not pieces:
-        return out
-    buffers = _Buffers(gl)
-    try:
-        for batch in _batches(pieces):
-            texels = [p.texels for p in batch]
-            s_off = np.concatenate([[0], np.cumsum([p.k * n for p, n in zip(batch, texels)])]).astype(np.int64)
-            r_off = np.concatenate([[0], np.cumsum([-(-p.k // 32) * n for p, n in zip(batch, texels)])]).astype(np.int64)
-            scores = np.empty(int(s_off[-1]), np.float32)
-            votes = np.empty(max(int(r_off[-1]), 1), np.uint32)
-            table = np.zeros((len(batch), 2, 4), np.int32)
-            tiles = []
-            for i, p in enumerate(batch):
-                score, vote, limit, active = inputs[p.key]
-                h = p.a1 - p.a0
-                scores[s_off[i]:s_off[i + 1]] = score[:, p.a0:p.a1].ravel()
-                votes[r_off[i]:r_off[i + 1]] = vote[:, p.a0:p.a1].ravel()
-                table[i] = [[s_off[i], 0, p.w, h], [p.k, r_off[i], np.float32(limit).view(np.int32), 0]]
-                tiles.append(_tiles(i, h, p.w, None if active is None else active[p.a0:p.a1]))
-            tiles = np.concatenate(tiles).astype(np.int32)
-            if len(tiles):
-                gx = min(len(tiles), 1 << 15)
-                # the vote's bits go in and come out changed where the pass ran (in place: an
-                # invocation reads its texel's words before it writes them); the tiles it skips keep them
-                for binding, role, data in ((0, "score", scores), (1, "vote", votes), (3, "pieces", table),
-                                            (4, "tiles", tiles)):
-                    b = buffers.get(role, data.nbytes)
-                    b.write(data)
-                    b.bind_to_storage_buffer(binding)
-                prog = gl.program("consensus_occluder", MAX_WORDS=-(-batch[0].variant // 32))
-                prog["n_tiles"].value = len(tiles)
-                prog["radius"].value = int(radius)
-                prog.run(gx, -(-len(tiles) // gx))
-                gl.ctx.memory_barrier()
-                bits = np.frombuffer(buffers.bufs["vote"].read(size=int(r_off[-1]) * 4), np.uint32)
-            else:
-                bits = votes
-            for i, p in enumerate(batch):
-                wd = bits[r_off[i]:r_off[i + 1]].reshape(-1, p.a1 - p.a0, p.w)
-                out[p.key][:, p.y0:p.y1] = wd[:, p.y0 - p.a0:p.y1 - p.a0]
-        gl.check("consensus occluders")
-    finally:
-        buffers.release()
-    return out
-
-
-def occluder_gpu(gl: GLContext, inputs: Mapping[int, tuple[np.ndarray, np.ndarray, float]],
-                 radius: int = NEIGHBOURHOOD_RADIUS) -> dict[int, np.ndarray]:
-    """Steps 7-8 (``occluder_reference``) for many facades in a few dispatches
-    (shaders/consensus_occluder.glsl; pieces and bands as the vote's).
-
-    inputs : {key: (score, vote, limit)}: score (k, h, w) float, the occluder share of each usable
-    sample's colour (``occluder_share_table`` at its bin), negative where not usable; vote (k, h, w)
-    bool, the vote's rejections; limit: the share above which a sample is foreign. Returns {key:
-    (k, h, w) bool final rejections} (see OCCLUDER_GPU_TOLERANCE)."""
-    out: dict = {}
-    todo = {}
-    for key, (score, vote, limit) in inputs.items():
-        # no share above the limit: no mean above it, nothing foreign, the vote stands (exact)
-        if not (score > limit).any():
-            out[key] = np.array(vote, bool, copy=True)
-            continue
-        score = np.asarray(score, np.float32)
-        todo[key] = (score, _pack_bits(np.asarray(vote, bool)), limit, None)
-    for key, words in _occluder_words(gl, todo, radius).items():
-        out[key] = _unpack_bits(words, inputs[key][0].shape[0]).copy()
-    return out
 
 
 def srgb8_decode_table() -> np.ndarray:
@@ -358,81 +152,6 @@ def sorting_network(n: int) -> list[tuple[int, int]]:
             k //= 2
         p *= 2
     return pairs
-
-
-class _Buffers:
-    """SSBOs by role, each grown to the largest batch asked for; ``release()`` frees them."""
-
-    def __init__(self, gl: GLContext):
-        self.gl = gl
-        self.bufs: dict[str, object] = {}
-
-    def get(self, role: str, nbytes: int):
-        b = self.bufs.get(role)
-        if b is None or b.size < nbytes:
-            if b is not None:
-                b.release()
-                del self.bufs[role]
-            b = self.bufs[role] = self.gl.ctx.buffer(reserve=max(nbytes, 16))
-        return b
-
-    def release(self) -> None:
-        for b in self.bufs.values():
-            b.release()
-        self.bufs.clear()
-
-
-def _bands(k: int, h: int, w: int, radius: int) -> list[tuple[int, int, int, int]]:
-    """Row bands (y0, y1) to keep, each with its halo (a0, a1), of at most MAX_DISPATCH_SAMPLE_TEXELS."""
-    rows = max(1, MAX_DISPATCH_SAMPLE_TEXELS // max(k * w, 1) - 2 * radius)
-    return [(y0, min(y0 + rows, h), max(y0 - radius, 0), min(y0 + rows + radius, h)) for y0 in range(0, h, rows)]
-
-
-@dataclass
-class _Piece:
-    """A facade, or one row band of it with its halo (rows a0:a1 of the facade, of which y0:y1 are
-    kept), as the GPU passes see it: k samples, w texels wide, ``whole`` when it is the facade."""
-
-    key: int
-    k: int
-    w: int
-    y0: int
-    y1: int
-    a0: int
-    a1: int
-    whole: bool
-
-    @property
-    def texels(self) -> int:
-        return (self.a1 - self.a0) * self.w
-
-    @property
-    def variant(self) -> int:
-        """MAX_SAMPLES of the shader that takes it: the sample count rounded up (few variants)."""
-        return -(-self.k // _SAMPLES_STEP) * _SAMPLES_STEP
-
-
-def _facade_pieces(key: int, k: int, h: int, w: int, radius: int) -> list[_Piece]:
-    bands = _bands(k, h, w, radius)
-    return [_Piece(key, k, w, y0, y1, a0, a1, len(bands) == 1) for y0, y1, a0, a1 in bands]
-
-
-def _batches(pieces: list[_Piece]) -> list[list[_Piece]]:
-    """Pieces grouped by shader variant (in the order given within one), at most
-    MAX_DISPATCH_SAMPLE_TEXELS sample texels per group (a piece larger than that alone)."""
-    out: list[list[_Piece]] = []
-    for variant in sorted({p.variant for p in pieces}):
-        group, size = [], 0
-        for p in (p for p in pieces if p.variant == variant):
-            n = p.k * p.texels
-            if group and size + n > MAX_DISPATCH_SAMPLE_TEXELS:
-                out.append(group)
-                group, size = [], 0
-            group.append(p)
-            size += n
-        if group:
-            out.append(group)
-    return out
 
 
 #: stack_into(piece, dst): write the piece's samples, (k, a1 - a0, w, 4) uint8, into dst
@@ -587,37 +306,11 @@ def consensus_gpu(gl: GLContext, rgba: np.ndarray, mask: np.ndarray, min_photos:
         buffers.release()
 
 
-#: classes of a sample in step 6's histograms (``_vote_counts``)
-_NOT_USABLE, _UNDECIDED, _KEPT, _REJECTED = range(4)
-#: the tiles the occluder pass runs on: those within reach of a usable sample whose share exceeds
-#: the limit less this relative margin (a float32 mean of shares at or below that cannot exceed it)
-_NEAR_LIMIT = 1e-4
-
-
-def _vote_counts(bins: np.ndarray, usable: np.ndarray, vote_reject: np.ndarray, min_photos: int) -> np.ndarray:
-    """(4, N_LAB_BINS) int64 counts of one facade's samples per class and colour bin (step 6; the
-    twin of ``cielab.vote_histograms``, whose (rejected, kept) are rows _REJECTED and _KEPT): a
-    sample is _REJECTED where usable and rejected by the vote, else _KEPT where usable at a texel
-    of >= min_photos usable samples, else _UNDECIDED where usable, else _NOT_USABLE.
-
-    bins : (k, h, w) int16 ``texel_bins``; usable, vote_reject : (k, h, w) bool."""
-    k = len(usable)
-    decided = usable.sum(axis=0, dtype=np.uint8 if k < 256 else np.int64) >= min_photos
-    rej = usable & vote_reject
-    mid = decided[None] | rej
-    mid &= usable
-    cls = usable.view(np.uint8) + mid.view(np.uint8)
-    cls += rej.view(np.uint8)
-    code = cls * np.uint16(N_LAB_BINS)          # < 4 N_LAB_BINS = 35152: uint16
-    code += bins.view(np.uint16)                # bins >= 0
-    return np.bincount(code.ravel(), minlength=4 * N_LAB_BINS).reshape(4, N_LAB_BINS)
-
-
 def consensus_samples(gl: GLContext, samples: Mapping[int, list[FacadeSample]],
                       masks: Mapping[int, np.ndarray] | Sequence[np.ndarray], settings,
                       pools: Mapping[int, int] | None = None) -> dict[int, list[FacadeSample]]:
     """Reject the samples that disagree with the consensus of their facade's photos, then those
-    that show an occluder's colour (module docstring, steps 1-5 and 6-8).
+    that show an occluder's colour (module docstring, steps 1-5; occluder.py, steps 6-8).
 
     samples : {facade id: [FacadeSample]}, alpha = STATUS_*; masks : polygon texels per facade,
     ``masks[facade id]`` (h, w) bool; settings : BakeSettings (consensus_min_photos,
