@@ -1,23 +1,26 @@
 // NCC border trimming (trim.py; the module docstring defines every quantity) on a canvas of
 // packed samples; a texel only looks at texels of its own tile (label). One invocation per
-// examined texel (usable, row 1 .. B-1): `texels` lists them sorted by row (trim.py), a dispatch
-// handles texels[first .. first + count). Per-texel buffers span the canvas; prof (8 floats: two
-// vec4 loads) and removed are per list entry t (compact: a canvas is mostly not examined), index
-// maps a texel to its t.
-//   PASS 0  row, outward direction and profiles v_0 .. v_S       -> prof, state, index
-//           (row 1: every texel; a row k > 1: only where need = k, the windows PASS 1 will read)
-//   PASS 1  (once per row k = 1 .. B-1, over that row's texels) the texels that can be removed:
-//           all of row 1 (next to the occluded area), in a row k > 1 those PASS 2 found (need =
-//           2 k + 1); only for them the window statistics of the row pairs -> stable or not ->
-//           removed (2 = stable, 1 = removed, 0 = cannot be removed)
-//   PASS 2  (after PASS 1 of row k, from the texels it removed) need = 2 (k + 1) + 1 at their
-//           8-neighbours in row k + 1, at least 2 (k + 1) over those neighbours' windows
+// examined texel (usable, row 1 .. B-1) a pass asks: `texels` lists them sorted by row (trim.py);
+// a dispatch handles texels[first .. first + count) (listed = 0) or the t in sub[first .. first +
+// count) (listed = 1). Per-texel buffers span the canvas; prof (8 floats: two vec4 loads) and
+// removed are per list entry t (compact: a canvas is mostly not examined), index maps a texel to
+// its t (-1: not examined; uploaded by trim.py).
+//   PASS 0  row, outward direction and profiles v_0 .. v_S       -> prof, state
+//           (row 1: every texel; a row k > 1: the texels of the windows PASS 1 will read, listed)
+//   PASS 1  (once per row k = 1 .. B-1) the texels that can be removed: all of row 1 (next to the
+//           occluded area), in a row k > 1 those PASS 2 listed; only for them the window
+//           statistics of the row pairs -> stable or not -> removed (2 = stable, 1 = removed, 0 =
+//           cannot be removed); the removed ones are appended to sub[removed_at ..]
+//   PASS 2  (after PASS 1 of row k, over the texels it removed) mark 0: every examined texel of
+//           row k + 1 within radius + 1 (the windows of their 8-neighbours) gets need >= 2 (k + 1)
+//           and is listed for PASS 0; mark 1: their 8-neighbours of the same tile in row k + 1
+//           get need = 2 (k + 1) + 1 and are listed for PASS 1 (each texel once: atomicMax says
+//           who raised it first; a list's order varies, its set and every result keyed by t do not)
 // So, row by row outward, the costly profiles and windows follow the removal front, not the
-// whole band (need is 0 at the start and only grows).
+// whole band (need is 0 at the start and only grows); a row without a removal ends the pass.
 // STABLE_ROWS (S, 1 .. 6) is a compile-time define. state is 0 (not examined: trim.py clears it)
 // unless PASS 0 set it to row | DEFINED | label << 9 (row >= 1, label < 2^22): one load and one
-// compare tell a neighbour's tile, row and definedness at once; index is read only where state
-// says the texel is examined (elsewhere it is left unset).
+// compare tell a neighbour's tile, row and definedness at once.
 
 #ifdef COMPUTE_SHADER
 layout(local_size_x = 64) in;
@@ -25,7 +28,7 @@ layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Labels { int labels[]; };   // tile per texel, -1 = none
 layout(std430, binding = 1) readonly buffer Dist { float dist[]; };     // texels to the occluded area
 layout(std430, binding = 2) readonly buffer Lum { float lum[]; };       // usable polygon texels: luminance 0 .. 1; -1 elsewhere
-layout(std430, binding = 3) buffer Index { int index[]; };              // per texel: its t (examined texels only)
+layout(std430, binding = 3) buffer Index { int index[]; };              // per texel: its t, -1 if not examined
 layout(std430, binding = 4) buffer Prof { float prof[]; };              // v_0 .. v_S per t (8 floats a t)
 layout(std430, binding = 4) readonly buffer Prof4 { vec4 prof4[]; };    // the same, 2 loads a t
 layout(std430, binding = 5) buffer State { int state[]; };              // per texel, see above
@@ -33,11 +36,15 @@ layout(std430, binding = 5) readonly buffer State4 { ivec4 state4[]; };  // the 
 layout(std430, binding = 6) buffer Removed { int removed[]; };          // per t: 2 stable, 1 removed, 0 neither
 layout(std430, binding = 7) readonly buffer Texels { int texels[]; };   // examined texels y * width + x
 layout(std430, binding = 8) buffer Need { int need[]; };                // per texel: 2 k + 1 asked in row k, 2 k in a window
+layout(std430, binding = 9) buffer Sub { int sub[]; };                  // lists of t: PASS 0's, PASS 1's, the removed
+layout(std430, binding = 10) buffer Counters { int counters[]; };       // their lengths
 
 uniform ivec2 size;    // canvas width, height, texels
 uniform int band;      // B
-uniform int first;     // this dispatch's part of texels[]
+uniform int first;     // this dispatch's part of texels[] (listed = 0) or of sub[] (listed = 1)
 uniform int count;
+uniform int listed;    // 1: the invocation's t is sub[first + invocation]
+uniform int removed_at;  // where in sub[] PASS 1 appends the texels it removes
 
 const int DEFINED = 256;
 const int LABEL_SHIFT = 9;
@@ -47,11 +54,12 @@ const int NV = STABLE_ROWS + 1;   // profile values per texel
 bool in_canvas(ivec2 q) { return all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size)); }
 
 #if PASS == 0
-uniform int only_row;      // 0: every listed texel; k > 1: row k's, where need >= 2 k
 #elif PASS == 2
 uniform int radius;        // W // 2
 uniform int row;           // k, 1 .. B-2
 uniform int mark;          // 0: the windows, 1: the 8-neighbours in row k + 1
+uniform ivec2 next_rows;   // row k + 1's part of texels[]: t in [x, y)
+uniform int append_at;     // where in sub[] this mark appends the texels it marks first
 #else
 uniform int radius;        // W // 2
 uniform int row;           // k, 1 .. B-1
@@ -98,13 +106,12 @@ float derivative(ivec2 p, ivec2 e, int label, float here) {
 #endif
 
 void main() {
-    int t = int(gl_GlobalInvocationID.x);
-    if (t >= count) return;
-    t += first;
+    int e = int(gl_GlobalInvocationID.x);
+    if (e >= count) return;
+    int t = listed == 0 ? first + e : sub[first + e];
     int i = texels[t];
     ivec2 p = ivec2(i % size.x, i / size.x);
 #if PASS == 0
-    if (only_row > 1 && need[i] < 2 * only_row) return;   // in no window PASS 1 reads
     int label = labels[i];
     float d = dist[i];
     int row = int(floor(d + 0.5));
@@ -127,7 +134,6 @@ void main() {
     int s = state[i];
     removed[t] = 0;
     if (s == 0) return;
-    if (row > 1 && need[i] != 2 * row + 1) return;   // not next to a removed texel of row k - 1
     // the window: texels of row k with defined profiles, |q - p|_inf <= radius, i.e. those whose
     // state is exactly `want` (same tile, row, DEFINED), tested 4 texels a load; two passes (means,
     // then centred sums) keep float32 variances accurate. The hits of each window row are noted
@@ -160,7 +166,11 @@ void main() {
             if (NV > 4) mean_b += prof4[tq + 1];
         }
     }
-    if (n < min_pairs) { removed[t] = 1; return; }   // cannot be judged: not stable
+    if (n < min_pairs) {   // cannot be judged: not stable
+        removed[t] = 1;
+        sub[removed_at + atomicAdd(counters[2], 1)] = t;
+        return;
+    }
     mean_a /= float(n);
     mean_b /= float(n);
     vec4 var_a = vec4(0.0), var_b = vec4(0.0), cov_a = vec4(0.0), cov_b = vec4(0.0);   // cov_j: of v_j and v_j+1
@@ -188,26 +198,26 @@ void main() {
         stable = stable && abs(mean[j] - mean[j + 1]) < max_step && (flat_pair || r >= min_ncc);
     }
     removed[t] = stable ? 2 : 1;
+    if (!stable) sub[removed_at + atomicAdd(counters[2], 1)] = t;
 #else
     // after PASS 1 of row k, from each texel it removed: every texel within radius + 1 (the
     // windows of its 8-neighbours) gets need >= 2 (k + 1) (mark 0), then its 8-neighbours of the
     // same tile in row k + 1 (examined: usable, that row) get need = 2 (k + 1) + 1 (mark 1, a
     // dispatch of its own: plain writes, each dispatch's writers all write the same value)
-    if (removed[t] != 1) return;
+    // t is a texel PASS 1 removed (the list it appended)
     int label = labels[i];
     int next = row + 1;
     int reach = mark == 0 ? radius + 1 : 1;
     for (int dy = -reach; dy <= reach; ++dy) {
         for (int dx = -reach; dx <= reach; ++dx) {
             ivec2 q = p + ivec2(dx, dy);
-            if (!in_canvas(q)) continue;
+            if (!in_canvas(q) || (mark == 1 && dx == 0 && dy == 0)) continue;
             int j = q.y * size.x + q.x;
-            if (mark == 0) {
-                need[j] = 2 * next;   // above every earlier row's marks
-            } else if ((dx != 0 || dy != 0) && labels[j] == label && lum[j] >= 0.0
-                       && int(floor(dist[j] + 0.5)) == next) {
-                need[j] = 2 * next + 1;
-            }
+            int tq = index[j];
+            if (tq < next_rows.x || tq >= next_rows.y) continue;   // not an examined texel of row k + 1
+            if (mark == 1 && labels[j] != label) continue;
+            int value = 2 * next + mark;
+            if (atomicMax(need[j], value) < value) sub[append_at + atomicAdd(counters[mark], 1)] = tq;
         }
     }
 #endif

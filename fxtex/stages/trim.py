@@ -364,24 +364,32 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, distance: np
         starts = np.searchsorted(rows[order], np.arange(1, B + 1))  # row k: texels[starts[k-1]:starts[k]]
         n = texels.size
         lum_b = bufs.new(np.ascontiguousarray(lum, np.float32).tobytes())
-        index = bufs.new(reserve=H * W * 4)  # int t per examined texel
+        tindex = np.full(H * W, -1, np.int32)   # t per examined texel, -1 elsewhere
+        tindex[texels] = np.arange(n, dtype=np.int32)
+        index = bufs.new(tindex.tobytes())
         prof = bufs.new(reserve=n * 4 * 8)  # float v_0 .. v_S per t, padded to 2 vec4
         # int row | DEFINED | label << 9, 0 = not examined; + 16 bytes: PASS 1 loads whole ivec4s
         state = bufs.new(reserve=H * W * 4 + 16)
         state.clear()
         removed = bufs.new(reserve=n * 4)  # int per t: 2 stable, 1 removed, 0 neither (or not asked)
+        removed.clear()
         list_b = bufs.new(texels.tobytes())
         need = bufs.new(reserve=H * W * 4)  # int per texel: 2 k + 1 asked in row k, 2 k in such a window
         need.clear()
+        # lists of t, n each: PASS 0's (the texels of the next row's windows), PASS 1's (the next
+        # row's texels next to a removal), the texels PASS 1 removed; their lengths
+        sub = bufs.new(reserve=3 * n * 4)
+        counters = bufs.new(reserve=16)
         for b, binding in ((lab, 0), (dist, 1), (lum_b, 2), (index, 3), (prof, 4), (state, 5), (removed, 6),
-                           (list_b, 7), (need, 8)):
+                           (list_b, 7), (need, 8), (sub, 9), (counters, 10)):
             b.bind_to_storage_buffer(binding)
-        common = {"size": (W, H), "band": B}
+        common = {"size": (W, H), "band": B, "removed_at": 2 * n}
         radius = settings.trim_window_texels // 2
 
-        def run(prog, first, count):
+        def run(prog, first, count, listed):
             prog["first"].value = int(first)
             prog["count"].value = int(count)
+            prog["listed"].value = int(listed)
             prog.run((count + _GROUP - 1) // _GROUP)
             ctx.memory_barrier()
 
@@ -394,20 +402,35 @@ def _run_canvas(gl: GLContext, labels: np.ndarray, lum: np.ndarray, distance: np
         p2 = gl.program("trim_border", PASS=2, STABLE_ROWS=S)
         _set(p2, dict(common, radius=radius))
         # row by row outward: row 1 whole; in a row k > 1 only the texels next to a removal in row
-        # k - 1 are asked, and only their windows get profiles (PASS 2 marks them from the removals)
+        # k - 1 are asked, and only their windows get profiles: PASS 2 lists them from the removals
+        # (so every dispatch after row 1 runs over the front only, not the band)
+        zero = np.zeros(4, np.int32).tobytes()
+        n0 = n1 = 0
         for k in range(1, B):
             first, count = int(starts[k - 1]), int(starts[k] - starts[k - 1])
-            if not count:
-                continue
-            p0["only_row"].value = k if k > 1 else 0
-            run(p0, first, count)
-            p1["row"].value = k
-            run(p1, first, count)
-            if k + 1 < B:
-                p2["row"].value = k
-                for mark in (0, 1):
-                    p2["mark"].value = mark
-                    run(p2, first, count)
+            if k == 1:
+                if not count:
+                    break
+                run(p0, first, count, 0)
+            elif n0:
+                run(p0, 0, n0, 1)
+            counters.write(zero)
+            _set(p1, {"row": k})
+            if k == 1:
+                run(p1, first, count, 0)
+            elif n1:
+                run(p1, n, n1, 1)
+            n2 = int(np.frombuffer(counters.read(12), np.int32)[2])
+            if not n2 or k + 1 >= B:
+                break   # no removal in row k: none farther out either
+            counters.write(zero)
+            p2["row"].value = k
+            p2["next_rows"].value = (int(starts[k]), int(starts[k + 1]))
+            for mark, at in ((0, 0), (1, n)):
+                p2["mark"].value = mark
+                p2["append_at"].value = at
+                run(p2, 2 * n, n2, 1)
+            n0, n1 = (int(x) for x in np.frombuffer(counters.read(8), np.int32))
         result = np.zeros(H * W, bool)
         result[texels[np.frombuffer(removed.read(), np.int32) == 1]] = True
         gl.check("trim_border")
