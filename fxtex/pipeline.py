@@ -331,7 +331,7 @@ def resample_photos(gl: GLContext, scene: Scene, settings: BakeSettings, photos:
                 probes = [probe_texels(m) for m in masks]
                 probe = RankProbe(gl, [centres[i][probes[i]] for i in range(len(local))],
                                   np.array([f.normal for f in local]).reshape(-1, 3), depth_ids)
-                candidates = _rank(scene, settings, photos, charts, renderer, probe, probes, progress)
+                candidates = _rank(scene, settings, photos, charts, renderer, probe, progress)
                 plan = _plan(candidates, len(photos), settings.max_photos_per_facade)
 
         def one_round(plan, first: bool) -> set[int]:
@@ -428,7 +428,7 @@ class _Candidates:
 
 
 def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Charts, renderer: DepthIdRenderer,
-          probe: RankProbe, probes: list[np.ndarray], progress: Progress) -> _Candidates:
+          probe: RankProbe, progress: Progress) -> _Candidates:
     """Every photo's estimated score of every facade it sees, before any is resampled: the depth +
     ID pass as the resample would draw it, then the resample's usability test at the probed texel
     centres (RankProbe): coverage = usable share of the probes; mean incidence and GSD over (at
@@ -447,30 +447,37 @@ def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Ch
         if not len(vis):
             continue
         renderer.render(cam, scene.origin, _depth_box(cam, charts.corners[vis]))
-        status = probe.status(cam, scene.origin, renderer, vis, settings.max_incidence_deg)
-        picked, order = [], []
-        for fid, st in zip(vis, status):
-            usable = np.flatnonzero(st == STATUS_USABLE)
-            if len(usable) == 0:
-                continue    # no probe usable: it supplies (almost) nothing, it is not resampled
-            idx = usable[:: max(1, len(usable) // STATS_TEXELS)]
-            picked.append(charts.centres[fid][probes[fid][idx]])
-            order.append((int(fid), len(usable) / len(st), len(idx)))
-        if not order:
+        rows, counts = probe.rows(vis)
+        usable = probe.status_rows(cam, scene.origin, renderer, rows, settings.max_incidence_deg) == STATUS_USABLE
+        # per chart (all at once): its usable probes, and of those every max(1, n // STATS_TEXELS)-th
+        # from the first, for the means; a chart without a usable probe supplies (almost) nothing
+        # and is not resampled
+        ends = np.cumsum(counts)
+        before = np.concatenate([[0], np.cumsum(usable)])
+        n_usable = before[ends] - before[ends - counts]
+        chart = np.repeat(np.arange(len(vis)), counts)
+        stride = np.maximum(1, n_usable // STATS_TEXELS)
+        rank = before[1:] - 1 - before[(ends - counts)[chart]]       # index among its chart's usable probes
+        pick = usable & (rank % stride[chart] == 0)
+        has = n_usable > 0
+        if not has.any():
             continue
-        pts = np.concatenate(picked) + scene.origin
-        normals = np.concatenate([np.broadcast_to(local[fid].normal, (n, 3)) for fid, _, n in order])
+        n_pick = np.bincount(chart[pick], minlength=len(vis))[has]
+        fids = vis[has]
+        pts = probe.points(rows[pick]) + scene.origin
+        normals = np.repeat(np.array([local[fid].normal for fid in fids]).reshape(-1, 3), n_pick, axis=0)
         inc = incidence_angle(pts, normals, cam.exterior.position)
         gsd = ground_sampling_distance(pts, cam, normals=normals)
-        starts = np.cumsum([0] + [n for *_, n in order])[:-1]
+        starts = np.concatenate([[0], np.cumsum(n_pick)[:-1]])
         ok = np.isfinite(gsd)
         n_ok = np.add.reduceat(ok.astype(np.float64), starts)
-        mean_inc = np.add.reduceat(inc, starts) / np.array([n for *_, n in order], np.float64)
+        mean_inc = np.add.reduceat(inc, starts) / n_pick.astype(np.float64)
         mean_gsd = np.add.reduceat(np.where(ok, gsd, 0.0), starts) / np.maximum(n_ok, 1)
         mean_gsd[n_ok == 0] = np.nan
+        cover = n_usable[has] / counts[has]
         pi = photo_index[photo.id]
-        for (fid, cov, _), mi, mg in zip(order, mean_inc, mean_gsd):
-            score = photo_score(FacadeSample(pi, None, cov, float(mi), float(mg)), settings.texel_size)
+        for fid, cov, mi, mg in zip(fids.tolist(), cover.tolist(), mean_inc.tolist(), mean_gsd.tolist()):
+            score = photo_score(FacadeSample(pi, None, cov, mi, mg), settings.texel_size)
             if score > 0:
                 per_chart[fid].append((score, pi, k))
     return _Candidates(seen, contested, per_chart)
@@ -562,6 +569,15 @@ def _keep_sample(kept: list[FacadeSample], sample: FacadeSample, mask: np.ndarra
     kept[:] = keep
 
 
+def _usable(rgba: np.ndarray) -> np.ndarray:
+    """(h, w) bool: alpha == STATUS_USABLE, of an (h, w, 4) uint8 texture. A contiguous one is
+    tested a texel (4 bytes, alpha the most significant as little-endian) at a time, which
+    takes half the time of comparing its strided alpha bytes."""
+    if rgba.dtype == np.uint8 and rgba.shape[-1:] == (4,) and rgba.flags.c_contiguous and STATUS_USABLE == 255:
+        return rgba.view("<u4")[..., 0] >= np.uint32(0xFF000000)
+    return rgba[..., 3] == STATUS_USABLE
+
+
 def _samples(photo_index: int, textures: dict[int, np.ndarray], masks: list, centres: list, facades: list,
              camera, origin: np.ndarray):
     """(facade id, FacadeSample) for every resampled facade of one photo that supplies a polygon
@@ -571,11 +587,10 @@ def _samples(photo_index: int, textures: dict[int, np.ndarray], masks: list, cen
     score needs means, not every texel. All facades' points go through the camera model at once."""
     picked, order = [], []
     for fid, rgba in textures.items():
-        usable = (rgba[..., 3] == STATUS_USABLE) & masks[fid]
-        n, n_mask = int(usable.sum()), int(masks[fid].sum())
+        idx = np.flatnonzero(_usable(rgba) & masks[fid])
+        n, n_mask = len(idx), int(np.count_nonzero(masks[fid]))
         if n == 0 or n_mask == 0:
             continue
-        idx = np.flatnonzero(usable.ravel())
         idx = idx[:: max(1, len(idx) // STATS_TEXELS)]
         picked.append(centres[fid][idx])
         order.append((fid, rgba, n / n_mask, len(idx)))

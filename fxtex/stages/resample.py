@@ -103,8 +103,13 @@ class Resampler:
         self._target_size = None
         self._photo = None
         self._photo_size = None
+        # the depth + ID buffers as the pass reads them: textureGather of 2x2 blocks clamped to the
+        # frame's edge (resample.glsl unoccluded4), whatever the textures' own wrap mode
+        mgl = gl.mgl
+        self._depth_samplers = [ctx.sampler(repeat_x=False, repeat_y=False, filter=(mgl.NEAREST, mgl.NEAREST))
+                                for _ in range(2)]
 
-    def _bind_target(self, size, box=None):
+    def _bind_target(self, size):
         if self._target_size != size:
             self.gl.home()
             for obj in (self._fbo, self._target):
@@ -115,8 +120,9 @@ class Resampler:
             self._target_size = size
         self._fbo.use()
         self._fbo.viewport = (0, 0, *size)
-        # only the box that is read back: a chunk's charts are a part of the city's pages
-        self._fbo.clear(0.0, 0.0, 0.0, 0.0, viewport=box)
+        # not cleared: every texel read back is drawn first (a chart's quad covers each of its texel
+        # centres once; the charts are read, never the gutters between them), and a clear of the
+        # charts' box cost a tenth of the pass on a 4096^2 page
 
     def upload_photo(self, image: np.ndarray, shift: int = 0, frame: tuple[int, int] | None = None) -> None:
         """image : (h, w, 3) uint8 RGB, row 0 at the top; mipmapped, anisotropic. shift : the image
@@ -176,7 +182,6 @@ class Resampler:
         out: dict[int, np.ndarray] = {}
         if facade_ids.size == 0:
             return out
-        ctx = self.gl.ctx
         prog = self.program
         set_uniforms(prog, camera_uniforms(camera, origin))
         set_uniforms(prog, {"max_incidence_deg": float(max_incidence_deg), "depth_bias_m": DEPTH_BIAS_M,
@@ -185,6 +190,19 @@ class Resampler:
         iso = self.isotropic(camera, facade_ids)
         depth.id_texture.use(1)
         depth.distance_texture.use(2)
+        for unit, sampler in ((1, self._depth_samplers[0]), (2, self._depth_samplers[1])):
+            sampler.use(unit)
+        try:
+            self._draw_and_read(prog, facade_ids, iso, out)
+        finally:
+            for unit, sampler in ((1, self._depth_samplers[0]), (2, self._depth_samplers[1])):
+                sampler.clear(unit)     # the units' other users sample with their textures' own state
+            self._photo.anisotropy = ANISOTROPY
+        return out
+
+    def _draw_and_read(self, prog, facade_ids: np.ndarray, iso: np.ndarray, out: dict) -> None:
+        """Draw the listed charts on their pages and read each back into ``out`` {facade id: (h, w, 4)}."""
+        ctx = self.gl.ctx
         ctx.disable(self.gl.mgl.DEPTH_TEST)
         lay = self.layout
         quad = np.array([0, 1, 2, 0, 2, 3], np.uint32)
@@ -193,10 +211,10 @@ class Resampler:
             ids = facade_ids[on_page]
             size = lay.page_sizes[page]
             set_uniforms(prog, {"page_size": (float(size[0]), float(size[1]))})
-            # cleared and read back: only the box that holds these charts
+            # the box that holds these charts (read back in one piece when they fill most of it)
             y0, y1 = int(lay.y[ids].min()), int((lay.y[ids] + lay.h[ids]).max())
             x0, x1 = int(lay.x[ids].min()), int((lay.x[ids] + lay.w[ids]).max())
-            self._bind_target(size, (x0, y0, x1 - x0, y1 - y0))
+            self._bind_target(size)
             # one draw per filter: a per-fragment choice would run both (llvmpipe samples both sides
             # of a branch), a per-draw one runs the anisotropic filter only on the charts that need it
             for group, aniso in ((ids[iso[on_page]], 1.0), (ids[~iso[on_page]], ANISOTROPY)):
@@ -218,20 +236,20 @@ class Resampler:
                     ys, xs = int(lay.y[i]) - y0, int(lay.x[i]) - x0
                     out[int(i)] = band[ys:ys + int(lay.h[i]), xs:xs + int(lay.w[i])].copy()
             else:
-                # a few charts scattered over the page (the ranking leaves most out): each its own read
+                # a few charts scattered over the page (the ranking leaves most out): each its own read,
+                # straight into its array (a read costs ~10 us once the draws are done)
                 for i in ids:
                     w, h = int(lay.w[i]), int(lay.h[i])
-                    data = self._fbo.read(viewport=(int(lay.x[i]), int(lay.y[i]), w, h), components=4)
-                    out[int(i)] = np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
-        self._photo.anisotropy = ANISOTROPY
-        return out
+                    out[int(i)] = tex = np.empty((h, w, 4), np.uint8)
+                    self._fbo.read_into(tex, viewport=(int(lay.x[i]), int(lay.y[i]), w, h), components=4)
 
     def release(self) -> None:
         self.gl.home()
-        for obj in (self._fbo, self._target, self._photo, self._vbo):
+        for obj in (self._fbo, self._target, self._photo, self._vbo, *self._depth_samplers):
             if obj is not None:
                 obj.release()
         self._fbo = self._target = self._photo = self._vbo = None
+        self._depth_samplers = []
 
     def __enter__(self):
         return self
@@ -276,11 +294,30 @@ class RankProbe:
         normals : (n, 3) outward unit normals; depth_ids : (n,) the charts' ids in the depth pass."""
         self.gl = gl
         self.program = gl.program("resample_rank")
-        self._points = [np.asarray(p, np.float64) for p in points]
-        self._normals = np.asarray(normals, np.float32)
-        self._ids = np.asarray(depth_ids, np.uint32)
+        # every chart's probes in one array (chart i: rows start[i] .. start[i + 1]), so that a
+        # photo's charts are gathered with one index, not a concatenation of per-chart arrays
+        counts = np.array([len(p) for p in points], np.int64)
+        self._start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        self._flat = (np.concatenate([np.asarray(p, np.float64).reshape(-1, 3) for p in points])
+                      if len(points) else np.zeros((0, 3)))
+        flat_ids = np.repeat(np.asarray(depth_ids, np.uint32), counts)
+        self._gpu = np.zeros((len(self._flat), 2, 4), np.float32)   # per probe: xyz + id bits, normal
+        self._gpu[:, 0, :3] = self._flat
+        self._gpu[:, 0, 3] = flat_ids.view(np.float32)
+        self._gpu[:, 1, :3] = np.repeat(np.asarray(normals, np.float32).reshape(-1, 3), counts, axis=0)
         self._bufs = None
         self._capacity = 0
+
+    def rows(self, facade_ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row indices of the listed charts' probes in order (m,), per chart its probe count (n,))."""
+        facade_ids = np.asarray(facade_ids, np.int64)
+        first, counts = self._start[facade_ids], np.diff(self._start)[facade_ids]
+        offsets = np.repeat(first - np.concatenate([[0], np.cumsum(counts)[:-1]]), counts)
+        return np.arange(int(counts.sum()), dtype=np.int64) + offsets, counts
+
+    def points(self, rows: np.ndarray) -> np.ndarray:
+        """(m, 3) float64 local metres of the probes at ``rows`` (RankProbe.rows)."""
+        return self._flat[rows]
 
     def _buffers(self, n: int):
         if n > self._capacity:
@@ -295,19 +332,20 @@ class RankProbe:
                max_incidence_deg: float) -> list[np.ndarray]:
         """Per listed chart, (k,) uint8 STATUS_* of its probed texels as the resample would mark them
         from this photo (``depth`` must hold this camera's depth + ID buffers)."""
-        facade_ids = np.asarray(facade_ids, np.int64)
-        counts = np.array([len(self._points[i]) for i in facade_ids], np.int64)
-        n = int(counts.sum())
+        rows, counts = self.rows(facade_ids)
+        out = self.status_rows(camera, origin, depth, rows, max_incidence_deg)
+        return np.split(out, np.cumsum(counts)[:-1])
+
+    def status_rows(self, camera: Camera, origin: np.ndarray, depth: DepthIdRenderer, rows: np.ndarray,
+                    max_incidence_deg: float) -> np.ndarray:
+        """(m,) uint8 STATUS_* of the probes at ``rows`` (RankProbe.rows), as ``status``."""
+        n = len(rows)
         if n == 0:
-            return [np.zeros(0, np.uint8) for _ in facade_ids]
-        pts = np.zeros((n, 4), np.float32)
-        pts[:, :3] = np.concatenate([self._points[i] for i in facade_ids])
-        pts[:, 3] = np.repeat(self._ids[facade_ids], counts).view(np.float32)
-        nrm = np.zeros((n, 4), np.float32)
-        nrm[:, :3] = np.repeat(self._normals[facade_ids], counts, axis=0)
+            return np.zeros(0, np.uint8)
+        data = self._gpu[rows]
         src, nbuf, dst = self._buffers(n)
-        src.write(pts.tobytes())
-        nbuf.write(nrm.tobytes())
+        src.write(np.ascontiguousarray(data[:, 0]))
+        nbuf.write(np.ascontiguousarray(data[:, 1]))
         prog = self.program
         set_uniforms(prog, camera_uniforms(camera, origin))
         set_uniforms(prog, {"max_incidence_deg": float(max_incidence_deg), "depth_bias_m": DEPTH_BIAS_M,
@@ -318,8 +356,7 @@ class RankProbe:
         nbuf.bind_to_storage_buffer(1)
         dst.bind_to_storage_buffer(2)
         prog.run((n + 63) // 64)
-        out = np.frombuffer(dst.read(size=4 * n), np.uint32).astype(np.uint8)
-        return np.split(out, np.cumsum(counts)[:-1])
+        return np.frombuffer(dst.read(size=4 * n), np.uint32).astype(np.uint8)
 
     def release(self) -> None:
         for b in self._bufs or ():
