@@ -4,6 +4,12 @@ and photos per hour.
 
     .venv/bin/python benchmarks/realistic.py [--repeat 1] [--decode-repeat 3] [--cache DIR] [-- bake options]
     .venv/bin/python benchmarks/realistic.py --isolated [--grid 7] [--tiles 3]
+    .venv/bin/python benchmarks/realistic.py --memory [-- bake options]
+
+--memory (issue 14 point 5) runs the bake child with an RSS sampler (every 10 ms) and prints the
+peak RSS within each stage (registration, the bake's timed stages, the chunk's blocks and file, the
+merge's parts): where the peak comes from. The sampler and its hooks cost nothing measurable; the
+merge's wall time (QA page included, from its log line) is printed either way.
 
 --isolated (issue 14 point 2) instead bakes, in this process, a city of grid x grid isolated
 buildings 400 m apart (each tiles x tiles adjoining boxes of seeded heights) photographed by 5
@@ -22,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -53,12 +60,15 @@ def scene_path(cache: Path, spec: SynthSpec = SPEC) -> Path:
                                f"{spec.width}x{spec.height}-s{spec.seed}", spec)
 
 
-def run_bake(scene: Path, out: Path, args: list[str]) -> dict:
-    """One `fxtex bake` in a fresh process: wall s, CPU s, peak RSS MiB, exit status, timings."""
+def run_bake(scene: Path, out: Path, args: list[str], memory: Path | None = None) -> dict:
+    """One `fxtex bake` in a fresh process: wall s, CPU s, peak RSS MiB, exit status, timings,
+    merge s (its log line: pages, model, report and QA page); with ``memory`` the child samples its
+    RSS per stage into that JSON file (``memory_child``)."""
     shutil.rmtree(out, ignore_errors=True)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
+    head = [sys.executable, __file__, "--memory-child", str(memory)] if memory else [sys.executable, "-m", "fxtex"]
     t = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "fxtex", "bake", str(scene), "-o", str(out), *args],
+    proc = subprocess.Popen([*head, "bake", str(scene), "-o", str(out), *args],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t
@@ -67,8 +77,70 @@ def run_bake(scene: Path, out: Path, args: list[str]) -> dict:
     if rc not in (0, 3):
         raise SystemExit(f"fxtex bake exited {rc}:\n{err[-2000:]}")
     report = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    merged = re.search(r"merge: .* in ([0-9.]+) s", err)
     return {"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc,
-            "timings": report.get("timings", {})}
+            "timings": report.get("timings", {}), "merge": float(merged.group(1)) if merged else float("nan")}
+
+
+def memory_child(json_path: str, argv: list[str]) -> int:
+    """`fxtex <argv>` in this process with its RSS sampled every 10 ms and labelled by stage (the
+    bake's timer stages, and registration, chunk blocks, chunk file, merge parts by wrapping their
+    functions); writes {label: peak MiB} in first-seen order to ``json_path``."""
+    import importlib
+    import threading
+    from contextlib import contextmanager
+
+    from fxtex import pipeline
+    from fxtex.cli.main import main as cli
+    from fxtex.farm import chunks, run
+    from fxtex.output import qa
+
+    merge = importlib.import_module("fxtex.farm.merge")
+    page = os.sysconf("SC_PAGE_SIZE")
+    stack, peaks = ["run"], {}
+
+    def sample():
+        while True:
+            with open("/proc/self/statm") as f:
+                rss = int(f.read().split()[1]) * page / 2**20
+            label = "/".join(stack)
+            peaks[label] = max(peaks.get(label, 0.0), rss)
+            time.sleep(0.01)
+
+    @contextmanager
+    def label(name):
+        stack.append(name)
+        try:
+            yield
+        finally:
+            stack.pop()
+
+    def wrap(mod, attr, name):
+        f = getattr(mod, attr)
+
+        def g(*a, **k):
+            with label(name):
+                return f(*a, **k)
+        setattr(mod, attr, g)
+
+    timed = pipeline._Timer.stage
+
+    @contextmanager
+    def stage(self, name):
+        with timed(self, name), label(name):
+            yield
+    pipeline._Timer.stage = stage
+    for mod, attr, name in ((run, "prepare_scene", "registration"), (run, "bake_chunk", "chunk"),
+                            (pipeline, "post_passes", "passes"), (chunks, "chart_block", "chart blocks"),
+                            (chunks.np, "savez", "chunk file"), (run, "merge", "merge"),
+                            (merge, "write_quality_pages", "quality pages"), (merge, "write_model_files", "pages + model"),
+                            (qa, "write_qa_report", "QA page")):
+        wrap(mod, attr, name)
+    threading.Thread(target=sample, daemon=True).start()
+    rc = cli(argv)
+    time.sleep(0.05)
+    Path(json_path).write_text(json.dumps(peaks), encoding="utf-8")
+    return rc
 
 
 def isolated_city(grid: int, tiles: int):
@@ -150,6 +222,8 @@ def isolated(grid: int, tiles: int) -> None:
 
 
 def main() -> None:
+    if sys.argv[1:2] == ["--memory-child"]:
+        sys.exit(memory_child(sys.argv[2], sys.argv[3:]))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=1, help="bakes (the fastest is reported)")
     ap.add_argument("--decode-repeat", type=int, default=3, help="decode-only loops (the fastest is the floor)")
@@ -158,6 +232,7 @@ def main() -> None:
     ap.add_argument("--isolated", action="store_true", help="the isolated-buildings culling benchmark instead")
     ap.add_argument("--grid", type=int, default=7, help="--isolated: grid x grid buildings")
     ap.add_argument("--tiles", type=int, default=3, help="--isolated: tiles x tiles boxes per building")
+    ap.add_argument("--memory", action="store_true", help="also print the bake child's peak RSS per stage")
     ap.add_argument("bake_args", nargs="*", help="extra `fxtex bake` options (after --)")
     args = ap.parse_args()
     if args.isolated:
@@ -182,7 +257,8 @@ def main() -> None:
     bake_args = list(args.bake_args)
     if not any(a.startswith("--texel-size") for a in bake_args):
         bake_args = ["--texel-size", str(TEXEL_M), *bake_args]
-    runs = [run_bake(root, cache / "realistic-out", bake_args) for _ in range(args.repeat)]
+    memory = cache / "realistic-memory.json" if args.memory else None
+    runs = [run_bake(root, cache / "realistic-out", bake_args, memory) for _ in range(args.repeat)]
     best = min(runs, key=lambda r: r["wall"])
     n = len(scene.photos)
     w, h = scene.photos[0].camera.calibration.width, scene.photos[0].camera.calibration.height
@@ -203,6 +279,13 @@ def main() -> None:
         if stage != "total":
             print(f"| {stage} | {s:.2f} | {100.0 * s / total:.1f} % |")
     print(f"| total (report.json) | {total:.2f} | |")
+    print(f"merge (its log line: pages, model, report, QA page): {best['merge']:.2f} s = "
+          f"{100.0 * best['merge'] / best['wall']:.1f} % of the bake's wall time")
+    if memory is not None:      # the last run's
+        print("| stage (nested) | peak RSS MiB |")
+        print("|---|---|")
+        for stage, mib in json.loads(memory.read_text(encoding="utf-8")).items():
+            print(f"| {stage} | {mib:.0f} |")
 
 
 if __name__ == "__main__":
