@@ -101,3 +101,17 @@ def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, 
         assert [s.photo for s in whole.samples[fid]] == [s.photo for s in split.samples[fid]]
         for a, b in zip(whole.samples[fid], split.samples[fid]):
             assert np.array_equal(a.rgba, b.rgba) and a.coverage == b.coverage
+
+
+def test_api_export_thumbnails_are_those_of_the_written_pages(gl, scene_dir, tmp_path):
+    """bake(out=...) hands the QA page its in-memory pages: the thumbnails are those the written
+    pages and quality layers give."""
+    from fxtex.pipeline import bake
+    from fxtex.scene.load import load_scene
+
+    out = tmp_path / "api"
+    bake(load_scene(scene_dir), out=out)
+    made = _files(out / qa.QA_FOLDER)
+    assert any(name.startswith("thumbs/") for name in made)
+    qa.write_qa_report(out)
+    assert _files(out / qa.QA_FOLDER) == made

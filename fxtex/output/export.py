@@ -34,6 +34,7 @@ from ..errors import OutputError, SceneError, create_error, write_error
 from ..scene.facades import Facade
 from ..scene.topology import orient_faces, triangle_vector_areas
 from ..stages.atlas import build_pages
+from ..stages.holes import REASON_SEEN
 from . import outdir, qa, texcoords
 from .alpha import ALPHA_CUTOFF, mask_file, write_alpha_masks
 from .cityjson import cityjson_file_name, write_cityjson
@@ -93,8 +94,8 @@ def write_output(result: BakeResult, out: Path, *, overwrite: bool = False, writ
             tmp.mkdir()
         except OSError as exc:
             raise create_error(out, exc) from exc
-        _write_all(result, tmp, write_facade_pngs)
-        qa.write_qa_report(tmp)
+        charts = _write_all(result, tmp, write_facade_pngs)
+        qa.write_qa_report(tmp, charts)
         _commit(tmp, out, replace)
     except BaseException as exc:
         remove_path(tmp, missing_ok=True)
@@ -123,12 +124,24 @@ def _check_replace(out: Path, overwrite: bool) -> bool:
     return True
 
 
-def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> None:
+def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> qa.ChartTexels | None:
+    """Every file but the QA page into ``folder``; returns the charts' texels as the (lossless)
+    pages hold them for the QA page's thumbnails (qa.write_qa_report), None for lossy pages."""
     pages = build_pages(result.layout, [result.textures[fid].rgba for fid in result.atlas_facades])
     # the encoding starts now, in threads, while the main thread writes model.obj (each page is
     # encoded once: the page file and model.glb hold the same bytes)
     encoded = encode_pages(pages, texture_format(result.settings))
-    del pages
+    charts = None
+    if texture_format(result.settings) == "png":
+        lay, chart_of = result.layout, {fid: c for c, fid in enumerate(result.atlas_facades)}
+
+        def charts(fid: int) -> tuple[np.ndarray, np.ndarray]:
+            c = chart_of[fid]
+            y, x, h, w = int(lay.y[c]), int(lay.x[c]), int(lay.h[c]), int(lay.w[c])
+            seen = (texture_quality(result.textures[fid])[..., 3] & 255) == REASON_SEEN
+            return pages[int(lay.page[c])][y:y + h, x:x + w], seen
+    else:
+        del pages
     # the quality layer meanwhile (its zlib releases the GIL too), then the model files
     write_quality_pages(folder, result.layout, lambda c: texture_quality(result.textures[result.atlas_facades[c]]))
     write_model_files(result, folder, encoded)
@@ -137,6 +150,7 @@ def _write_all(result: BakeResult, folder: Path, write_facade_pngs: bool) -> Non
         for fid in result.atlas_facades:
             (folder / FACADE_FOLDER / f"{fid}.png").write_bytes(png_bytes(result.textures[fid].rgba))
     write_report(folder, report(result))
+    return charts
 
 
 def model_formats(settings, scene) -> list[str]:
