@@ -3,8 +3,9 @@
 numpy's arrays of up to 32 MiB come from glibc's heap; a pass frees most of what it made, but in
 holes between arrays that live on, which the process keeps resident and which the next stage's
 larger arrays do not fit: the realistic city's peak RSS held ~400 MB of such free heap in the
-passes and ~1 GB under the merge. ``release_free_heap()`` (glibc ``malloc_trim(0)``, a few
-milliseconds) returns those pages; elsewhere it does nothing."""
+passes and ~1 GB under the merge. ``release_free_heap()`` (glibc ``malloc_trim(0)``) returns
+those pages; elsewhere it does nothing. Cost: the realistic bake's 27 calls took 0.29 s of CPU
+(0.6 % of the bake's)."""
 from __future__ import annotations
 
 import ctypes
