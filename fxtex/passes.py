@@ -66,7 +66,8 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
 
 def _pass_groups(samples: dict[int, list[FacadeSample]], pools: dict[int, int] | None) -> list[list[int]]:
     """The facades of ``samples`` in groups of whole pools (a facade alone without ``pools``), in
-    first-seen order, each closed once it holds PASS_GROUP_BYTES of rgba (a larger pool alone)."""
+    first-seen order, a pool joining the current group unless that would take it past
+    PASS_GROUP_BYTES of rgba (a larger pool is a group of its own)."""
     by_pool: dict[int, list[int]] = {}
     for fid in samples:
         by_pool.setdefault(fid if pools is None else pools[fid], []).append(fid)
