@@ -223,12 +223,8 @@ def _locate(d: np.ndarray, pair: np.ndarray, n_pairs: int) -> np.ndarray:
     return robust_location(fine, start.reshape(-1).astype(np.float64))
 
 
-def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
-    """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels (counted in the facade's
-    strided subset, times its stride), (k, 3) float32 natural-log ratios log(c_j / c_i) of linear
-    RGB over each pair's strided share, (k,) int64 pair of each, ascending), pairs whose overlap
-    is >= MIN_OVERLAP_TEXELS only. (overlap_statistics takes facades in groups, ``_facades_log_ratios``;
-    this is its one-facade twin, test.)"""
+def _by_photo(fid: int, group: Sequence[FacadeSample], mask: np.ndarray) -> list[FacadeSample]:
+    """One facade's samples sorted by photo, checked: one sample per photo, each of the mask's shape."""
     group = sorted(group, key=lambda s: s.photo)
     for a, b in zip(group, group[1:]):
         if a.photo == b.photo:
@@ -236,6 +232,16 @@ def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray
     for s in group:
         if s.rgba.shape[:2] != mask.shape:
             raise ValueError(f"facade {fid}, photo {s.photo}: sample {s.rgba.shape[:2]} != mask {mask.shape}")
+    return group
+
+
+def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
+    """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels (counted in the facade's
+    strided subset, times its stride), (k, 3) float32 natural-log ratios log(c_j / c_i) of linear
+    RGB over each pair's strided share, (k,) int64 pair of each, ascending), pairs whose overlap
+    is >= MIN_OVERLAP_TEXELS only. (overlap_statistics takes facades in groups, ``_facades_log_ratios``;
+    this is its one-facade twin, test.)"""
+    group = _by_photo(fid, group, mask)
     poly = np.flatnonzero(mask.reshape(-1))
     stride = -(-len(poly) // MAX_FACADE_TEXELS)
     poly = poly[::stride]  # the facade's evenly strided subset
@@ -278,13 +284,7 @@ def _facades_log_ratios(items: Sequence[tuple[int, Sequence[FacadeSample], np.nd
     their results in that order."""
     groups, polys, strides = [], [], []
     for fid, group, mask in items:
-        group = sorted(group, key=lambda s: s.photo)
-        for a, b in zip(group, group[1:]):
-            if a.photo == b.photo:
-                raise ValueError(f"facade {fid}: photo {a.photo} has two samples")
-        for s in group:
-            if s.rgba.shape[:2] != mask.shape:
-                raise ValueError(f"facade {fid}, photo {s.photo}: sample {s.rgba.shape[:2]} != mask {mask.shape}")
+        group = _by_photo(fid, group, mask)
         poly = np.flatnonzero(mask.reshape(-1))
         stride = max(-(-len(poly) // MAX_FACADE_TEXELS), 1)
         groups.append(group)
