@@ -20,10 +20,7 @@ the first bake's."""
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -35,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bigframe_scene import upsample_scene  # noqa: E402
-from common import cached_scene  # noqa: E402
+from common import cached_scene, child_bake  # noqa: E402
 
 from fxtex.scene.facades import extract_facades  # noqa: E402
 from fxtex.scene.images import decode_image, decode_shifts  # noqa: E402
@@ -67,22 +64,10 @@ FULL_DECODE = ("import sys, fxtex.pipeline as p; p.decode_shifts = lambda photos
 
 def run_bake(scene: Path, out: Path, args: list[str], full_decode: bool = False) -> dict:
     """One `fxtex bake` in a fresh process: wall s, CPU s, peak RSS MiB, exit status, timings."""
-    shutil.rmtree(out, ignore_errors=True)
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    t = time.perf_counter()
     cmd = [sys.executable, "-c", FULL_DECODE] if full_decode else [sys.executable, "-m", "fxtex"]
-    proc = subprocess.Popen([*cmd, "bake", str(scene), "-o", str(out), *args],
-                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t
-    err = proc.stderr.read().decode(errors="replace")
-    rc = os.waitstatus_to_exitcode(status)
-    if rc not in (0, 3):
-        raise SystemExit(f"fxtex bake exited {rc}:\n{err[-2000:]}")
-    report = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    run, report, _ = child_bake(cmd, scene, out, args, ROOT)
     reg = report.get("registration") or {}
-    return {"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc,
-            "timings": report.get("timings", {}), "register": reg.get("seconds") if reg.get("enabled") else None}
+    return {**run, "timings": report.get("timings", {}), "register": reg.get("seconds") if reg.get("enabled") else None}
 
 
 def decode_loop(paths_shifts, repeat: int) -> float:

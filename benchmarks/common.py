@@ -1,7 +1,11 @@
 """What the benchmark scripts share: synthetic scenes generated once into a cache folder and reused,
-and the best-of-N timer."""
+the best-of-N timer, and one `fxtex bake` in a child process measured from outside."""
 from __future__ import annotations
 
+import json
+import os
+import shutil
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -28,3 +32,23 @@ def best(fn, repeat: int):
         out = fn()
         times.append(time.perf_counter() - t)
     return min(times), out
+
+
+def child_bake(head: list[str], scene: Path, out: Path, args: list[str], root: Path) -> tuple[dict, dict, str]:
+    """``head + ["bake", scene, "-o", out, *args]`` in a fresh process (PYTHONPATH = ``root``; ``out``
+    removed first): ({"wall", "cpu" (user + sys of every thread, s), "rss" (peak MiB, os.wait4), "rc"},
+    OUT/report.json, the child's stderr). Exits with the child's stderr unless it exited 0 or 3."""
+    shutil.rmtree(out, ignore_errors=True)
+    env = dict(os.environ, PYTHONPATH=str(root))
+    t = time.perf_counter()
+    proc = subprocess.Popen([*head, "bake", str(scene), "-o", str(out), *args],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t
+    err = proc.stderr.read().decode(errors="replace")
+    rc = os.waitstatus_to_exitcode(status)
+    if rc not in (0, 3):
+        raise SystemExit(f"fxtex bake exited {rc}:\n{err[-2000:]}")
+    report = json.loads((Path(out) / "report.json").read_text(encoding="utf-8"))
+    return ({"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc},
+            report, err)

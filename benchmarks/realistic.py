@@ -29,8 +29,6 @@ import argparse
 import json
 import os
 import re
-import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -40,7 +38,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from common import cached_scene  # noqa: E402
+from common import cached_scene, child_bake  # noqa: E402
 
 from fxtex.scene.facades import extract_facades, texel_masks  # noqa: E402
 from fxtex.scene.images import decode_image  # noqa: E402
@@ -64,22 +62,10 @@ def run_bake(scene: Path, out: Path, args: list[str], memory: Path | None = None
     """One `fxtex bake` in a fresh process: wall s, CPU s, peak RSS MiB, exit status, timings,
     merge s (its log line: pages, model, report and QA page); with ``memory`` the child samples its
     RSS per stage into that JSON file (``memory_child``)."""
-    shutil.rmtree(out, ignore_errors=True)
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
     head = [sys.executable, __file__, "--memory-child", str(memory)] if memory else [sys.executable, "-m", "fxtex"]
-    t = time.perf_counter()
-    proc = subprocess.Popen([*head, "bake", str(scene), "-o", str(out), *args],
-                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t
-    err = proc.stderr.read().decode(errors="replace")
-    rc = os.waitstatus_to_exitcode(status)
-    if rc not in (0, 3):
-        raise SystemExit(f"fxtex bake exited {rc}:\n{err[-2000:]}")
-    report = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    run, report, err = child_bake(head, scene, out, args, ROOT)
     merged = re.search(r"merge: .* in ([0-9.]+) s", err)
-    return {"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc,
-            "timings": report.get("timings", {}), "merge": float(merged.group(1)) if merged else float("nan")}
+    return {**run, "timings": report.get("timings", {}), "merge": float(merged.group(1)) if merged else float("nan")}
 
 
 def memory_child(json_path: str, argv: list[str]) -> int:
