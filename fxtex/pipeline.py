@@ -467,7 +467,7 @@ def _rank(scene: Scene, settings: BakeSettings, photos: list[Photo], charts: _Ch
         pts = probe.points(rows[pick]) + scene.origin
         normals = np.repeat(np.array([local[fid].normal for fid in fids]).reshape(-1, 3), n_pick, axis=0)
         inc = incidence_angle(pts, normals, cam.exterior.position)
-        gsd = ground_sampling_distance(pts, cam, normals=normals)
+        gsd = ground_sampling_distance(pts, cam, normals=normals, incidence_deg=inc)
         starts = np.concatenate([[0], np.cumsum(n_pick)[:-1]])
         ok = np.isfinite(gsd)
         n_ok = np.add.reduceat(ok.astype(np.float64), starts)
@@ -599,7 +599,7 @@ def _samples(photo_index: int, textures: dict[int, np.ndarray], masks: list, cen
     pts = np.concatenate(picked) + origin
     normals = np.concatenate([np.broadcast_to(facades[fid].normal, (k, 3)) for fid, _, _, k in order])
     inc = incidence_angle(pts, normals, camera.exterior.position)
-    gsd = ground_sampling_distance(pts, camera, normals=normals)
+    gsd = ground_sampling_distance(pts, camera, normals=normals, incidence_deg=inc)
     starts = np.cumsum([0] + [k for *_, k in order])[:-1]
     counts = np.array([k for *_, k in order], np.float64)
     mean_inc = np.add.reduceat(inc, starts) / counts
