@@ -235,6 +235,23 @@ def _by_photo(fid: int, group: Sequence[FacadeSample], mask: np.ndarray) -> list
     return group
 
 
+def _pair_texels(both: np.ndarray, count: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """About MAX_PAIR_TEXELS of each row's overlap: the overlap texels among every step-th texel of
+    the subset, step = ceil(overlap / MAX_PAIR_TEXELS) (rows grouped by step: a strided view each).
+    both : (rows, P) bool overlap of a pair in a facade's strided subset; count : (rows,) its
+    texels. Returns (row, texel index into the subset), int64, sorted by row, then texel."""
+    step = -(-count // MAX_PAIR_TEXELS)
+    parts = []
+    for st in np.unique(step):
+        rows = np.flatnonzero(step == st)
+        p, t = np.nonzero(both[rows, ::st])
+        parts.append((rows[p], t * st))
+    pair = np.concatenate([p for p, _ in parts]) if parts else np.zeros(0, np.int64)
+    texel = np.concatenate([t for _, t in parts]) if parts else np.zeros(0, np.int64)
+    order = np.argsort(pair, kind="stable")
+    return pair[order], texel[order]
+
+
 def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray):
     """One facade's pairs: ((m, 2) photo pairs, (m,) overlap texels (counted in the facade's
     strided subset, times its stride), (k, 3) float32 natural-log ratios log(c_j / c_i) of linear
@@ -255,18 +272,7 @@ def _facade_log_ratios(fid: int, group: Sequence[FacadeSample], mask: np.ndarray
     texels = count * stride  # overlap texels the subset stands for
     ok = texels >= MIN_OVERLAP_TEXELS
     ia, ib, both, count, texels = ia[ok], ib[ok], both[ok], count[ok], texels[ok]
-    # about MAX_PAIR_TEXELS of each pair's overlap: the overlap texels among every step-th texel of
-    # the subset, step = ceil(overlap / MAX_PAIR_TEXELS) (pairs grouped by step: a strided view each)
-    step = -(-count // MAX_PAIR_TEXELS)
-    parts = []
-    for st in np.unique(step):
-        rows = np.flatnonzero(step == st)
-        p, t = np.nonzero(both[rows, ::st])
-        parts.append((rows[p], t * st))
-    pair = np.concatenate([p for p, _ in parts]) if parts else np.zeros(0, np.int64)
-    texel = np.concatenate([t for _, t in parts]) if parts else np.zeros(0, np.int64)
-    order = np.argsort(pair, kind="stable")  # by pair, then texel
-    pair, texel = pair[order], texel[order]
+    pair, texel = _pair_texels(both, count)
     log_rgb = _LOG_LINEAR[rgba[..., :3]]  # (n, P, 3) float32
     d = log_rgb[ib[pair], texel] - log_rgb[ia[pair], texel]
     photos = np.array([s.photo for s in group], np.int64)
@@ -307,18 +313,7 @@ def _facades_log_ratios(items: Sequence[tuple[int, Sequence[FacadeSample], np.nd
     ok = texels >= MIN_OVERLAP_TEXELS
     row_f, row_j = np.nonzero(ok)                           # kept (facade, pair) rows, facade-major
     both, count = both[ok], count[ok]
-    # about MAX_PAIR_TEXELS of each pair's overlap: the overlap texels among every step-th texel of
-    # the subset, step = ceil(overlap / MAX_PAIR_TEXELS) (rows grouped by step: a strided view each)
-    step = -(-count // MAX_PAIR_TEXELS)
-    parts = []
-    for st in np.unique(step):
-        rows = np.flatnonzero(step == st)
-        p, t = np.nonzero(both[rows, ::st])
-        parts.append((rows[p], t * st))
-    pair = np.concatenate([p for p, _ in parts]) if parts else np.zeros(0, np.int64)
-    texel = np.concatenate([t for _, t in parts]) if parts else np.zeros(0, np.int64)
-    order = np.argsort(pair, kind="stable")  # by row (facade, then pair), then texel
-    pair, texel = pair[order], texel[order]
+    pair, texel = _pair_texels(both, count)     # rows: (facade, then pair)
     log_rgb = _LOG_LINEAR[rgb]  # (f_n, n, width, 3) float32
     fa = row_f[pair]
     d = log_rgb[fa, ib[row_j[pair]], texel] - log_rgb[fa, ia[row_j[pair]], texel]
