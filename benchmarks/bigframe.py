@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from bigframe_scene import upsample_scene  # noqa: E402
-from common import cached_scene, child_bake  # noqa: E402
+from common import cached_scene, child_bake, print_load, print_stage_table  # noqa: E402
 
 from fxtex.scene.facades import extract_facades  # noqa: E402
 from fxtex.scene.images import decode_image, decode_shifts  # noqa: E402
@@ -104,8 +104,7 @@ def main() -> None:
     run = runs["decoded at its scales"]
     n = len(scene.photos)
     cal = scene.photos[0].calibration
-    load = os.getloadavg()
-    print(f"{os.cpu_count()} CPUs, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min)")
+    print_load()
     print(f"scene {big.name}: {len(scene.buildings)} buildings, {n} photos of {cal.width} x {cal.height} "
           f"({cal.width * cal.height / 1e6:.0f} MP); bake options: {' '.join(bake_args)}")
     print(f"decode scales (1/2^k) the bake picks: {shifts}")
@@ -115,14 +114,7 @@ def main() -> None:
               f"exit {r['rc']}; registration {reg}; bake / full decode {r['wall'] / full:.2f}")
     print(f"decode only, full frames (best of {args.decode_repeat}): {full:.2f} s; "
           f"at the bake's scales: {scaled:.2f} s; {3600.0 * n / run['wall']:.0f} photos per hour")
-    tm = run["timings"]
-    total = tm.get("total", run["wall"])
-    print("| stage | s | share of report total |")
-    print("|---|---|---|")
-    for stage, s in sorted(tm.items(), key=lambda kv: -kv[1]):
-        if stage != "total" and s >= 0.01:
-            print(f"| {stage} | {s:.2f} | {100.0 * s / total:.1f} % |")
-    print(f"| total (report.json) | {total:.2f} | |")
+    print_stage_table(run["timings"], run["wall"], min_s=0.01)
 
 
 if __name__ == "__main__":

@@ -52,3 +52,21 @@ def child_bake(head: list[str], scene: Path, out: Path, args: list[str], root: P
     report = json.loads((Path(out) / "report.json").read_text(encoding="utf-8"))
     return ({"wall": wall, "cpu": usage.ru_utime + usage.ru_stime, "rss": usage.ru_maxrss / 1024.0, "rc": rc},
             report, err)
+
+
+def print_load() -> None:
+    """The CPU count and load average, the context every figure of a shared machine needs."""
+    load = os.getloadavg()
+    print(f"{os.cpu_count()} CPUs, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min)")
+
+
+def print_stage_table(timings: dict, wall: float, min_s: float = 0.0) -> None:
+    """report.json's stage timings (s) as a Markdown table, largest first, with each stage's share
+    of the report's total (``wall`` where the report has none); stages under ``min_s`` left out."""
+    total = timings.get("total", wall)
+    print("| stage | s | share of report total |")
+    print("|---|---|---|")
+    for stage, s in sorted(timings.items(), key=lambda kv: -kv[1]):
+        if stage != "total" and s >= min_s:
+            print(f"| {stage} | {s:.2f} | {100.0 * s / total:.1f} % |")
+    print(f"| total (report.json) | {total:.2f} | |")

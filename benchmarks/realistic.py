@@ -38,7 +38,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from common import cached_scene, child_bake  # noqa: E402
+from common import cached_scene, child_bake, print_load, print_stage_table  # noqa: E402
 
 from fxtex.scene.facades import extract_facades, texel_masks  # noqa: E402
 from fxtex.scene.images import decode_image  # noqa: E402
@@ -248,8 +248,7 @@ def main() -> None:
     best = min(runs, key=lambda r: r["wall"])
     n = len(scene.photos)
     w, h = scene.photos[0].camera.calibration.width, scene.photos[0].camera.calibration.height
-    load = os.getloadavg()
-    print(f"{os.cpu_count()} CPUs, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min)")
+    print_load()
     print(f"scene {root.name}: {len(scene.buildings)} buildings, {n} photos of {w} x {h}, "
           f"{len(facades)} facades, {texels / 1e6:.2f} M polygon texels ({chart_texels / 1e6:.2f} M chart texels) at "
           f"{TEXEL_M} m; bake options: {' '.join(bake_args)}")
@@ -257,14 +256,7 @@ def main() -> None:
           f"peak RSS {best['rss']:.0f} MiB, exit {best['rc']}")
     print(f"decode only (best of {args.decode_repeat}): {decode:.2f} s; bake / decode {best['wall'] / decode:.1f}; "
           f"{3600.0 * n / best['wall']:.0f} photos per hour")
-    tm = best["timings"]
-    total = tm.get("total", best["wall"])
-    print("| stage | s | share of report total |")
-    print("|---|---|---|")
-    for stage, s in sorted(tm.items(), key=lambda kv: -kv[1]):
-        if stage != "total":
-            print(f"| {stage} | {s:.2f} | {100.0 * s / total:.1f} % |")
-    print(f"| total (report.json) | {total:.2f} | |")
+    print_stage_table(best["timings"], best["wall"])
     print(f"merge (its log line: pages, model, report, QA page): {best['merge']:.2f} s = "
           f"{100.0 * best['merge'] / best['wall']:.1f} % of the bake's wall time")
     if memory is not None:      # the last run's
