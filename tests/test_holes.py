@@ -112,17 +112,24 @@ def test_periods_of_a_facade_are_found_from_its_seen_texels():
     assert holes.facade_periods(flat[..., :3], seen) == (None, None)
 
 
+def policy_errors(tex, truth, mask, hole) -> dict:
+    """RMS error (8-bit levels) against ``truth`` at the ``hole`` texels of each hole policy's
+    delivered colours (fill: the pull-push the atlas applies)."""
+    err = {}
+    for policy in ("fill", "colour", "complete"):
+        out = holes.apply_policy(tex, mask, policy)
+        rgb = fill_chart(out.rgba) if policy == "fill" else out.rgba[..., :3]
+        err[policy] = np.sqrt(np.mean((rgb[hole].astype(float) - truth[hole, :3]) ** 2))
+    return err
+
+
 def test_complete_beats_fill_and_colour_on_a_repeated_facade():
     truth = facade_texture()
     tex = truth.copy()
     tex[30:66, 40:90, 3] = 0                        # ~16 % of the facade, across storeys and columns
     mask = np.ones(tex.shape[:2], bool)
     hole = tex[..., 3] == 0
-    err = {}
-    for policy in ("fill", "colour", "complete"):
-        out = holes.apply_policy(tex, mask, policy)
-        rgb = fill_chart(out.rgba) if policy == "fill" else out.rgba[..., :3]
-        err[policy] = np.sqrt(np.mean((rgb[hole].astype(float) - truth[hole, :3]) ** 2))
+    err = policy_errors(tex, truth, mask, hole)
     done = holes.apply_policy(tex, mask, "complete")
     assert done.completed == done.holes == hole.sum() and (done.rgba[hole, 3] == 255).all()
     assert err["complete"] < 0.3 * min(err["fill"], err["colour"]), err
@@ -177,11 +184,7 @@ def test_complete_adds_the_repeated_rows_to_the_membrane_fill():
     tex[25:70, 40:110, 3] = 0                       # 25 % of the facade, one rectangle
     mask = np.ones(tex.shape[:2], bool)
     hole = tex[..., 3] == 0
-    err = {}
-    for policy in ("fill", "colour", "complete"):
-        out = holes.apply_policy(tex, mask, policy)
-        rgb = fill_chart(out.rgba) if policy == "fill" else out.rgba[..., :3]
-        err[policy] = np.sqrt(np.mean((rgb[hole].astype(float) - truth[hole, :3]) ** 2))
+    err = policy_errors(tex, truth, mask, hole)
     smooth = holes.harmonic_fill(fill_chart(tex).astype(np.float64), ~hole, hole)
     err["membrane"] = np.sqrt(np.mean((smooth[hole] - truth[hole, :3]) ** 2))
     done = holes.apply_policy(tex, mask, "complete")
