@@ -34,13 +34,13 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
     {facade: building}, over which the consensus learns occluder colours (consensus.py).
 
     Peak memory (issue 14 point 5): ``samples`` is taken over (the caller's dict is left empty), and
-    each pass runs on groups of whole pools (``_pass_groups``, PASS_GROUP_BYTES), a group's input
+    each pass runs on groups of whole pools (``pass_groups``, PASS_GROUP_BYTES), a group's input
     dropped once its output exists; the colour gains are solved over every facade first (as
     balance_samples does), so the result is that of each pass run on all facades at once."""
     order = list(samples)
     samples, given = dict(samples), samples
     given.clear()
-    groups = _pass_groups(samples, pools)
+    groups = pass_groups(samples, pools)
     if settings.trim:
         with timer.stage("trim"):
             samples = _by_group(groups, samples, lambda part: trim_samples(gl, part, masks, settings))
@@ -64,7 +64,7 @@ def post_passes(gl: GLContext, samples: dict[int, list[FacadeSample]], masks: li
     return {fid: samples[fid] for fid in order}
 
 
-def _pass_groups(samples: dict[int, list[FacadeSample]], pools: dict[int, int] | None) -> list[list[int]]:
+def pass_groups(samples: dict[int, list[FacadeSample]], pools: dict[int, int] | None) -> list[list[int]]:
     """The facades of ``samples`` in groups of whole pools (a facade alone without ``pools``), in
     first-seen order, a pool joining the current group unless that would take it past
     PASS_GROUP_BYTES of rgba (a larger pool is a group of its own)."""

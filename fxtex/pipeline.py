@@ -33,7 +33,7 @@ from .heap import release_free_heap
 from .output.export import write_output
 from .output.quality import facades_quality
 from .output.result import BakeResult, PhotoReport
-from .passes import _pass_groups, post_passes
+from .passes import pass_groups, post_passes
 from .scene.facades import Facade, extract_facades, texel_masks
 from .scene.images import ReducedPhoto, decode_shifts
 from .scene.model import Photo, Scene
@@ -216,7 +216,7 @@ def bake(scene: Scene, settings: BakeSettings | None = None, *, facade_ids: Sequ
     with timer.stage("mosaic"):
         # in groups of PASS_GROUP_BYTES of samples, each group's samples dropped once its textures
         # exist unless kept (issue 14 point 5: the samples and the textures were both the city's)
-        for group in _pass_groups(samples, None):
+        for group in pass_groups(samples, None):
             part = [local[i] for i in group]
             if settings.blend:
                 # the group at once: two batched distance passes and one blend dispatch per group

@@ -81,14 +81,14 @@ def test_passes_run_by_building_groups_give_the_one_group_result(gl, scene_dir, 
     scene = load_scene(scene_dir)
     settings = BakeSettings(texel_size=scene.settings.texel_size, consensus_min_photos=2)
     groups = []
-    real = passes._pass_groups
+    real = passes.pass_groups
 
     def counting(samples, pools):
         got = real(samples, pools)
         if pools is not None:       # the passes' (the mosaic's groups are of facades)
             groups.append(got)
         return got
-    monkeypatch.setattr(passes, "_pass_groups", counting)
+    monkeypatch.setattr(passes, "pass_groups", counting)
     whole = pipeline.bake(scene, settings, keep_samples=True)
     assert len(groups[-1]) == 1
     monkeypatch.setattr(passes, "PASS_GROUP_BYTES", 1)
